@@ -1,0 +1,188 @@
+/**
+ * @file
+ * Cell-centred finite-volume view of a composite mesh: a global numbering of
+ * the cells of both parts, and flat arrays of cell and face geometry
+ * (interior, boundary and mortar faces) over which all hot loops run.
+ */
+#ifndef gyre_fv_finite_volume_space_h
+#define gyre_fv_finite_volume_space_h
+
+#include <deal.II/base/index_set.h>
+#include <deal.II/base/partitioner.h>
+#include <deal.II/dofs/dof_handler.h>
+#include <deal.II/fe/fe_dgq.h>
+#include <deal.II/lac/la_parallel_vector.h>
+
+#include <gyre/interface/sliding_interface.h>
+#include <gyre/mesh/composite_mesh.h>
+
+#include <functional>
+#include <memory>
+#include <vector>
+
+namespace gyre
+{
+  using namespace dealii;
+
+  /// A face of the finite-volume mesh between cell[0] and cell[1] (local
+  /// indices; cell[1] is invalid on a boundary face).
+  template <int dim>
+  struct FvFace
+  {
+    std::array<unsigned int, 2> cell;
+    /// ∫ n dA, pointing from cell[0] to cell[1] (out of cell[0] on a boundary).
+    Tensor<1, dim> area_vector;
+    /// Area-weighted centroid.
+    Point<dim> centroid;
+    /// ∫ ((x × n)·e_z) dA: the volume flux of the rotation field e_z × x
+    /// through the face. Invariant under rotations about the axis.
+    double axial_moment = 0;
+    /// Boundary id (boundary faces only).
+    types::boundary_id boundary_id = numbers::invalid_boundary_id;
+    /// True when the face belongs to the rotor (so it moves with it).
+    bool on_rotor = false;
+  };
+
+  /**
+   * The unknowns are cell averages, one per active cell of each part, i.e.
+   * the degrees of freedom of an FE_DGQ(0) space on each triangulation.
+   * They are numbered so that each rank owns one contiguous range: the
+   * stator cells it owns, then its rotor cells. Ghosts are the off-rank face
+   * neighbours and every cell that touches the sliding interface (those are
+   * few, and any of them may become a mortar neighbour as the rotor turns).
+   *
+   * Geometry of rotor cells and faces is kept in the rotor's reference
+   * frame and rotated exactly to the current angle by set_rotor_angle(); the
+   * mortar faces are rebuilt there too. Nothing else changes with the angle.
+   */
+  template <int dim>
+  class FiniteVolumeSpace
+  {
+  public:
+    static constexpr unsigned int invalid = numbers::invalid_unsigned_int;
+
+    FiniteVolumeSpace(CompositeMesh<dim> &mesh, const MPI_Comm comm);
+
+    /// Number the cells, compute the geometry, gather the interface faces.
+    void
+    setup();
+
+    /// Rotate the rotor's geometry to angle theta and rebuild the mortar
+    /// faces.
+    void
+    set_rotor_angle(const double theta);
+
+    double
+    rotor_angle() const
+    {
+      return theta;
+    }
+
+    /// A vector over all cells (owned + ghost), to be used with
+    /// update_ghost_values().
+    void
+    initialize_vector(LinearAlgebra::distributed::Vector<double> &v) const;
+
+    unsigned int
+    n_owned() const
+    {
+      return n_owned_cells;
+    }
+    unsigned int
+    n_local() const
+    {
+      return n_owned_cells + n_ghost_cells;
+    }
+    types::global_dof_index
+    n_global() const
+    {
+      return partitioner->size();
+    }
+    const std::shared_ptr<const Utilities::MPI::Partitioner> &
+    get_partitioner() const
+    {
+      return partitioner;
+    }
+
+    /// Cell geometry by local index (owned cells first, then ghosts).
+    std::vector<double>     volume;
+    std::vector<Point<dim>> centroid; ///< current (absolute) position
+    std::vector<bool>       on_rotor;
+
+    std::vector<FvFace<dim>> interior_faces; ///< inside one part
+    std::vector<FvFace<dim>> boundary_faces; ///< walls etc. (not the interface)
+    std::vector<FvFace<dim>> mortar_faces;   ///< cell[0] stator, cell[1] rotor
+
+    const SlidingInterface<dim> &
+    sliding_interface() const
+    {
+      return interface;
+    }
+
+    /// The FE_DGQ(0) DoF handler of a part (output, transfer).
+    const DoFHandler<dim> &
+    dof_handler(const Part p) const
+    {
+      return p == Part::stator ? dof_stator : dof_rotor;
+    }
+
+    /// Local index of a locally owned or ghost cell of a part.
+    unsigned int
+    local_index(const Part p, const typename DoFHandler<dim>::active_cell_iterator &cell) const;
+
+    /// Averages over each owned cell of f(x) at the cell's current position
+    /// (Gauss quadrature of the given order per direction).
+    void
+    cell_averages(const std::function<double(const Point<dim> &)> &f,
+                  std::vector<double>                             &averages,
+                  const unsigned int                               n_points = 4) const;
+
+    /// Smallest tangential extent of an interface face [m].
+    double
+    min_interface_tangential_size() const
+    {
+      return interface.min_tangential_size();
+    }
+
+    double
+    interface_radius() const
+    {
+      return mesh.interface_radius;
+    }
+
+    /// Move the rotor triangulation's vertices to the current angle (for
+    /// output) or back to the reference configuration.
+    void
+    place_rotor_vertices(const bool at_current_angle);
+
+    MPI_Comm
+    get_communicator() const
+    {
+      return comm;
+    }
+
+  private:
+    CompositeMesh<dim> &mesh;
+    MPI_Comm            comm;
+    FE_DGQ<dim>         fe;
+    DoFHandler<dim>     dof_stator, dof_rotor;
+
+    unsigned int                                       n_owned_cells = 0, n_ghost_cells = 0;
+    std::shared_ptr<const Utilities::MPI::Partitioner> partitioner;
+
+    // Global number of a part's DoF (DG0: one per cell), whichever rank owns it.
+    std::vector<types::global_dof_index> first_stator_dof, first_rotor_dof; // per rank
+    types::global_dof_index
+    global_index(const Part p, const types::global_dof_index dof) const;
+
+    std::vector<Point<dim>>  centroid_reference;
+    std::vector<FvFace<dim>> interior_reference, boundary_reference;
+    std::vector<Point<dim>>  rotor_vertices_reference;
+
+    SlidingInterface<dim>     interface;
+    std::vector<unsigned int> local_of_interface_face[2];
+    double                    theta = 0;
+  };
+} // namespace gyre
+
+#endif

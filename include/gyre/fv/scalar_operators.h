@@ -1,0 +1,126 @@
+/**
+ * @file
+ * Finite-volume operators on one cell-centred scalar: least-squares
+ * gradients (mortar neighbours included), SOLU face reconstruction with an
+ * optional Barth–Jespersen limiter, upwind convection and two-point
+ * diffusion with non-orthogonal correction. Interior, boundary and mortar
+ * faces go through one flux path: a boundary face sees a ghost state.
+ */
+#ifndef gyre_fv_scalar_operators_h
+#define gyre_fv_scalar_operators_h
+
+#include <deal.II/lac/la_parallel_vector.h>
+#include <deal.II/lac/trilinos_sparse_matrix.h>
+
+#include <gyre/fv/finite_volume_space.h>
+
+#include <functional>
+
+namespace gyre
+{
+  using namespace dealii;
+
+  using DistributedVector = LinearAlgebra::distributed::Vector<double>;
+
+  /// Volume fluxes through every face, in the layout of the space's face
+  /// arrays, relative to the mesh (U − W on rotor faces) [m³/s in 3D].
+  struct FaceFluxes
+  {
+    std::vector<double> interior, boundary, mortar;
+  };
+
+  namespace fv
+  {
+    /// Upwind numerical flux of a scalar for the volume flux F (from the
+    /// left state u_l to the right u_r): the one flux function of all faces.
+    inline double
+    upwind_flux(const double F, const double u_l, const double u_r)
+    {
+      return F >= 0 ? F * u_l : F * u_r;
+    }
+  } // namespace fv
+
+  /// How the scalar is reconstructed on faces.
+  enum class Reconstruction
+  {
+    first_order, ///< cell value
+    solu,        ///< u_c + ∇u_c·(x_f − x_c), unlimited
+    solu_limited ///< the same with the Barth–Jespersen limiter
+  };
+
+  template <int dim>
+  class ScalarOperators
+  {
+  public:
+    explicit ScalarOperators(const FiniteVolumeSpace<dim> &space);
+
+    /// Size the scratch arrays (after FiniteVolumeSpace::setup()).
+    void
+    reinit();
+
+    /**
+     * Least-squares gradient of u (ghost values up to date) on every owned
+     * cell, weights 1/|d|², then limited if asked and sent to the ghosts.
+     */
+    void
+    compute_gradients(const DistributedVector &u, const bool limit);
+
+    const std::vector<Tensor<1, dim>> &
+    gradients() const
+    {
+      return gradient;
+    }
+
+    /**
+     * Add to `net_outflow` (owned cells) the convective flux leaving each
+     * cell, Σ_f F_f u_f, with u_f reconstructed as asked (compute_gradients()
+     * first for SOLU). A boundary face uses the ghost state
+     * boundary_value(id, x_f, u_inside).
+     */
+    void
+    add_convective_outflow(const DistributedVector &u,
+                           const FaceFluxes        &fluxes,
+                           const Reconstruction     reconstruction,
+                           const std::function<double(types::boundary_id, const Point<dim> &, double)>
+                                               &boundary_value,
+                           std::vector<double> &net_outflow) const;
+
+    /**
+     * Add the diffusive flux −κ ∇u·S leaving each owned cell: two-point part
+     * (u_r − u_l)|S|²/(S·d) plus the explicit non-orthogonal correction with
+     * the mean gradient. Boundaries: zero flux. With two_point = false only
+     * the correction is added (for the implicit solver, whose matrix holds
+     * the two-point part).
+     */
+    void
+    add_diffusive_outflow(const DistributedVector &u,
+                          const double             kappa,
+                          const bool               two_point,
+                          std::vector<double>     &net_outflow) const;
+
+    /**
+     * Matrix of the implicit operator: diag(V/Δt) + first-order upwind
+     * convection + two-point diffusion. Its sparsity follows the current
+     * mortar faces, so it is rebuilt after every rotation.
+     */
+    void
+    assemble_implicit_matrix(const FaceFluxes                &fluxes,
+                             const double                     dt,
+                             const double                     kappa,
+                             TrilinosWrappers::SparseMatrix &matrix) const;
+
+  private:
+    template <typename Visitor>
+    void
+    for_each_inner_face(Visitor &&visit) const;
+
+    const FiniteVolumeSpace<dim>        &space;
+    std::vector<Tensor<1, dim>>          gradient;
+    std::vector<SymmetricTensor<2, dim>> normal_matrix;
+    std::vector<Tensor<1, dim>>          rhs;
+    std::vector<double>                  u_min, u_max, limiter;
+    mutable std::array<DistributedVector, dim> exchange;
+  };
+} // namespace gyre
+
+#endif

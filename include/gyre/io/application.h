@@ -1,0 +1,34 @@
+/**
+ * @file
+ * The `gyre` command line: parameter declaration, checking and dispatch.
+ */
+#ifndef gyre_io_application_h
+#define gyre_io_application_h
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <string>
+
+namespace gyre
+{
+  using namespace dealii;
+
+  /// Declare every parameter Gyre knows (top level and all subsections).
+  void
+  declare_all_parameters(ParameterHandler &prm);
+
+  /**
+   * Read a parameter file into prm. On an unknown key, a value that does not
+   * match its pattern or a missing file throws ExcMessage with one message
+   * that names the file, the line and key, and what was expected.
+   */
+  void
+  read_parameter_file(ParameterHandler &prm, const std::string &file);
+
+  /// `gyre [--print-parameters] [--convergence N] case.prm`; returns the
+  /// process exit status.
+  int
+  run_application(int argc, char **argv);
+} // namespace gyre
+
+#endif

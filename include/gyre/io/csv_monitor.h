@@ -1,0 +1,30 @@
+/**
+ * @file
+ * A CSV time series written as the run goes.
+ */
+#ifndef gyre_io_csv_monitor_h
+#define gyre_io_csv_monitor_h
+
+#include <fstream>
+#include <string>
+#include <vector>
+
+namespace gyre
+{
+  /// One header line, then one flushed line per row: a run that stops early
+  /// keeps everything up to its last step. Only the rank that opens it writes.
+  class CsvMonitor
+  {
+  public:
+    void
+    open(const std::string &file, const std::vector<std::string> &columns);
+
+    void
+    row(const std::vector<double> &values);
+
+  private:
+    std::ofstream out;
+  };
+} // namespace gyre
+
+#endif

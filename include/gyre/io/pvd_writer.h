@@ -1,0 +1,28 @@
+/**
+ * @file
+ * A ParaView collection (.pvd) of several parts per time step.
+ */
+#ifndef gyre_io_pvd_writer_h
+#define gyre_io_pvd_writer_h
+
+#include <string>
+#include <vector>
+
+namespace gyre
+{
+  /// Writes `name.pvd` listing, for every output time, one file per part
+  /// (e.g. the stator's and the rotor's .pvtu), so ParaView opens the whole
+  /// composite mesh as one time series.
+  class PvdWriter
+  {
+  public:
+    /// Record the files of one time; the collection is rewritten at once.
+    void
+    add(const double time, const std::vector<std::string> &part_files, const std::string &pvd_file);
+
+  private:
+    std::vector<std::pair<double, std::vector<std::string>>> entries;
+  };
+} // namespace gyre
+
+#endif

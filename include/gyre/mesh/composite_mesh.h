@@ -1,0 +1,103 @@
+/**
+ * @file
+ * The composite mesh of a Gyre case: a stator and a rotor, each a
+ * distributed p4est triangulation, meeting on a surface of revolution about
+ * the z axis through the origin (a circle in 2D, a cylinder in 3D).
+ */
+#ifndef gyre_mesh_composite_mesh_h
+#define gyre_mesh_composite_mesh_h
+
+#include <deal.II/base/parameter_handler.h>
+#include <deal.II/distributed/tria.h>
+
+#include <string>
+
+namespace gyre
+{
+  using namespace dealii;
+
+  /// Boundary ids used by every mesh builder (Gmsh files must use the same).
+  namespace BoundaryIds
+  {
+    constexpr types::boundary_id outer_wall = 0; ///< r = outer radius
+    constexpr types::boundary_id inner_wall = 1; ///< r = inner radius (annulus)
+    constexpr types::boundary_id bottom     = 2; ///< z = 0 (3D)
+    constexpr types::boundary_id top        = 3; ///< z = height (3D)
+    constexpr types::boundary_id interface  = 10; ///< sliding interface
+  } // namespace BoundaryIds
+
+  /// The two parts of a composite mesh.
+  enum class Part : unsigned char
+  {
+    stator = 0,
+    rotor  = 1
+  };
+
+  /// Geometry and resolution of the composite mesh, read from `subsection Mesh`.
+  struct MeshParameters
+  {
+    std::string  type             = "drum";
+    double       outer_radius     = 0.12;
+    double       inner_radius     = 0.05;
+    double       interface_radius = 0.10;
+    bool         rotor_outside    = true;
+    unsigned int core_square_cells   = 48;
+    unsigned int core_ring_cells     = 8;
+    unsigned int stator_cells_around = 192;
+    unsigned int stator_radial_cells = 4;
+    unsigned int rotor_cells_around  = 256;
+    unsigned int rotor_radial_cells  = 5;
+    double       height              = 0.1;
+    unsigned int stator_axial_cells  = 10;
+    unsigned int rotor_axial_cells   = 10;
+    unsigned int refinements         = 0;
+    std::string  stator_file;
+    std::string  rotor_file;
+    double       gap_tolerance = 1e-8;
+
+    static void declare(ParameterHandler &prm);
+    void        parse(ParameterHandler &prm);
+  };
+
+  /**
+   * Stator and rotor triangulations. The rotor triangulation is kept in its
+   * reference configuration (angle 0); its current position is the exact
+   * rigid rotation of that configuration (see RotorMotion), so no drift of
+   * radius or angle can build up.
+   */
+  template <int dim>
+  struct CompositeMesh
+  {
+    explicit CompositeMesh(const MPI_Comm comm);
+
+    parallel::distributed::Triangulation<dim> stator;
+    parallel::distributed::Triangulation<dim> rotor;
+    double                                    interface_radius = 0;
+
+    const parallel::distributed::Triangulation<dim> &
+    part(const Part p) const
+    {
+      return p == Part::stator ? stator : rotor;
+    }
+  };
+
+  /**
+   * Build both parts from the parameters and check that their interface
+   * surfaces meet: every interface vertex of both parts lies on the surface
+   * of revolution of radius MeshParameters::interface_radius (relative
+   * tolerance MeshParameters::gap_tolerance) and, in 3D, both interfaces span
+   * the same axial range. Throws ExcMessage with a user-readable text on bad
+   * input.
+   */
+  template <int dim>
+  void
+  build_composite_mesh(const MeshParameters &params, CompositeMesh<dim> &mesh);
+
+  /// The interface check used by build_composite_mesh(), exposed for tests.
+  template <int dim>
+  void
+  check_interface_surfaces(const CompositeMesh<dim> &mesh,
+                           const double              relative_tolerance);
+} // namespace gyre
+
+#endif

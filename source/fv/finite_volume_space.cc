@@ -1,0 +1,359 @@
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/quadrature_lib.h>
+#include <deal.II/fe/fe_values.h>
+#include <deal.II/fe/mapping_q1.h>
+
+#include <gyre/fv/finite_volume_space.h>
+#include <gyre/mesh/rotor_motion.h>
+
+#include <algorithm>
+
+namespace gyre
+{
+  namespace
+  {
+    /// MPI_Allgatherv of a vector of doubles, concatenated in rank order.
+    std::vector<double>
+    all_gather(const MPI_Comm comm, const std::vector<double> &mine)
+    {
+      const unsigned int n_ranks = Utilities::MPI::n_mpi_processes(comm);
+      const int          n       = mine.size();
+      std::vector<int>   counts(n_ranks), offsets(n_ranks + 1, 0);
+      int ierr = MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, comm);
+      AssertThrowMPI(ierr);
+      for (unsigned int r = 0; r < n_ranks; ++r)
+        offsets[r + 1] = offsets[r] + counts[r];
+      std::vector<double> all(offsets[n_ranks]);
+      ierr = MPI_Allgatherv(mine.data(), n, MPI_DOUBLE, all.data(), counts.data(),
+                            offsets.data(), MPI_DOUBLE, comm);
+      AssertThrowMPI(ierr);
+      return all;
+    }
+
+    constexpr unsigned int record_size = 1 + 1 + 3 + 1 + 16;
+
+    template <int dim>
+    double
+    axial_moment_density(const Point<dim> &x, const Tensor<1, dim> &n)
+    {
+      return x[0] * n[1] - x[1] * n[0];
+    }
+  } // namespace
+
+  template <int dim>
+  FiniteVolumeSpace<dim>::FiniteVolumeSpace(CompositeMesh<dim> &mesh, const MPI_Comm comm)
+    : mesh(mesh)
+    , comm(comm)
+    , fe(0)
+    , interface(mesh.interface_radius)
+  {}
+
+  template <int dim>
+  types::global_dof_index
+  FiniteVolumeSpace<dim>::global_index(const Part p, const types::global_dof_index dof) const
+  {
+    const auto &first = p == Part::stator ? first_stator_dof : first_rotor_dof;
+    const unsigned int r =
+      std::upper_bound(first.begin(), first.end(), dof) - first.begin() - 1;
+    const types::global_dof_index start = first_stator_dof[r] + first_rotor_dof[r];
+    if (p == Part::stator)
+      return start + (dof - first_stator_dof[r]);
+    return start + (first_stator_dof[r + 1] - first_stator_dof[r]) + (dof - first_rotor_dof[r]);
+  }
+
+  template <int dim>
+  unsigned int
+  FiniteVolumeSpace<dim>::local_index(
+    const Part                                            p,
+    const typename DoFHandler<dim>::active_cell_iterator &cell) const
+  {
+    std::vector<types::global_dof_index> dof(1);
+    cell->get_dof_indices(dof);
+    return partitioner->global_to_local(global_index(p, dof[0]));
+  }
+
+  template <int dim>
+  void
+  FiniteVolumeSpace<dim>::setup()
+  {
+    const unsigned int n_ranks = Utilities::MPI::n_mpi_processes(comm);
+    const unsigned int me      = Utilities::MPI::this_mpi_process(comm);
+
+    for (const Part p : {Part::stator, Part::rotor})
+      {
+        DoFHandler<dim> &dh = p == Part::stator ? dof_stator : dof_rotor;
+        dh.reinit(mesh.part(p));
+        dh.distribute_dofs(fe);
+        const IndexSet owned = dh.locally_owned_dofs();
+        AssertThrow(owned.n_elements() == 0 || owned.is_contiguous(), ExcInternalError());
+        const auto counts = Utilities::MPI::all_gather(comm, owned.n_elements());
+        auto      &first  = p == Part::stator ? first_stator_dof : first_rotor_dof;
+        first.assign(n_ranks + 1, 0);
+        for (unsigned int r = 0; r < n_ranks; ++r)
+          first[r + 1] = first[r] + counts[r];
+        AssertThrow(owned.n_elements() == 0 || owned.nth_index_in_set(0) == first[me],
+                    ExcInternalError());
+      }
+    AssertThrow(first_stator_dof.back() > 0 && first_rotor_dof.back() > 0,
+                ExcMessage("the stator and the rotor must each have at least one cell"));
+
+    const types::global_dof_index n_total = first_stator_dof.back() + first_rotor_dof.back();
+    const types::global_dof_index my_start = first_stator_dof[me] + first_rotor_dof[me];
+    n_owned_cells = (first_stator_dof[me + 1] - first_stator_dof[me]) +
+                    (first_rotor_dof[me + 1] - first_rotor_dof[me]);
+    IndexSet owned(n_total), ghosts(n_total);
+    owned.add_range(my_start, my_start + n_owned_cells);
+
+    // Off-rank face neighbours, and the interface faces of this rank.
+    const MappingQ1<dim>                 mapping;
+    const QGauss<dim>                    quadrature(2);
+    const QGauss<dim - 1>                face_quadrature(2);
+    FEValues<dim>                        fe_values(mapping, fe, quadrature,
+                                                   update_JxW_values | update_quadrature_points);
+    FEFaceValues<dim>                    fe_face_values(mapping, fe, face_quadrature,
+                                                        update_JxW_values | update_quadrature_points |
+                                                          update_normal_vectors);
+    std::vector<types::global_dof_index> dof(1);
+    auto global_of = [&](const Part p, const auto &cell) {
+      cell->get_dof_indices(dof);
+      return global_index(p, dof[0]);
+    };
+    auto cell_geometry = [&](const auto &cell) {
+      fe_values.reinit(cell);
+      double     v = 0;
+      Point<dim> c;
+      for (unsigned int q = 0; q < quadrature.size(); ++q)
+        {
+          v += fe_values.JxW(q);
+          c += fe_values.JxW(q) * fe_values.quadrature_point(q);
+        }
+      return std::make_pair(v, Point<dim>(c / v));
+    };
+
+    std::vector<double> records[2];
+    for (const Part p : {Part::stator, Part::rotor})
+      for (const auto &cell : dof_handler(p).active_cell_iterators())
+        {
+          if (cell->is_ghost())
+            ghosts.add_index(global_of(p, cell));
+          if (!cell->is_locally_owned())
+            continue;
+          for (const auto f : cell->face_indices())
+            if (cell->face(f)->at_boundary() &&
+                cell->face(f)->boundary_id() == BoundaryIds::interface)
+              {
+                std::vector<Point<dim>> x;
+                for (const auto v : cell->face(f)->vertex_indices())
+                  x.push_back(cell->face(f)->vertex(v));
+                const ParameterPolygon poly = SlidingInterface<dim>::parameter_polygon(x);
+                const auto [v, c]           = cell_geometry(cell);
+                auto &rec                   = records[static_cast<int>(p)];
+                rec.push_back(global_of(p, cell));
+                rec.push_back(v);
+                for (unsigned int d = 0; d < 3; ++d)
+                  rec.push_back(d < dim ? c[d] : 0.);
+                rec.push_back(poly.n);
+                for (unsigned int k = 0; k < 8; ++k)
+                  {
+                    rec.push_back(poly.v[k][0]);
+                    rec.push_back(poly.v[k][1]);
+                  }
+              }
+        }
+
+    std::vector<InterfaceFace> faces[2];
+    std::vector<double>        face_volume[2];
+    for (const int s : {0, 1})
+      {
+        const std::vector<double> all = all_gather(comm, records[s]);
+        for (std::size_t k = 0; k < all.size(); k += record_size)
+          {
+            InterfaceFace f;
+            f.cell = static_cast<types::global_dof_index>(all[k]);
+            face_volume[s].push_back(all[k + 1]);
+            for (unsigned int d = 0; d < 3; ++d)
+              f.cell_centroid[d] = all[k + 2 + d];
+            f.polygon.n = static_cast<unsigned int>(all[k + 5]);
+            for (unsigned int i = 0; i < 8; ++i)
+              f.polygon.v[i] = {{all[k + 6 + 2 * i], all[k + 7 + 2 * i]}};
+            if (!owned.is_element(f.cell))
+              ghosts.add_index(f.cell);
+            faces[s].push_back(f);
+          }
+      }
+    ghosts.compress();
+    partitioner =
+      std::make_shared<Utilities::MPI::Partitioner>(owned, ghosts, comm);
+    n_ghost_cells = partitioner->n_ghost_indices();
+
+    // Cell geometry.
+    volume.assign(n_local(), 0.);
+    centroid_reference.assign(n_local(), Point<dim>());
+    on_rotor.assign(n_local(), false);
+    for (const int s : {0, 1})
+      for (unsigned int i = 0; i < faces[s].size(); ++i)
+        {
+          const unsigned int l = partitioner->global_to_local(faces[s][i].cell);
+          volume[l]            = face_volume[s][i];
+          for (unsigned int d = 0; d < dim; ++d)
+            centroid_reference[l][d] = faces[s][i].cell_centroid[d];
+          on_rotor[l] = s == 1;
+        }
+    interior_reference.clear();
+    boundary_reference.clear();
+    for (const Part p : {Part::stator, Part::rotor})
+      for (const auto &cell : dof_handler(p).active_cell_iterators())
+        {
+          if (!cell->is_locally_owned() && !cell->is_ghost())
+            continue;
+          const unsigned int l = partitioner->global_to_local(global_of(p, cell));
+          const auto [v, c]    = cell_geometry(cell);
+          volume[l]             = v;
+          centroid_reference[l] = c;
+          on_rotor[l]           = p == Part::rotor;
+          if (!cell->is_locally_owned())
+            continue;
+          for (const auto f : cell->face_indices())
+            {
+              const auto face = cell->face(f);
+              if (face->at_boundary() && face->boundary_id() == BoundaryIds::interface)
+                continue;
+              FvFace<dim> ff;
+              ff.on_rotor = p == Part::rotor;
+              ff.cell     = {{l, invalid}};
+              if (!face->at_boundary())
+                {
+                  const auto nb = cell->neighbor(f);
+                  AssertThrow(!nb->has_children() && nb->level() == cell->level(),
+                              ExcNotImplemented("hanging faces"));
+                  const types::global_dof_index g_nb = global_of(p, nb);
+                  if (nb->is_locally_owned() && g_nb < global_of(p, cell))
+                    continue; // counted from the other side
+                  ff.cell[1] = partitioner->global_to_local(g_nb);
+                }
+              fe_face_values.reinit(cell, f);
+              double area = 0;
+              for (unsigned int q = 0; q < face_quadrature.size(); ++q)
+                {
+                  const double         w = fe_face_values.JxW(q);
+                  const Tensor<1, dim> n = fe_face_values.normal_vector(q);
+                  const Point<dim>    &x = fe_face_values.quadrature_point(q);
+                  area += w;
+                  ff.area_vector += w * n;
+                  ff.centroid += w * x;
+                  ff.axial_moment += w * axial_moment_density(x, n);
+                }
+              ff.centroid /= area;
+              if (face->at_boundary())
+                {
+                  ff.boundary_id = face->boundary_id();
+                  boundary_reference.push_back(ff);
+                }
+              else
+                interior_reference.push_back(ff);
+            }
+        }
+
+    for (const int s : {0, 1})
+      {
+        local_of_interface_face[s].resize(faces[s].size());
+        for (unsigned int i = 0; i < faces[s].size(); ++i)
+          local_of_interface_face[s][i] = partitioner->global_to_local(faces[s][i].cell);
+      }
+    interface = SlidingInterface<dim>(mesh.interface_radius);
+    interface.set_faces(std::move(faces[0]), std::move(faces[1]));
+
+    rotor_vertices_reference = mesh.rotor.get_vertices();
+    centroid       = centroid_reference;
+    interior_faces = interior_reference;
+    boundary_faces = boundary_reference;
+    set_rotor_angle(0.);
+  }
+
+  template <int dim>
+  void
+  FiniteVolumeSpace<dim>::set_rotor_angle(const double angle)
+  {
+    theta = angle;
+    for (unsigned int i = 0; i < n_local(); ++i)
+      if (on_rotor[i])
+        centroid[i] = Point<dim>(RotorMotion::rotate<dim>(centroid_reference[i], theta));
+    for (auto [faces, reference] : {std::make_pair(&interior_faces, &interior_reference),
+                                    std::make_pair(&boundary_faces, &boundary_reference)})
+      for (unsigned int f = 0; f < faces->size(); ++f)
+        if ((*reference)[f].on_rotor)
+          {
+            (*faces)[f].area_vector = RotorMotion::rotate<dim>((*reference)[f].area_vector, theta);
+            (*faces)[f].centroid =
+              Point<dim>(RotorMotion::rotate<dim>((*reference)[f].centroid, theta));
+          }
+
+    interface.update(theta);
+    mortar_faces.clear();
+    for (const MortarFace<dim> &m : interface.mortar_faces())
+      {
+        const unsigned int ls = local_of_interface_face[0][m.face[0]];
+        const unsigned int lr = local_of_interface_face[1][m.face[1]];
+        if (ls >= n_owned_cells && lr >= n_owned_cells)
+          continue;
+        FvFace<dim> ff;
+        ff.cell        = {{ls, lr}};
+        ff.area_vector = m.area_vector;
+        ff.centroid    = m.centroid;
+        // On a surface of revolution (x × n)·e_z = 0: the rotation field
+        // neither enters nor leaves through the interface.
+        ff.axial_moment = 0;
+        mortar_faces.push_back(ff);
+      }
+  }
+
+  template <int dim>
+  void
+  FiniteVolumeSpace<dim>::initialize_vector(LinearAlgebra::distributed::Vector<double> &v) const
+  {
+    v.reinit(partitioner);
+  }
+
+  template <int dim>
+  void
+  FiniteVolumeSpace<dim>::cell_averages(const std::function<double(const Point<dim> &)> &f,
+                                        std::vector<double> &averages,
+                                        const unsigned int   n_points) const
+  {
+    averages.assign(n_owned_cells, 0.);
+    const MappingQ1<dim> mapping;
+    const QGauss<dim>    quadrature(n_points);
+    FEValues<dim>        fe_values(mapping, fe, quadrature,
+                                   update_JxW_values | update_quadrature_points);
+    for (const Part p : {Part::stator, Part::rotor})
+      for (const auto &cell : dof_handler(p).active_cell_iterators())
+        if (cell->is_locally_owned())
+          {
+            fe_values.reinit(cell);
+            double sum = 0, v = 0;
+            for (unsigned int q = 0; q < quadrature.size(); ++q)
+              {
+                Point<dim> x = fe_values.quadrature_point(q);
+                if (p == Part::rotor)
+                  x = Point<dim>(RotorMotion::rotate<dim>(x, theta));
+                sum += fe_values.JxW(q) * f(x);
+                v += fe_values.JxW(q);
+              }
+            averages[local_index(p, cell)] = sum / v;
+          }
+  }
+
+  template <int dim>
+  void
+  FiniteVolumeSpace<dim>::place_rotor_vertices(const bool at_current_angle)
+  {
+    const double angle = at_current_angle ? theta : 0.;
+    for (const auto &cell : mesh.rotor.active_cell_iterators())
+      for (const auto v : cell->vertex_indices())
+        cell->vertex(v) =
+          Point<dim>(RotorMotion::rotate<dim>(rotor_vertices_reference[cell->vertex_index(v)], angle));
+  }
+
+  template class FiniteVolumeSpace<2>;
+  template class FiniteVolumeSpace<3>;
+} // namespace gyre

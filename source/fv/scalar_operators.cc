@@ -1,0 +1,242 @@
+#include <deal.II/base/symmetric_tensor.h>
+#include <deal.II/lac/dynamic_sparsity_pattern.h>
+
+#include <gyre/fv/scalar_operators.h>
+
+namespace gyre
+{
+  template <int dim>
+  ScalarOperators<dim>::ScalarOperators(const FiniteVolumeSpace<dim> &space)
+    : space(space)
+  {}
+
+  template <int dim>
+  void
+  ScalarOperators<dim>::reinit()
+  {
+    gradient.assign(space.n_local(), Tensor<1, dim>());
+    normal_matrix.assign(space.n_owned(), SymmetricTensor<2, dim>());
+    rhs.assign(space.n_owned(), Tensor<1, dim>());
+    u_min.assign(space.n_owned(), 0.);
+    u_max.assign(space.n_owned(), 0.);
+    limiter.assign(space.n_owned(), 1.);
+    for (auto &v : exchange)
+      space.initialize_vector(v);
+  }
+
+  template <int dim>
+  template <typename Visitor>
+  void
+  ScalarOperators<dim>::for_each_inner_face(Visitor &&visit) const
+  {
+    for (unsigned int f = 0; f < space.interior_faces.size(); ++f)
+      visit(space.interior_faces[f], 0, f);
+    for (unsigned int f = 0; f < space.mortar_faces.size(); ++f)
+      visit(space.mortar_faces[f], 2, f);
+  }
+
+  template <int dim>
+  void
+  ScalarOperators<dim>::compute_gradients(const DistributedVector &u, const bool limit)
+  {
+    const unsigned int n_owned = space.n_owned();
+    for (unsigned int i = 0; i < n_owned; ++i)
+      {
+        normal_matrix[i] = SymmetricTensor<2, dim>();
+        rhs[i]           = Tensor<1, dim>();
+        u_min[i] = u_max[i] = u.local_element(i);
+      }
+    for_each_inner_face([&](const FvFace<dim> &face, int, unsigned int) {
+      const unsigned int   l = face.cell[0], r = face.cell[1];
+      const Tensor<1, dim> d  = space.centroid[r] - space.centroid[l];
+      const double         w  = 1. / d.norm_square();
+      const double         du = u.local_element(r) - u.local_element(l);
+      const SymmetricTensor<2, dim> dd = w * symmetrize(outer_product(d, d));
+      for (const unsigned int c : {l, r})
+        if (c < n_owned)
+          {
+            normal_matrix[c] += dd;
+            rhs[c] += (w * du) * d;
+          }
+      if (l < n_owned)
+        {
+          u_min[l] = std::min(u_min[l], u.local_element(r));
+          u_max[l] = std::max(u_max[l], u.local_element(r));
+        }
+      if (r < n_owned)
+        {
+          u_min[r] = std::min(u_min[r], u.local_element(l));
+          u_max[r] = std::max(u_max[r], u.local_element(l));
+        }
+    });
+    for (unsigned int i = 0; i < n_owned; ++i)
+      {
+        const double det = determinant(normal_matrix[i]);
+        // A cell whose neighbours do not span the space keeps a zero slope.
+        gradient[i] = std::abs(det) > 1e-12 * std::pow(trace(normal_matrix[i]), dim) ?
+                        invert(normal_matrix[i]) * rhs[i] :
+                        Tensor<1, dim>();
+      }
+
+    if (limit)
+      {
+        // Barth–Jespersen: the reconstruction at every face stays within
+        // the range of the cell and its neighbours.
+        std::fill(limiter.begin(), limiter.end(), 1.);
+        auto restrict = [&](const unsigned int c, const Point<dim> &x_f) {
+          if (c >= n_owned)
+            return;
+          const double delta = gradient[c] * (x_f - space.centroid[c]);
+          const double u_c   = u.local_element(c);
+          if (delta > 1e-300)
+            limiter[c] = std::min(limiter[c], std::min(1., (u_max[c] - u_c) / delta));
+          else if (delta < -1e-300)
+            limiter[c] = std::min(limiter[c], std::min(1., (u_min[c] - u_c) / delta));
+        };
+        for_each_inner_face([&](const FvFace<dim> &face, int, unsigned int) {
+          restrict(face.cell[0], face.centroid);
+          restrict(face.cell[1], face.centroid);
+        });
+        for (const auto &face : space.boundary_faces)
+          restrict(face.cell[0], face.centroid);
+        for (unsigned int i = 0; i < n_owned; ++i)
+          gradient[i] *= limiter[i];
+      }
+
+    for (unsigned int d = 0; d < dim; ++d)
+      {
+        for (unsigned int i = 0; i < n_owned; ++i)
+          exchange[d].local_element(i) = gradient[i][d];
+        exchange[d].update_ghost_values();
+      }
+    for (unsigned int i = n_owned; i < space.n_local(); ++i)
+      for (unsigned int d = 0; d < dim; ++d)
+        gradient[i][d] = exchange[d].local_element(i);
+  }
+
+  template <int dim>
+  void
+  ScalarOperators<dim>::add_convective_outflow(
+    const DistributedVector &u,
+    const FaceFluxes        &fluxes,
+    const Reconstruction     reconstruction,
+    const std::function<double(types::boundary_id, const Point<dim> &, double)> &boundary_value,
+    std::vector<double> &net_outflow) const
+  {
+    const unsigned int n_owned = space.n_owned();
+    const bool         solu    = reconstruction != Reconstruction::first_order;
+    auto               face_value = [&](const unsigned int c, const Point<dim> &x_f) {
+      const double u_c = u.local_element(c);
+      return solu ? u_c + gradient[c] * (x_f - space.centroid[c]) : u_c;
+    };
+    for_each_inner_face([&](const FvFace<dim> &face, const int kind, const unsigned int f) {
+      const double F = kind == 0 ? fluxes.interior[f] : fluxes.mortar[f];
+      const unsigned int l = face.cell[0], r = face.cell[1];
+      const double flux = fv::upwind_flux(F, face_value(l, face.centroid), face_value(r, face.centroid));
+      if (l < n_owned)
+        net_outflow[l] += flux;
+      if (r < n_owned)
+        net_outflow[r] -= flux;
+    });
+    for (unsigned int f = 0; f < space.boundary_faces.size(); ++f)
+      {
+        const FvFace<dim> &face = space.boundary_faces[f];
+        const double       u_in = face_value(face.cell[0], face.centroid);
+        net_outflow[face.cell[0]] +=
+          fv::upwind_flux(fluxes.boundary[f], u_in,
+                          boundary_value(face.boundary_id, face.centroid, u_in));
+      }
+  }
+
+  template <int dim>
+  void
+  ScalarOperators<dim>::add_diffusive_outflow(const DistributedVector &u,
+                                              const double             kappa,
+                                              const bool               two_point,
+                                              std::vector<double>     &net_outflow) const
+  {
+    if (kappa == 0)
+      return;
+    const unsigned int n_owned = space.n_owned();
+    for_each_inner_face([&](const FvFace<dim> &face, int, unsigned int) {
+      const unsigned int    l = face.cell[0], r = face.cell[1];
+      const Tensor<1, dim> &S = face.area_vector;
+      const Tensor<1, dim>  d = space.centroid[r] - space.centroid[l];
+      const double          alpha = S.norm_square() / (S * d);
+      // Over-relaxed split S = alpha d + k: the k part is the correction.
+      const Tensor<1, dim> k     = S - alpha * d;
+      double               gradient_flux = 0.5 * (gradient[l] + gradient[r]) * k;
+      if (two_point)
+        gradient_flux += alpha * (u.local_element(r) - u.local_element(l));
+      const double flux = -kappa * gradient_flux;
+      if (l < n_owned)
+        net_outflow[l] += flux;
+      if (r < n_owned)
+        net_outflow[r] -= flux;
+    });
+  }
+
+  template <int dim>
+  void
+  ScalarOperators<dim>::assemble_implicit_matrix(const FaceFluxes               &fluxes,
+                                                 const double                    dt,
+                                                 const double                    kappa,
+                                                 TrilinosWrappers::SparseMatrix &matrix) const
+  {
+    const auto        &part    = *space.get_partitioner();
+    const unsigned int n_owned = space.n_owned();
+    IndexSet           relevant = part.locally_owned_range();
+    relevant.add_indices(part.ghost_indices());
+    DynamicSparsityPattern dsp(space.n_global(), space.n_global(), relevant);
+    auto                   g = [&](const unsigned int l) { return part.local_to_global(l); };
+    for (unsigned int i = 0; i < n_owned; ++i)
+      dsp.add(g(i), g(i));
+    for_each_inner_face([&](const FvFace<dim> &face, int, unsigned int) {
+      const unsigned int l = face.cell[0], r = face.cell[1];
+      for (const unsigned int c : {l, r})
+        if (c < n_owned)
+          {
+            dsp.add(g(c), g(l));
+            dsp.add(g(c), g(r));
+          }
+    });
+    matrix.reinit(part.locally_owned_range(), part.locally_owned_range(), dsp,
+                  space.get_communicator());
+
+    // Entries are summed per row locally, then written once (owned rows only).
+    for (unsigned int i = 0; i < n_owned; ++i)
+      matrix.add(g(i), g(i), space.volume[i] / dt);
+    for_each_inner_face([&](const FvFace<dim> &face, const int kind, const unsigned int f) {
+      const double       F = kind == 0 ? fluxes.interior[f] : fluxes.mortar[f];
+      const unsigned int l = face.cell[0], r = face.cell[1];
+      // Flux out of l: F⁺ u_l + F⁻ u_r + κα (u_l − u_r).
+      double alpha = 0;
+      if (kappa != 0)
+        {
+          const Tensor<1, dim> d = space.centroid[r] - space.centroid[l];
+          alpha = kappa * face.area_vector.norm_square() / (face.area_vector * d);
+        }
+      const double cl = std::max(F, 0.) + alpha, cr = std::min(F, 0.) - alpha;
+      if (l < n_owned)
+        {
+          matrix.add(g(l), g(l), cl);
+          matrix.add(g(l), g(r), cr);
+        }
+      if (r < n_owned)
+        {
+          matrix.add(g(r), g(l), -cl);
+          matrix.add(g(r), g(r), -cr);
+        }
+    });
+    for (unsigned int f = 0; f < space.boundary_faces.size(); ++f)
+      {
+        // Outflow is implicit; inflow enters the right-hand side.
+        const unsigned int c = space.boundary_faces[f].cell[0];
+        matrix.add(g(c), g(c), std::max(fluxes.boundary[f], 0.));
+      }
+    matrix.compress(VectorOperation::add);
+  }
+
+  template class ScalarOperators<2>;
+  template class ScalarOperators<3>;
+} // namespace gyre

@@ -1,0 +1,188 @@
+#include <deal.II/base/mpi.h>
+
+#include <gyre/io/application.h>
+#include <gyre/solver/passive_scalar.h>
+
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+namespace gyre
+{
+  namespace
+  {
+    /// deal.II exceptions carry a long header; the user needs the message.
+    std::string
+    message_of(const std::exception &e)
+    {
+      if (const auto *d = dynamic_cast<const ExceptionBase *>(&e))
+        {
+          std::ostringstream o;
+          d->print_info(o);
+          // One line: deal.II indents and wraps the text of its messages.
+          std::string s;
+          for (const char c : o.str())
+            if (!std::isspace(static_cast<unsigned char>(c)))
+              s += c;
+            else if (!s.empty() && s.back() != ' ')
+              s += ' ';
+          while (!s.empty() && s.back() == ' ')
+            s.pop_back();
+          return s.empty() ? std::string(d->get_exc_name()) : s;
+        }
+      return e.what();
+    }
+
+    template <int dim>
+    int
+    run_case(ParameterHandler &prm, const MPI_Comm comm)
+    {
+      MeshParameters          mp;
+      PassiveScalarParameters p;
+      mp.parse(prm);
+      p.parse(prm);
+      PassiveScalarProblem<dim> problem(mp, p, comm);
+      problem.run(&prm);
+      return 0;
+    }
+
+    template <int dim>
+    int
+    run_convergence(ParameterHandler &prm, const unsigned int n_levels, const MPI_Comm comm)
+    {
+      MeshParameters          mp;
+      PassiveScalarParameters p;
+      mp.parse(prm);
+      p.parse(prm);
+      AssertThrow(p.diffusivity == 0 && p.initial_condition == "blob",
+                  ExcMessage("--convergence needs a case with an exact solution: the blob "
+                             "with 'Diffusivity' = 0"));
+      const std::string base_dir = p.output_directory;
+      std::ostringstream table;
+      table << std::setw(6) << "level" << std::setw(10) << "cells" << std::setw(8) << "steps"
+            << std::setw(13) << "mean dt" << std::setw(14) << "L1 error" << std::setw(14)
+            << "relative" << std::setw(8) << "order\n";
+      double previous = -1;
+      for (unsigned int k = 0; k < n_levels; ++k)
+        {
+          MeshParameters          m = mp;
+          PassiveScalarParameters q = p;
+          m.refinements += k;
+          q.output_directory = base_dir + "/level-" + std::to_string(m.refinements);
+          PassiveScalarProblem<dim> problem(m, q, comm);
+          const auto                s = problem.run(&prm);
+          table << std::setw(6) << m.refinements << std::setw(10) << s.n_cells << std::setw(8)
+                << s.n_steps << std::setw(13) << std::setprecision(4) << s.mean_dt
+                << std::setw(14) << s.l1_error << std::setw(14)
+                << s.l1_error / s.l1_norm_exact;
+          if (previous > 0)
+            table << std::setw(8) << std::setprecision(3) << std::log2(previous / s.l1_error);
+          table << "\n";
+          previous = s.l1_error;
+        }
+      if (Utilities::MPI::this_mpi_process(comm) == 0)
+        std::cout << "\nConvergence under refinement in space and time (Δt from the "
+                     "CFL and rotation limits):\n"
+                  << table.str() << std::flush;
+      return 0;
+    }
+  } // namespace
+
+  void
+  declare_all_parameters(ParameterHandler &prm)
+  {
+    prm.declare_entry("Dimension",
+                      "2",
+                      Patterns::Integer(2, 3),
+                      "Space dimension of the case (2 or 3).");
+    prm.declare_entry("Case",
+                      "rotating-scalar",
+                      Patterns::Selection("rotating-scalar"),
+                      "rotating-scalar: a passive scalar carried by a prescribed "
+                      "solid-body rotation through the spinning rotor (V1).");
+    MeshParameters::declare(prm);
+    PassiveScalarParameters::declare(prm);
+  }
+
+  void
+  read_parameter_file(ParameterHandler &prm, const std::string &file)
+  {
+    AssertThrow(std::filesystem::is_regular_file(file),
+                ExcMessage("cannot open the parameter file '" + file + "'"));
+    try
+      {
+        prm.parse_input(file, "", false, true);
+      }
+    catch (const std::exception &e)
+      {
+        // deal.II's parser names the file and line itself.
+        const std::string m = message_of(e);
+        AssertThrow(false, ExcMessage(m.find(file) == std::string::npos ? file + ": " + m : m));
+      }
+  }
+
+  int
+  run_application(int argc, char **argv)
+  {
+    const MPI_Comm comm = MPI_COMM_WORLD;
+    const bool     root = Utilities::MPI::this_mpi_process(comm) == 0;
+    const std::string usage =
+      "usage: gyre case.prm\n"
+      "       gyre --convergence N case.prm   run N successive refinements, print the error table\n"
+      "       gyre --print-parameters         every parameter with default, pattern, documentation\n";
+    std::vector<std::string> args(argv + 1, argv + argc);
+    ParameterHandler         prm;
+    declare_all_parameters(prm);
+    if (args.size() == 1 && args[0] == "--print-parameters")
+      {
+        if (root)
+          prm.print_parameters(std::cout, ParameterHandler::Text);
+        return 0;
+      }
+    unsigned int levels = 0;
+    if (args.size() == 3 && args[0] == "--convergence")
+      {
+        try
+          {
+            levels = std::stoul(args[1]);
+          }
+        catch (const std::exception &)
+          {
+            levels = 0;
+          }
+        if (levels == 0)
+          {
+            if (root)
+              std::cerr << "gyre: --convergence takes a positive number of levels\n" << usage;
+            return 2;
+          }
+        args.erase(args.begin(), args.begin() + 2);
+      }
+    if (args.size() != 1 || args[0].empty() || args[0][0] == '-')
+      {
+        if (root)
+          std::cerr << usage;
+        return 2;
+      }
+
+    try
+      {
+        read_parameter_file(prm, args[0]);
+        const int dim = prm.get_integer("Dimension");
+        if (levels > 0)
+          return dim == 2 ? run_convergence<2>(prm, levels, comm) :
+                            run_convergence<3>(prm, levels, comm);
+        return dim == 2 ? run_case<2>(prm, comm) : run_case<3>(prm, comm);
+      }
+    catch (const std::exception &e)
+      {
+        if (root)
+          std::cerr << "gyre: error: " << message_of(e) << std::endl;
+        return 1;
+      }
+  }
+} // namespace gyre

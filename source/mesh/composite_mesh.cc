@@ -1,0 +1,457 @@
+#include <gyre/mesh/composite_mesh.h>
+
+#include <deal.II/grid/grid_in.h>
+#include <deal.II/grid/tria.h>
+
+#include <cmath>
+#include <fstream>
+
+namespace gyre
+{
+  void
+  MeshParameters::declare(ParameterHandler &prm)
+  {
+    prm.enter_subsection("Mesh");
+    prm.declare_entry(
+      "Type",
+      "drum",
+      Patterns::Selection("drum|annulus|gmsh"),
+      "drum: a disk whose fixed core (a square block inside an O-grid ring) "
+      "is the stator and whose outer crown is the rotor. annulus: a ring "
+      "split at the interface radius, the rotor inside or outside. gmsh: read "
+      "each part from a .msh file (boundary ids: 0 outer wall, 1 inner wall, "
+      "2 bottom, 3 top, 10 interface). In 3D every builder extrudes its 2D "
+      "section along z.");
+    prm.declare_entry("Outer radius",
+                      "0.12",
+                      Patterns::Double(0),
+                      "Radius of the outer wall [m].");
+    prm.declare_entry("Inner radius",
+                      "0.05",
+                      Patterns::Double(0),
+                      "Radius of the inner wall of the annulus [m].");
+    prm.declare_entry("Interface radius",
+                      "0.10",
+                      Patterns::Double(0),
+                      "Radius of the sliding interface between stator and "
+                      "rotor [m]; must lie strictly inside the domain.");
+    prm.declare_entry("Rotor position",
+                      "outside",
+                      Patterns::Selection("inside|outside"),
+                      "annulus: whether the rotor is the part inside or "
+                      "outside the interface radius (the drum's rotor is "
+                      "always the outer crown).");
+    prm.declare_entry("Core square cells",
+                      "48",
+                      Patterns::Integer(1),
+                      "drum: cells along each side of the square block at the "
+                      "centre of the core; the core then has 4x this many "
+                      "faces on the interface.");
+    prm.declare_entry("Core ring cells",
+                      "8",
+                      Patterns::Integer(1),
+                      "drum: radial cells of the O-grid ring between the "
+                      "square block and the interface.");
+    prm.declare_entry("Stator cells around",
+                      "192",
+                      Patterns::Integer(3),
+                      "annulus: cells around the stator.");
+    prm.declare_entry("Stator radial cells",
+                      "4",
+                      Patterns::Integer(1),
+                      "annulus: radial cells of the stator.");
+    prm.declare_entry("Rotor cells around",
+                      "256",
+                      Patterns::Integer(3),
+                      "Cells around the rotor (drum crown or annulus rotor).");
+    prm.declare_entry("Rotor radial cells",
+                      "5",
+                      Patterns::Integer(1),
+                      "Radial cells of the rotor.");
+    prm.declare_entry("Height",
+                      "0.1",
+                      Patterns::Double(0),
+                      "3D: axial length of both parts [m].");
+    prm.declare_entry("Stator axial cells",
+                      "10",
+                      Patterns::Integer(1),
+                      "3D: cells of the stator along the axis.");
+    prm.declare_entry("Rotor axial cells",
+                      "10",
+                      Patterns::Integer(1),
+                      "3D: cells of the rotor along the axis (may differ from "
+                      "the stator's: the interface is then non-matching in z "
+                      "too).");
+    prm.declare_entry("Refinements",
+                      "0",
+                      Patterns::Integer(0, 6),
+                      "Global refinements of the built-in meshes: each one "
+                      "doubles every cell count above (4x cells in 2D, 8x in "
+                      "3D), keeping every vertex exactly on its circle.");
+    prm.declare_entry("Stator file",
+                      "",
+                      Patterns::Anything(),
+                      "gmsh: the stator's .msh file.");
+    prm.declare_entry("Rotor file",
+                      "",
+                      Patterns::Anything(),
+                      "gmsh: the rotor's .msh file.");
+    prm.declare_entry("Gap tolerance",
+                      "1e-8",
+                      Patterns::Double(0),
+                      "Largest distance, relative to the interface radius, "
+                      "of an interface vertex from the interface surface.");
+    prm.leave_subsection();
+  }
+
+  void
+  MeshParameters::parse(ParameterHandler &prm)
+  {
+    prm.enter_subsection("Mesh");
+    type                = prm.get("Type");
+    outer_radius        = prm.get_double("Outer radius");
+    inner_radius        = prm.get_double("Inner radius");
+    interface_radius    = prm.get_double("Interface radius");
+    rotor_outside       = prm.get("Rotor position") == "outside";
+    core_square_cells   = prm.get_integer("Core square cells");
+    core_ring_cells     = prm.get_integer("Core ring cells");
+    stator_cells_around = prm.get_integer("Stator cells around");
+    stator_radial_cells = prm.get_integer("Stator radial cells");
+    rotor_cells_around  = prm.get_integer("Rotor cells around");
+    rotor_radial_cells  = prm.get_integer("Rotor radial cells");
+    height              = prm.get_double("Height");
+    stator_axial_cells  = prm.get_integer("Stator axial cells");
+    rotor_axial_cells   = prm.get_integer("Rotor axial cells");
+    refinements         = prm.get_integer("Refinements");
+    stator_file         = prm.get("Stator file");
+    rotor_file          = prm.get("Rotor file");
+    gap_tolerance       = prm.get_double("Gap tolerance");
+    prm.leave_subsection();
+  }
+
+  template <int dim>
+  CompositeMesh<dim>::CompositeMesh(const MPI_Comm comm)
+    : stator(comm)
+    , rotor(comm)
+  {}
+
+  namespace
+  {
+    /// A 2D section: vertices and quadrilaterals in deal.II's lexicographic
+    /// vertex order.
+    struct Section
+    {
+      std::vector<Point<2>>                    vertices;
+      std::vector<std::array<unsigned int, 4>> quads;
+    };
+
+    /// Structured polar ring r0 < r < r1, vertices exactly on the circles.
+    Section
+    polar_ring(const double       r0,
+               const double       r1,
+               const unsigned int n_around,
+               const unsigned int n_radial)
+    {
+      Section s;
+      for (unsigned int k = 0; k <= n_radial; ++k)
+        {
+          const double r = r0 + (r1 - r0) * k / n_radial;
+          for (unsigned int l = 0; l < n_around; ++l)
+            {
+              const double phi = 2. * numbers::PI * l / n_around;
+              s.vertices.emplace_back(r * std::cos(phi), r * std::sin(phi));
+            }
+        }
+      for (unsigned int k = 0; k < n_radial; ++k)
+        for (unsigned int l = 0; l < n_around; ++l)
+          {
+            const unsigned int l1 = (l + 1) % n_around;
+            s.quads.push_back({{k * n_around + l,
+                                (k + 1) * n_around + l,
+                                k * n_around + l1,
+                                (k + 1) * n_around + l1}});
+          }
+      return s;
+    }
+
+    /// Disk r < radius: an n x n square block of half-width radius/2 inside
+    /// an O-grid ring of m layers whose outer vertices lie on the circle at
+    /// 4n equal angles.
+    Section
+    square_core_disk(const double radius, const unsigned int n, const unsigned int m)
+    {
+      Section      s;
+      const double a = 0.5 * radius;
+      for (unsigned int j = 0; j <= n; ++j)
+        for (unsigned int i = 0; i <= n; ++i)
+          s.vertices.emplace_back(-a + 2. * a * i / n, -a + 2. * a * j / n);
+      for (unsigned int j = 0; j < n; ++j)
+        for (unsigned int i = 0; i < n; ++i)
+          s.quads.push_back({{j * (n + 1) + i,
+                              j * (n + 1) + i + 1,
+                              (j + 1) * (n + 1) + i,
+                              (j + 1) * (n + 1) + i + 1}});
+
+      // The square's boundary, counter-clockwise from the corner (-a,-a).
+      const unsigned int        n_around = 4 * n;
+      std::vector<unsigned int> ring(n_around);
+      for (unsigned int i = 0; i < n; ++i)
+        {
+          ring[i]         = i;                         // bottom, left to right
+          ring[n + i]     = i * (n + 1) + n;           // right, upwards
+          ring[2 * n + i] = n * (n + 1) + (n - i);     // top, right to left
+          ring[3 * n + i] = (n - i) * (n + 1);         // left, downwards
+        }
+      std::vector<unsigned int> previous = ring;
+      for (unsigned int k = 1; k <= m; ++k)
+        {
+          std::vector<unsigned int> layer(n_around);
+          for (unsigned int l = 0; l < n_around; ++l)
+            {
+              const double    phi = 1.25 * numbers::PI + 2. * numbers::PI * l / n_around;
+              const Point<2> &q   = s.vertices[ring[l]];
+              Point<2>        p;
+              if (k == m)
+                p = Point<2>(radius * std::cos(phi), radius * std::sin(phi));
+              else
+                {
+                  const double t = double(k) / m;
+                  p = Point<2>((1 - t) * q[0] + t * radius * std::cos(phi),
+                               (1 - t) * q[1] + t * radius * std::sin(phi));
+                }
+              layer[l] = s.vertices.size();
+              s.vertices.push_back(p);
+            }
+          for (unsigned int l = 0; l < n_around; ++l)
+            {
+              const unsigned int l1 = (l + 1) % n_around;
+              s.quads.push_back({{previous[l], layer[l], previous[l1], layer[l1]}});
+            }
+          previous = layer;
+        }
+      return s;
+    }
+
+    template <int dim>
+    void
+    make_part(const Section      &s,
+              const double        height,
+              const unsigned int  n_axial,
+              Triangulation<dim> &tria);
+
+    template <>
+    void
+    make_part<2>(const Section &s, const double, const unsigned int, Triangulation<2> &tria)
+    {
+      std::vector<CellData<2>> cells(s.quads.size());
+      for (unsigned int c = 0; c < s.quads.size(); ++c)
+        for (unsigned int v = 0; v < 4; ++v)
+          cells[c].vertices[v] = s.quads[c][v];
+      tria.create_triangulation(s.vertices, cells, SubCellData());
+    }
+
+    template <>
+    void
+    make_part<3>(const Section     &s,
+                 const double       height,
+                 const unsigned int n_axial,
+                 Triangulation<3>  &tria)
+    {
+      const unsigned int    nv = s.vertices.size();
+      std::vector<Point<3>> vertices;
+      for (unsigned int k = 0; k <= n_axial; ++k)
+        for (const auto &p : s.vertices)
+          vertices.emplace_back(p[0], p[1], height * k / n_axial);
+      std::vector<CellData<3>> cells;
+      for (unsigned int k = 0; k < n_axial; ++k)
+        for (const auto &q : s.quads)
+          {
+            CellData<3> c;
+            for (unsigned int v = 0; v < 4; ++v)
+              {
+                c.vertices[v]     = q[v] + k * nv;
+                c.vertices[v + 4] = q[v] + (k + 1) * nv;
+              }
+            cells.push_back(c);
+          }
+      tria.create_triangulation(vertices, cells, SubCellData());
+    }
+
+    /// Boundary ids of a built-in part from where its face vertices lie.
+    template <int dim>
+    void
+    assign_boundary_ids(Triangulation<dim> &tria,
+                        const double        r_interface,
+                        const double        r_inner,
+                        const double        r_outer,
+                        const double        height)
+    {
+      const double tol = 1e-10 * r_outer;
+      for (const auto &cell : tria.active_cell_iterators())
+        for (const auto f : cell->face_indices())
+          if (cell->face(f)->at_boundary())
+            {
+              const auto face = cell->face(f);
+              auto       all  = [&](auto &&predicate) {
+                for (const auto v : face->vertex_indices())
+                  if (!predicate(face->vertex(v)))
+                    return false;
+                return true;
+              };
+              auto radius = [](const Point<dim> &p) {
+                return std::hypot(p[0], p[1]);
+              };
+              types::boundary_id id = numbers::invalid_boundary_id;
+              if (all([&](const Point<dim> &p) {
+                    return std::abs(radius(p) - r_interface) < tol;
+                  }))
+                id = BoundaryIds::interface;
+              else if (all([&](const Point<dim> &p) {
+                         return std::abs(radius(p) - r_outer) < tol;
+                       }))
+                id = BoundaryIds::outer_wall;
+              else if (all([&](const Point<dim> &p) {
+                         return std::abs(radius(p) - r_inner) < tol;
+                       }))
+                id = BoundaryIds::inner_wall;
+              else if (dim == 3 && all([&](const Point<dim> &p) {
+                         return std::abs(p[dim - 1]) < tol;
+                       }))
+                id = BoundaryIds::bottom;
+              else if (dim == 3 && all([&](const Point<dim> &p) {
+                         return std::abs(p[dim - 1] - height) < tol;
+                       }))
+                id = BoundaryIds::top;
+              Assert(id != numbers::invalid_boundary_id, ExcInternalError());
+              face->set_boundary_id(id);
+            }
+    }
+
+    template <int dim>
+    void
+    read_gmsh(const std::string &file, Triangulation<dim> &tria)
+    {
+      AssertThrow(!file.empty(),
+                  ExcMessage("Mesh type 'gmsh' needs both 'Stator file' and "
+                             "'Rotor file' in subsection Mesh."));
+      std::ifstream in(file);
+      AssertThrow(in, ExcMessage("cannot open mesh file '" + file + "'"));
+      GridIn<dim> grid_in(tria);
+      grid_in.read_msh(in);
+    }
+  } // namespace
+
+  template <int dim>
+  void
+  check_interface_surfaces(const CompositeMesh<dim> &mesh, const double relative_tolerance)
+  {
+    const double R = mesh.interface_radius;
+    double       z_range[2][2];
+    for (const Part part : {Part::stator, Part::rotor})
+      {
+        const std::string name = part == Part::stator ? "stator" : "rotor";
+        unsigned int      n_faces = 0;
+        double            worst   = 0;
+        double            zmin = std::numeric_limits<double>::max(), zmax = -zmin;
+        for (const auto &cell : mesh.part(part).active_cell_iterators())
+          for (const auto f : cell->face_indices())
+            if (cell->face(f)->at_boundary() &&
+                cell->face(f)->boundary_id() == BoundaryIds::interface)
+              {
+                ++n_faces;
+                for (const auto v : cell->face(f)->vertex_indices())
+                  {
+                    const Point<dim> p = cell->face(f)->vertex(v);
+                    worst = std::max(worst, std::abs(std::hypot(p[0], p[1]) - R));
+                    if (dim == 3)
+                      {
+                        zmin = std::min(zmin, p[dim - 1]);
+                        zmax = std::max(zmax, p[dim - 1]);
+                      }
+                  }
+              }
+        AssertThrow(n_faces > 0,
+                    ExcMessage("the " + name + " has no face with the interface "
+                               "boundary id " + std::to_string(BoundaryIds::interface)));
+        AssertThrow(worst <= relative_tolerance * R,
+                    ExcMessage("the " + name + "'s interface does not meet the "
+                               "interface surface r = " + std::to_string(R) +
+                               " m: a vertex lies " + std::to_string(worst) +
+                               " m away (gap tolerance " +
+                               std::to_string(relative_tolerance * R) + " m)"));
+        z_range[static_cast<int>(part)][0] = zmin;
+        z_range[static_cast<int>(part)][1] = zmax;
+      }
+    if (dim == 3)
+      AssertThrow(std::abs(z_range[0][0] - z_range[1][0]) <= relative_tolerance * R &&
+                    std::abs(z_range[0][1] - z_range[1][1]) <= relative_tolerance * R,
+                  ExcMessage("the stator's and rotor's interfaces span different "
+                             "axial ranges: the surfaces do not meet"));
+  }
+
+  template <int dim>
+  void
+  build_composite_mesh(const MeshParameters &p, CompositeMesh<dim> &mesh)
+  {
+    const unsigned int scale = 1u << p.refinements;
+    mesh.interface_radius    = p.interface_radius;
+    Triangulation<dim> stator, rotor;
+    if (p.type == "gmsh")
+      {
+        AssertThrow(p.refinements == 0,
+                    ExcMessage("'Refinements' applies to the built-in meshes "
+                               "only; refine the Gmsh meshes in Gmsh."));
+        read_gmsh(p.stator_file, stator);
+        read_gmsh(p.rotor_file, rotor);
+      }
+    else
+      {
+        const double r_in = p.type == "drum" ? 0. : p.inner_radius;
+        AssertThrow(p.outer_radius > 0, ExcMessage("'Outer radius' must be positive"));
+        AssertThrow(r_in < p.interface_radius && p.interface_radius < p.outer_radius,
+                    ExcMessage("'Interface radius' = " +
+                               std::to_string(p.interface_radius) +
+                               " m lies outside the domain: it must be strictly "
+                               "between " + std::to_string(r_in) + " and " +
+                               std::to_string(p.outer_radius) + " m"));
+        Section s_stator, s_rotor;
+        if (p.type == "drum")
+          {
+            s_stator = square_core_disk(p.interface_radius,
+                                        p.core_square_cells * scale,
+                                        p.core_ring_cells * scale);
+            s_rotor  = polar_ring(p.interface_radius,
+                                 p.outer_radius,
+                                 p.rotor_cells_around * scale,
+                                 p.rotor_radial_cells * scale);
+          }
+        else
+          {
+            const double r_mid = p.interface_radius;
+            const bool   out   = p.rotor_outside;
+            s_stator = polar_ring(out ? r_in : r_mid,
+                                  out ? r_mid : p.outer_radius,
+                                  p.stator_cells_around * scale,
+                                  p.stator_radial_cells * scale);
+            s_rotor  = polar_ring(out ? r_mid : r_in,
+                                 out ? p.outer_radius : r_mid,
+                                 p.rotor_cells_around * scale,
+                                 p.rotor_radial_cells * scale);
+          }
+        make_part<dim>(s_stator, p.height, p.stator_axial_cells * scale, stator);
+        make_part<dim>(s_rotor, p.height, p.rotor_axial_cells * scale, rotor);
+        for (Triangulation<dim> *t : {&stator, &rotor})
+          assign_boundary_ids(*t, p.interface_radius, r_in, p.outer_radius, p.height);
+      }
+    mesh.stator.copy_triangulation(stator);
+    mesh.rotor.copy_triangulation(rotor);
+    check_interface_surfaces(mesh, p.gap_tolerance);
+  }
+
+  template struct CompositeMesh<2>;
+  template struct CompositeMesh<3>;
+  template void build_composite_mesh(const MeshParameters &, CompositeMesh<2> &);
+  template void build_composite_mesh(const MeshParameters &, CompositeMesh<3> &);
+  template void check_interface_surfaces(const CompositeMesh<2> &, double);
+  template void check_interface_surfaces(const CompositeMesh<3> &, double);
+} // namespace gyre

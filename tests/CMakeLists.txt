@@ -1,0 +1,45 @@
+find_package(GTest REQUIRED)
+find_program(MPIEXEC_EXECUTABLE NAMES mpirun mpiexec REQUIRED)
+
+add_executable(unit_tests
+  test_main.cc
+  sliding_interface_test.cc
+  rotor_motion_test.cc
+  mesh_test.cc
+  transport_test.cc)
+target_link_libraries(unit_tests gyre_lib GTest::gtest)
+deal_ii_setup_target(unit_tests)
+target_compile_definitions(unit_tests PRIVATE GYRE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/prm")
+
+set(MPI_ENV "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+
+# Geometry and closures: serial, fast.
+add_test(NAME unit.geometry
+  COMMAND unit_tests --gtest_filter=SlidingInterface*:ClipPolygon*:RotorMotion*:CompositeMesh*)
+# Transport through the spinning rotor: conservation, GCL, exactness, order.
+add_test(NAME unit.transport COMMAND unit_tests --gtest_filter=PassiveScalar*:ScalarOperators*)
+# The same invariants with the mesh split over two ranks.
+add_test(NAME mpi2.unit
+  COMMAND ${MPIEXEC_EXECUTABLE} -np 2 $<TARGET_FILE:unit_tests>
+  --gtest_filter=CompositeMesh*:ScalarOperators*:PassiveScalar.mass*:PassiveScalar.uniform*)
+
+set_tests_properties(unit.geometry unit.transport mpi2.unit PROPERTIES ENVIRONMENT "${MPI_ENV}")
+
+# The gyre executable: the mass series of 2 ranks equals the serial one.
+add_test(NAME mpi2.rotating_scalar_matches_serial
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compare_serial_parallel.sh
+  $<TARGET_FILE:gyre> ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/prm/mpi-scalar.prm)
+set_tests_properties(mpi2.rotating_scalar_matches_serial PROPERTIES ENVIRONMENT "${MPI_ENV}")
+
+# Bad input: one clear message, a non-zero exit, nothing written.
+foreach(case unknown-key wrong-type out-of-range interface-outside zero-cells missing-mesh
+        missing-file gap)
+  add_test(NAME input.${case}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/expect_error.sh $<TARGET_FILE:gyre>
+    ${CMAKE_CURRENT_SOURCE_DIR}/prm/bad-${case}.prm)
+endforeach()
+
+# The shipped case files must parse and run (shortened).
+add_test(NAME prm.rotating_scalar
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_short.sh $<TARGET_FILE:gyre>
+  ${CMAKE_SOURCE_DIR}/prm/rotating-scalar.prm)

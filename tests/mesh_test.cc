@@ -1,0 +1,144 @@
+#include <gtest/gtest.h>
+
+#include <gyre/mesh/composite_mesh.h>
+
+#include <cctype>
+#include <fstream>
+
+using namespace gyre;
+
+namespace
+{
+  template <int dim>
+  unsigned int
+  n_interface_faces(const Triangulation<dim> &tria)
+  {
+    unsigned int n = 0;
+    for (const auto &cell : tria.active_cell_iterators())
+      if (cell->is_locally_owned())
+        for (const auto f : cell->face_indices())
+          if (cell->face(f)->at_boundary() &&
+              cell->face(f)->boundary_id() == BoundaryIds::interface)
+            ++n;
+    return Utilities::MPI::sum(n, MPI_COMM_WORLD);
+  }
+
+  // deal.II wraps long messages over several lines.
+  std::string
+  collapse(const std::string &s)
+  {
+    std::string out;
+    for (const char c : s)
+      if (!std::isspace(static_cast<unsigned char>(c)))
+        out += c;
+      else if (!out.empty() && out.back() != ' ')
+        out += ' ';
+    return out;
+  }
+
+  template <int dim>
+  std::string
+  build_error(const MeshParameters &p)
+  {
+    CompositeMesh<dim> mesh(MPI_COMM_WORLD);
+    try
+      {
+        build_composite_mesh(p, mesh);
+      }
+    catch (const std::exception &e)
+      {
+        return e.what();
+      }
+    return "";
+  }
+} // namespace
+
+TEST(CompositeMesh, reference_drum_has_1280_crown_and_3840_core_cells)
+{
+  MeshParameters     p; // the defaults are the reference drum
+  CompositeMesh<2>   mesh(MPI_COMM_WORLD);
+  build_composite_mesh(p, mesh);
+  EXPECT_EQ(mesh.stator.n_global_active_cells(), 3840u);
+  EXPECT_EQ(mesh.rotor.n_global_active_cells(), 1280u);
+  EXPECT_EQ(n_interface_faces(mesh.stator), 192u);
+  EXPECT_EQ(n_interface_faces(mesh.rotor), 256u);
+}
+
+TEST(CompositeMesh, refinement_multiplies_cells_by_four)
+{
+  MeshParameters p;
+  p.refinements = 1;
+  CompositeMesh<2> mesh(MPI_COMM_WORLD);
+  build_composite_mesh(p, mesh);
+  EXPECT_EQ(mesh.stator.n_global_active_cells() + mesh.rotor.n_global_active_cells(), 20480u);
+}
+
+TEST(CompositeMesh, annulus_with_rotor_inside_and_outside)
+{
+  for (const bool outside : {true, false})
+    {
+      MeshParameters p;
+      p.type                = "annulus";
+      p.inner_radius        = 0.05;
+      p.interface_radius    = 0.075;
+      p.outer_radius        = 0.1;
+      p.rotor_outside       = outside;
+      p.stator_cells_around = 96;
+      p.rotor_cells_around  = 128;
+      CompositeMesh<2> mesh(MPI_COMM_WORLD);
+      build_composite_mesh(p, mesh);
+      EXPECT_EQ(n_interface_faces(mesh.stator), 96u);
+      EXPECT_EQ(n_interface_faces(mesh.rotor), 128u);
+      // The rotor's cells lie on the side asked for.
+      for (const auto &cell : mesh.rotor.active_cell_iterators())
+        EXPECT_EQ(cell->center().norm() > 0.075, outside);
+    }
+}
+
+TEST(CompositeMesh, extruded_cylinder_is_non_matching_along_the_axis)
+{
+  MeshParameters p;
+  p.core_square_cells  = 4;
+  p.core_ring_cells    = 2;
+  p.rotor_cells_around = 24;
+  p.rotor_radial_cells = 2;
+  p.stator_axial_cells = 3;
+  p.rotor_axial_cells  = 4;
+  CompositeMesh<3> mesh(MPI_COMM_WORLD);
+  build_composite_mesh(p, mesh);
+  EXPECT_EQ(mesh.stator.n_global_active_cells(), (16u + 16u * 2u) * 3u);
+  EXPECT_EQ(mesh.rotor.n_global_active_cells(), 24u * 2u * 4u);
+  EXPECT_EQ(n_interface_faces(mesh.stator), 16u * 3u);
+  EXPECT_EQ(n_interface_faces(mesh.rotor), 24u * 4u);
+}
+
+TEST(CompositeMesh, interface_radius_outside_the_domain_is_refused)
+{
+  MeshParameters p;
+  p.interface_radius = 0.13;
+  EXPECT_NE(collapse(build_error<2>(p)).find("lies outside the domain"), std::string::npos);
+  p.type             = "annulus";
+  p.interface_radius = 0.04; // below the inner radius 0.05
+  EXPECT_NE(collapse(build_error<2>(p)).find("lies outside the domain"), std::string::npos);
+}
+
+TEST(CompositeMesh, parts_that_do_not_meet_are_refused)
+{
+  // tests/prm/gap-*.msh: a stator annulus 0.05 < r < 0.1 and a rotor
+  // 0.1001 < r < 0.12 (tests/prm/make_gap_meshes.py).
+  const std::string dir = GYRE_TEST_DATA_DIR;
+  MeshParameters    p;
+  p.type             = "gmsh";
+  p.stator_file      = dir + "/gap-stator.msh";
+  p.rotor_file       = dir + "/gap-rotor.msh";
+  p.interface_radius = 0.1;
+  EXPECT_NE(collapse(build_error<2>(p)).find("the rotor's interface does not meet"),
+            std::string::npos)
+    << build_error<2>(p);
+  // Within a looser tolerance the same files are accepted.
+  p.gap_tolerance = 2e-3;
+  EXPECT_EQ(build_error<2>(p), "");
+  p.rotor_file = "no-such-file.msh";
+  EXPECT_NE(collapse(build_error<2>(p)).find("cannot open mesh file 'no-such-file.msh'"),
+            std::string::npos);
+}

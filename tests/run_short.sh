@@ -1,0 +1,13 @@
+#!/usr/bin/env bash
+# Run a shipped case file and check that it wrote its outputs.
+set -eu
+gyre=$1
+prm=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cd "$work"
+"$gyre" "$prm" | tail -n 15
+dir=$(find . -name solution.pvd -printf '%h\n' | head -n 1)
+test -n "$dir" && test -s "$dir/monitor.csv" && test -s "$dir/parameters.prm"
+grep -q 'part="1"' "$dir/solution.pvd"
+echo "OK: $(wc -l < "$dir/monitor.csv") monitor rows, $(grep -c DataSet "$dir/solution.pvd") VTU records in $dir"

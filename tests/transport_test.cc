@@ -1,0 +1,244 @@
+// The passive-scalar transport through a spinning rotor: conservation,
+// discrete geometric conservation, exactness of the operators on linear
+// fields across mortar faces, and the convergence order.
+#include <gtest/gtest.h>
+
+#include <gyre/fv/scalar_operators.h>
+#include <gyre/solver/passive_scalar.h>
+
+#include <cmath>
+#include <iomanip>
+#include <iostream>
+
+using namespace gyre;
+
+namespace
+{
+  bool
+  root()
+  {
+    return Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
+  }
+
+  /// A small drum: 12x12 core block + 4-cell ring (48 interface faces),
+  /// crown 64 x 2 (64 faces); in 3D extruded with 3 (stator) / 4 (rotor)
+  /// layers.
+  MeshParameters
+  small_drum()
+  {
+    MeshParameters m;
+    m.core_square_cells  = 12;
+    m.core_ring_cells    = 4;
+    m.rotor_cells_around = 64;
+    m.rotor_radial_cells = 2;
+    m.stator_axial_cells = 3;
+    m.rotor_axial_cells  = 4;
+    return m;
+  }
+
+  PassiveScalarParameters
+  steps(const unsigned int n, const std::string &name)
+  {
+    PassiveScalarParameters p;
+    p.end_time         = 1e9;
+    p.max_steps        = n;
+    p.max_dt           = 0.01;
+    p.write_vtu        = false;
+    p.progress_interval = 1e9;
+    p.output_directory = "output-" + name;
+    return p;
+  }
+
+  template <int dim>
+  PassiveScalarSummary
+  run(const MeshParameters &m, const PassiveScalarParameters &p)
+  {
+    PassiveScalarProblem<dim> problem(m, p, MPI_COMM_WORLD);
+    return problem.run();
+  }
+} // namespace
+
+TEST(PassiveScalar, mass_conserved_over_2000_steps_with_spinning_rotor_2d)
+{
+  for (const std::string integrator : {"explicit", "implicit"})
+    {
+      auto p          = steps(2000, "mass-2d-" + integrator);
+      p.integrator    = integrator;
+      p.rotor_omega   = "-2.3";
+      p.fluid_omega   = 1.7;
+      p.blob_centre   = Point<3>(0.1, 0., 0.);
+      const auto s    = run<2>(small_drum(), p);
+      EXPECT_EQ(s.n_steps, 2000u);
+      EXPECT_LE(s.max_relative_mass_change, 1e-12) << integrator;
+      if (root())
+        std::cout << integrator << " 2D: largest relative mass change over 2000 steps "
+                  << s.max_relative_mass_change << std::endl;
+    }
+}
+
+TEST(PassiveScalar, mass_conserved_over_2000_steps_with_spinning_rotor_3d)
+{
+  auto p        = steps(2000, "mass-3d");
+  p.rotor_omega = "-2.3";
+  p.fluid_omega = 1.7;
+  p.blob_centre = Point<3>(0.1, 0., 0.);
+  MeshParameters m = small_drum();
+  m.core_square_cells  = 6;
+  m.core_ring_cells    = 2;
+  m.rotor_cells_around = 32;
+  const auto s         = run<3>(m, p);
+  EXPECT_LE(s.max_relative_mass_change, 1e-12);
+  if (root())
+    std::cout << "3D: largest relative mass change over 2000 steps " << s.max_relative_mass_change
+              << std::endl;
+}
+
+TEST(PassiveScalar, uniform_field_preserved_on_spinning_rotor)
+{
+  // Zero fluid velocity (the mesh alone moves: discrete GCL) and rigid
+  // co-rotation of the fluid with the rotor, 2D and 3D.
+  for (const double fluid : {0., 1.21})
+    {
+      auto p              = steps(1000, "uniform");
+      p.rotor_omega       = "1.21";
+      p.fluid_omega       = fluid;
+      p.initial_condition = "uniform";
+      p.uniform_value     = 1.;
+      const auto s2       = run<2>(small_drum(), p);
+      EXPECT_LE(s2.max_deviation_from_uniform, 1e-12) << "2D, fluid Ω = " << fluid;
+      MeshParameters m     = small_drum();
+      m.core_square_cells  = 6;
+      m.core_ring_cells    = 2;
+      m.rotor_cells_around = 32;
+      p.max_steps          = 300;
+      const auto s3        = run<3>(m, p);
+      EXPECT_LE(s3.max_deviation_from_uniform, 1e-12) << "3D, fluid Ω = " << fluid;
+      if (root())
+        std::cout << "fluid Ω = " << fluid << ": largest |u − 1| " << s2.max_deviation_from_uniform
+                  << " (2D, 1000 steps), " << s3.max_deviation_from_uniform
+                  << " (3D, 300 steps)" << std::endl;
+    }
+}
+
+template <int dim>
+void
+check_linear_fields_exact(const MeshParameters &m)
+{
+  CompositeMesh<dim> mesh(MPI_COMM_WORLD);
+  build_composite_mesh(m, mesh);
+  FiniteVolumeSpace<dim> space(mesh, MPI_COMM_WORLD);
+  space.setup();
+  ScalarOperators<dim> ops(space);
+  ops.reinit();
+  Tensor<1, dim> a;
+  a[0] = 0.7;
+  a[1] = -1.3;
+  if (dim == 3)
+    a[dim - 1] = 0.4;
+  for (const double theta : {0.0, 0.3731, 2.0})
+    {
+      space.set_rotor_angle(theta);
+      DistributedVector u;
+      space.initialize_vector(u);
+      for (unsigned int i = 0; i < space.n_local(); ++i)
+        u.local_element(i) = 2. + a * space.centroid[i];
+      ops.compute_gradients(u, false);
+      double worst = 0;
+      for (unsigned int i = 0; i < space.n_owned(); ++i)
+        worst = std::max(worst, (ops.gradients()[i] - a).norm() / a.norm());
+      // Including the ghosts, which come from their owners.
+      for (unsigned int i = space.n_owned(); i < space.n_local(); ++i)
+        worst = std::max(worst, (ops.gradients()[i] - a).norm() / a.norm());
+      EXPECT_LE(worst, 1e-9) << dim << "D, theta = " << theta;
+
+      // Two-point flux + correction is exact for a linear field: the net
+      // diffusive outflow of a cell is −κ a·ΣS over its inner faces,
+      // which vanishes for cells that touch no wall.
+      std::vector<double> out(space.n_owned(), 0.);
+      ops.add_diffusive_outflow(u, 1., true, out);
+      std::vector<bool> at_wall(space.n_owned(), false);
+      for (const auto &f : space.boundary_faces)
+        at_wall[f.cell[0]] = true;
+      double worst_flux = 0, scale = 0;
+      for (unsigned int i = 0; i < space.n_owned(); ++i)
+        {
+          scale = std::max(scale, a.norm() * std::pow(space.volume[i], (dim - 1.) / dim));
+          if (!at_wall[i])
+            worst_flux = std::max(worst_flux, std::abs(out[i]));
+        }
+      EXPECT_LE(worst_flux, 1e-9 * scale) << dim << "D, theta = " << theta;
+    }
+}
+
+TEST(ScalarOperators, gradient_and_diffusion_exact_for_linear_fields_across_mortar_faces)
+{
+  check_linear_fields_exact<2>(small_drum());
+  MeshParameters m     = small_drum();
+  m.core_square_cells  = 6;
+  m.core_ring_cells    = 2;
+  m.rotor_cells_around = 32;
+  check_linear_fields_exact<3>(m);
+}
+
+TEST(PassiveScalar, blob_converges_at_second_order_through_spinning_rotor)
+{
+  // One revolution of the fluid (Ω = π rad/s, 2 s) with the blob on the
+  // interface, unlimited SOLU + Heun, Δt from CFL 0.5 and the rotation
+  // limit. The rotor turns at 2Ω, so that the blob moves over the rotor's
+  // cells as fast as over a still mesh, only the other way: any difference
+  // to the still mesh comes from the interface sliding by 2Ω.
+  MeshParameters m = small_drum();
+  PassiveScalarParameters p;
+  p.fluid_omega       = M_PI;
+  p.blob_centre       = Point<3>(0.1, 0., 0.);
+  p.blob_width        = 0.03;
+  p.end_time          = 2.;
+  p.write_vtu         = false;
+  p.progress_interval = 1e9;
+  std::vector<double> error[2];
+  std::vector<unsigned int> cells, n_steps[2];
+  for (unsigned int level = 1; level <= 3; ++level)
+    {
+      m.refinements = level;
+      for (const int spinning : {0, 1})
+        {
+          p.rotor_omega      = spinning ? std::to_string(2 * M_PI) : "0";
+          p.output_directory = "output-convergence";
+          const auto s       = run<2>(m, p);
+          error[spinning].push_back(s.l1_error);
+          n_steps[spinning].push_back(s.n_steps);
+          if (spinning)
+            cells.push_back(s.n_cells);
+        }
+    }
+  if (root())
+    {
+      std::cout << "\n  cells | still: steps   L1 error  order | spinning: steps   L1 error  order"
+                   " | spinning/still\n";
+      for (unsigned int k = 0; k < cells.size(); ++k)
+        {
+          std::cout << std::setw(7) << cells[k];
+          for (const int s : {0, 1})
+            {
+              std::cout << " | " << std::setw(13) << n_steps[s][k] << std::setw(11)
+                        << std::setprecision(4) << error[s][k] << std::setw(7);
+              if (k > 0)
+                std::cout << std::setprecision(3) << std::log2(error[s][k - 1] / error[s][k]);
+              else
+                std::cout << "-";
+            }
+          std::cout << " | " << std::setprecision(4) << error[1][k] / error[0][k] << "\n";
+        }
+      std::cout << std::endl;
+    }
+  for (unsigned int k = 0; k < cells.size(); ++k)
+    {
+      EXPECT_NEAR(error[1][k] / error[0][k], 1., 0.1) << "level " << k + 1;
+      if (k > 0)
+        {
+          for (const int s : {0, 1})
+            EXPECT_GE(std::log2(error[s][k - 1] / error[s][k]), 1.8)
+              << (s ? "spinning" : "still") << ", level " << k + 1;
+        }
+    }
+}
