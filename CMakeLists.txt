@@ -26,3 +26,8 @@ deal_ii_setup_target(gyre)
 
 enable_testing()
 add_subdirectory(tests)
+
+# Benchmarks print figures; they are not tests (scripts/bench-interface.sh).
+add_executable(bench_interface benchmarks/interface_rebuild.cc)
+target_link_libraries(bench_interface gyre_lib)
+deal_ii_setup_target(bench_interface)
