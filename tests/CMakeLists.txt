@@ -17,11 +17,11 @@ set(MPI_ENV "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_
 add_test(NAME unit.geometry
   COMMAND unit_tests --gtest_filter=SlidingInterface*:ClipPolygon*:RotorMotion*:CompositeMesh*)
 # Transport through the spinning rotor: conservation, GCL, exactness, order.
-add_test(NAME unit.transport COMMAND unit_tests --gtest_filter=PassiveScalar*:ScalarOperators*)
+add_test(NAME unit.transport COMMAND unit_tests --gtest_filter=PassiveScalar*:ScalarOperators*:FiniteVolumeSpace*)
 # The same invariants with the mesh split over two ranks.
 add_test(NAME mpi2.unit
   COMMAND ${MPIEXEC_EXECUTABLE} -np 2 $<TARGET_FILE:unit_tests>
-  --gtest_filter=CompositeMesh*:ScalarOperators*:PassiveScalar.mass*:PassiveScalar.uniform*)
+  --gtest_filter=CompositeMesh*:ScalarOperators*:FiniteVolumeSpace*:PassiveScalar.mass*:PassiveScalar.uniform*:PassiveScalar.short*)
 
 set_tests_properties(unit.geometry unit.transport mpi2.unit PROPERTIES ENVIRONMENT "${MPI_ENV}")
 
@@ -43,3 +43,6 @@ endforeach()
 add_test(NAME prm.rotating_scalar
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_short.sh $<TARGET_FILE:gyre>
   ${CMAKE_SOURCE_DIR}/prm/rotating-scalar.prm)
+add_test(NAME prm.rotating_scalar_cylinder
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_short.sh $<TARGET_FILE:gyre>
+  ${CMAKE_SOURCE_DIR}/prm/rotating-scalar-cylinder.prm)

@@ -142,3 +142,30 @@ TEST(CompositeMesh, parts_that_do_not_meet_are_refused)
   EXPECT_NE(collapse(build_error<2>(p)).find("cannot open mesh file 'no-such-file.msh'"),
             std::string::npos);
 }
+
+TEST(CompositeMesh, short_rotor_cylinder_has_a_cylinder_and_two_discs)
+{
+  MeshParameters p;
+  p.type                = "cylinder";
+  p.interface_radius    = 0.08;
+  p.core_square_cells   = 6;
+  p.core_ring_cells     = 2;
+  p.stator_radial_cells = 3;
+  p.stator_axial_cells  = 10;
+  p.rotor_cells_around  = 32;
+  p.rotor_radial_cells  = 3;
+  p.rotor_axial_cells   = 5;
+  CompositeMesh<3> mesh(MPI_COMM_WORLD);
+  build_composite_mesh(p, mesh);
+  // Stator: core (36 + 24*2 cells a layer) below and above the rotor (3 + 3
+  // layers), ring (24*3) over all 10 layers. Rotor: (64 + 32*3) x 5.
+  EXPECT_EQ(mesh.stator.n_global_active_cells(), 84u * 6u + 72u * 10u);
+  EXPECT_EQ(mesh.rotor.n_global_active_cells(), 160u * 5u);
+  // Interface: cylinder (24 x 4 / 32 x 5) + two discs (84 / 160 each).
+  EXPECT_EQ(n_interface_faces(mesh.stator), 24u * 4u + 2u * 84u);
+  EXPECT_EQ(n_interface_faces(mesh.rotor), 32u * 5u + 2u * 160u);
+  // A rotor that reaches the stator's ends is refused.
+  p.rotor_top = 0.1;
+  EXPECT_NE(collapse(build_error<3>(p)).find("strictly inside the stator"), std::string::npos);
+  EXPECT_NE(collapse(build_error<2>(p)).find("three-dimensional"), std::string::npos);
+}

@@ -242,3 +242,122 @@ TEST(PassiveScalar, blob_converges_at_second_order_through_spinning_rotor)
         }
     }
 }
+
+namespace
+{
+  /// A rotor shorter than the stator: the interface is a cylinder and two
+  /// discs, non-matching on all three.
+  MeshParameters
+  short_rotor_cylinder()
+  {
+    MeshParameters m;
+    m.type                = "cylinder";
+    m.outer_radius        = 0.12;
+    m.interface_radius    = 0.08;
+    m.height              = 0.1;
+    m.rotor_bottom        = 0.03;
+    m.rotor_top           = 0.07;
+    m.core_square_cells   = 6;
+    m.core_ring_cells     = 2;
+    m.stator_radial_cells = 3;
+    m.stator_axial_cells  = 10;
+    m.rotor_cells_around  = 32;
+    m.rotor_radial_cells  = 3;
+    m.rotor_axial_cells   = 5;
+    return m;
+  }
+
+  /// Largest |Σ_f S_f| over the owned cells, relative to V^((d−1)/d), with
+  /// each cell's interface faces replaced by its mortar pieces.
+  template <int dim>
+  double
+  worst_cell_closure(const FiniteVolumeSpace<dim> &space)
+  {
+    std::vector<Tensor<1, dim>> sum(space.n_owned());
+    for (const auto *faces : {&space.interior_faces, &space.mortar_faces, &space.boundary_faces})
+      for (const auto &f : *faces)
+        {
+          if (f.cell[0] < space.n_owned())
+            sum[f.cell[0]] += f.area_vector;
+          if (f.cell[1] != FiniteVolumeSpace<dim>::invalid && f.cell[1] < space.n_owned())
+            sum[f.cell[1]] -= f.area_vector;
+        }
+    double worst = 0;
+    for (unsigned int i = 0; i < space.n_owned(); ++i)
+      worst = std::max(worst, sum[i].norm() / std::pow(space.volume[i], (dim - 1.) / dim));
+    return Utilities::MPI::max(worst, MPI_COMM_WORLD);
+  }
+
+  template <int dim>
+  void
+  check_closure_and_tiling(const MeshParameters &m, const double expected_interface_measure)
+  {
+    CompositeMesh<dim> mesh(MPI_COMM_WORLD);
+    build_composite_mesh(m, mesh);
+    FiniteVolumeSpace<dim> space(mesh, MPI_COMM_WORLD);
+    space.setup();
+    for (const double theta : {0., 1e-9, 0.2345, 2 * M_PI / 32, 17.3})
+      {
+        space.set_rotor_angle(theta);
+        EXPECT_LE(worst_cell_closure(space), 1e-12) << dim << "D " << m.type << ", θ = " << theta;
+        // The interface's own invariants on this mesh (every rank has them all).
+        const auto         &interface = space.sliding_interface();
+        std::vector<double> sum[2];
+        double              total = 0;
+        for (const int s : {0, 1})
+          sum[s].assign(interface.faces(static_cast<Part>(s)).size(), 0.);
+        for (const auto &mortar : interface.mortar_faces())
+          {
+            sum[0][mortar.face[0]] += mortar.measure;
+            sum[1][mortar.face[1]] += mortar.measure;
+            total += mortar.measure;
+          }
+        double worst = 0;
+        for (const int s : {0, 1})
+          for (unsigned int i = 0; i < sum[s].size(); ++i)
+            {
+              const double measure = interface.face_measure(static_cast<Part>(s), i);
+              worst = std::max(worst, std::abs(sum[s][i] - measure) / measure);
+            }
+        EXPECT_LE(worst, 1e-12) << dim << "D " << m.type << ", θ = " << theta;
+        EXPECT_NEAR(total, expected_interface_measure, 1e-12 * expected_interface_measure);
+      }
+  }
+} // namespace
+
+TEST(FiniteVolumeSpace, cells_stay_closed_and_mortars_tile_the_interface)
+{
+  const double R = 0.1;
+  check_closure_and_tiling<2>(small_drum(), 2 * M_PI * R);
+  MeshParameters m     = small_drum();
+  m.core_square_cells  = 6;
+  m.core_ring_cells    = 2;
+  m.rotor_cells_around = 32;
+  check_closure_and_tiling<3>(m, 2 * M_PI * R * m.height);
+  // Cylinder + two discs: 2πR(z1 − z0) + 2πR².
+  const MeshParameters c = short_rotor_cylinder();
+  check_closure_and_tiling<3>(c, 2 * M_PI * c.interface_radius * (c.rotor_top - c.rotor_bottom) +
+                                   2 * M_PI * c.interface_radius * c.interface_radius);
+}
+
+TEST(PassiveScalar, short_rotor_cylinder_conserves_mass_and_preserves_uniform_field)
+{
+  auto p        = steps(2000, "cylinder-mass");
+  p.rotor_omega = "-2.3";
+  p.fluid_omega = 1.7;
+  p.blob_centre = Point<3>(0.08, 0., 0.);
+  const auto s  = run<3>(short_rotor_cylinder(), p);
+  EXPECT_LE(s.max_relative_mass_change, 1e-12);
+  for (const double fluid : {0., 1.21})
+    {
+      auto q              = steps(500, "cylinder-uniform");
+      q.rotor_omega       = "1.21";
+      q.fluid_omega       = fluid;
+      q.initial_condition = "uniform";
+      const auto u        = run<3>(short_rotor_cylinder(), q);
+      EXPECT_LE(u.max_deviation_from_uniform, 1e-12) << "fluid Ω = " << fluid;
+    }
+  if (root())
+    std::cout << "short-rotor cylinder: largest relative mass change over 2000 steps "
+              << s.max_relative_mass_change << std::endl;
+}

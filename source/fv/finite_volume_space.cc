@@ -30,7 +30,7 @@ namespace gyre
       return all;
     }
 
-    constexpr unsigned int record_size = 1 + 1 + 3 + 1 + 16;
+    constexpr unsigned int record_size = 1 + 1 + 3 + 2 + 1 + 2 * ParameterPolygon::capacity;
 
     template <int dim>
     double
@@ -70,6 +70,40 @@ namespace gyre
     std::vector<types::global_dof_index> dof(1);
     cell->get_dof_indices(dof);
     return partitioner->global_to_local(global_index(p, dof[0]));
+  }
+
+  template <int dim>
+  void
+  FiniteVolumeSpace<dim>::add_rim_segments(
+    const typename Triangulation<dim>::face_iterator &face,
+    FvFace<dim>                                      &ff) const
+  {
+    // Cells that touch the interface cylinder are taken with their side on
+    // it made circular. A face normal to the axis with an edge (a chord) on
+    // the interface circle then gains (inside the circle) or loses
+    // (outside) the circular segment between chord and arc. Both cells of
+    // the face see the same change, every such cell has two such faces (top
+    // and bottom), so the cells stay closed; and on a disc of the
+    // interface the faces of both sides then tile the disc exactly.
+    if (std::abs(ff.area_vector[dim - 1]) < (1 - 1e-10) * ff.area_vector.norm())
+      return;
+    const double R = mesh.interface_radius, tol = 1e-9 * R;
+    const std::array<unsigned int, 5> cycle{{0, 1, 3, 2, 0}};
+    double                            segments = 0;
+    for (unsigned int e = 0; e < 4; ++e)
+      {
+        const Point<dim> a = face->vertex(cycle[e]), b = face->vertex(cycle[e + 1]);
+        if (std::abs(std::hypot(a[0], a[1]) - R) < tol && std::abs(std::hypot(b[0], b[1]) - R) < tol)
+          {
+            const double delta =
+              std::abs(std::atan2(a[0] * b[1] - a[1] * b[0], a[0] * b[0] + a[1] * b[1]));
+            segments += 0.5 * R * R * (delta - std::sin(delta));
+          }
+      }
+    if (segments == 0)
+      return;
+    const double inside = std::hypot(ff.centroid[0], ff.centroid[1]) < R ? 1. : -1.;
+    ff.area_vector[dim - 1] += (ff.area_vector[dim - 1] > 0 ? 1. : -1.) * inside * segments;
   }
 
   template <int dim>
@@ -130,6 +164,13 @@ namespace gyre
       return std::make_pair(v, Point<dim>(c / v));
     };
 
+    const double R_j               = mesh.interface_radius;
+    auto         on_interface_circle = [&](const std::vector<Point<dim>> &x) {
+      for (const auto &p : x)
+        if (std::abs(std::hypot(p[0], p[1]) - R_j) > 1e-9 * R_j)
+          return false;
+      return true;
+    };
     std::vector<double> records[2];
     for (const Part p : {Part::stator, Part::rotor})
       for (const auto &cell : dof_handler(p).active_cell_iterators())
@@ -145,15 +186,22 @@ namespace gyre
                 std::vector<Point<dim>> x;
                 for (const auto v : cell->face(f)->vertex_indices())
                   x.push_back(cell->face(f)->vertex(v));
-                const ParameterPolygon poly = SlidingInterface<dim>::parameter_polygon(x);
-                const auto [v, c]           = cell_geometry(cell);
-                auto &rec                   = records[static_cast<int>(p)];
+                // A 3D face off the cylinder lies on a disc z = const (the
+                // mesh check has made sure of that).
+                const bool on_disc = dim == 3 && !on_interface_circle(x);
+                const ParameterPolygon poly =
+                  on_disc ? SlidingInterface<dim>::disc_polygon(x, mesh.interface_radius) :
+                            SlidingInterface<dim>::parameter_polygon(x);
+                const auto [v, c] = cell_geometry(cell);
+                auto      &rec    = records[static_cast<int>(p)];
                 rec.push_back(global_of(p, cell));
                 rec.push_back(v);
                 for (unsigned int d = 0; d < 3; ++d)
                   rec.push_back(d < dim ? c[d] : 0.);
+                rec.push_back(on_disc ? 1. : 0.);
+                rec.push_back(on_disc ? x[0][dim - 1] : 0.);
                 rec.push_back(poly.n);
-                for (unsigned int k = 0; k < 8; ++k)
+                for (unsigned int k = 0; k < ParameterPolygon::capacity; ++k)
                   {
                     rec.push_back(poly.v[k][0]);
                     rec.push_back(poly.v[k][1]);
@@ -173,9 +221,11 @@ namespace gyre
             face_volume[s].push_back(all[k + 1]);
             for (unsigned int d = 0; d < 3; ++d)
               f.cell_centroid[d] = all[k + 2 + d];
-            f.polygon.n = static_cast<unsigned int>(all[k + 5]);
-            for (unsigned int i = 0; i < 8; ++i)
-              f.polygon.v[i] = {{all[k + 6 + 2 * i], all[k + 7 + 2 * i]}};
+            f.surface   = all[k + 5] > 0.5 ? InterfaceSurface::disc : InterfaceSurface::cylinder;
+            f.plane_z   = all[k + 6];
+            f.polygon.n = static_cast<unsigned int>(all[k + 7]);
+            for (unsigned int i = 0; i < ParameterPolygon::capacity; ++i)
+              f.polygon.v[i] = {{all[k + 8 + 2 * i], all[k + 9 + 2 * i]}};
             if (!owned.is_element(f.cell))
               ghosts.add_index(f.cell);
             faces[s].push_back(f);
@@ -244,6 +294,8 @@ namespace gyre
                   ff.axial_moment += w * axial_moment_density(x, n);
                 }
               ff.centroid /= area;
+              if (dim == 3)
+                add_rim_segments(face, ff);
               if (face->at_boundary())
                 {
                   ff.boundary_id = face->boundary_id();

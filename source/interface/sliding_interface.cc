@@ -67,6 +67,24 @@ namespace gyre
   }
 
   double
+  ParameterPolygon::y_min() const
+  {
+    double t = v[0][1];
+    for (unsigned int i = 1; i < n; ++i)
+      t = std::min(t, v[i][1]);
+    return t;
+  }
+
+  double
+  ParameterPolygon::y_max() const
+  {
+    double t = v[0][1];
+    for (unsigned int i = 1; i < n; ++i)
+      t = std::max(t, v[i][1]);
+    return t;
+  }
+
+  double
   ParameterPolygon::parameter_measure(const int dim) const
   {
     if (dim == 2)
@@ -168,61 +186,207 @@ namespace gyre
   }
 
   template <int dim>
+  ParameterPolygon
+  SlidingInterface<dim>::disc_polygon(const std::vector<Point<dim>> &x, const double R)
+  {
+    const std::vector<unsigned int> cycle =
+      x.size() == 4 ? std::vector<unsigned int>{0, 1, 3, 2} : std::vector<unsigned int>{0, 1, 2};
+    ParameterPolygon q;
+    q.n = cycle.size();
+    for (unsigned int i = 0; i < q.n; ++i)
+      q.v[i] = {{x[cycle[i]][0], x[cycle[i]][1]}};
+    if (q.parameter_measure(3) < 0)
+      std::reverse(q.v.begin(), q.v.begin() + q.n);
+    // Replace every rim chord a→b by the tangents a→t→b.
+    const double     tol = 1e-9 * R;
+    ParameterPolygon p;
+    for (unsigned int i = 0; i < q.n; ++i)
+      {
+        const auto &a = q.v[i], &b = q.v[(i + 1) % q.n];
+        p.v[p.n++]    = a;
+        if (std::abs(std::hypot(a[0], a[1]) - R) < tol && std::abs(std::hypot(b[0], b[1]) - R) < tol)
+          {
+            const double ta = std::atan2(a[1], a[0]), tb = std::atan2(b[1], b[0]);
+            double       d  = tb - ta;
+            if (d > numbers::PI)
+              d -= two_pi;
+            else if (d < -numbers::PI)
+              d += two_pi;
+            const double mid = ta + 0.5 * d, r = R / std::cos(0.5 * d);
+            p.v[p.n++]       = {{r * std::cos(mid), r * std::sin(mid)}};
+          }
+      }
+    return p;
+  }
+
+  template <int dim>
+  std::pair<double, std::array<double, 2>>
+  SlidingInterface<dim>::area_inside_circle(const ParameterPolygon &poly, const double R)
+  {
+    // Sum over the edges of the signed triangle (0, p, q) ∩ disc: the edge is
+    // cut where it crosses the circle; inside pieces give triangles, outside
+    // pieces circular sectors.
+    double a = 0, cx = 0, cy = 0;
+    for (unsigned int e = 0; e < poly.n; ++e)
+      {
+        const auto  &p = poly.v[e], &q = poly.v[(e + 1) % poly.n];
+        const double dx = q[0] - p[0], dy = q[1] - p[1];
+        const double A = dx * dx + dy * dy, B = 2 * (p[0] * dx + p[1] * dy),
+                     C = p[0] * p[0] + p[1] * p[1] - R * R;
+        std::array<double, 4> t{{0., 0., 0., 1.}};
+        unsigned int          nt   = 1;
+        const double          disc = B * B - 4 * A * C;
+        if (A > 0 && disc > 0)
+          {
+            const double sq = std::sqrt(disc);
+            for (const double r : {(-B - sq) / (2 * A), (-B + sq) / (2 * A)})
+              if (r > 0 && r < 1)
+                t[nt++] = r;
+          }
+        t[nt++] = 1.;
+        for (unsigned int k = 0; k + 1 < nt; ++k)
+          {
+            const double u0 = t[k], u1 = t[k + 1];
+            if (u1 <= u0)
+              continue;
+            const double x0 = p[0] + u0 * dx, y0 = p[1] + u0 * dy;
+            const double x1 = p[0] + u1 * dx, y1 = p[1] + u1 * dy;
+            const double um = 0.5 * (u0 + u1);
+            const double xm = p[0] + um * dx, ym = p[1] + um * dy;
+            const double cr = x0 * y1 - x1 * y0;
+            if (xm * xm + ym * ym <= R * R)
+              {
+                a += 0.5 * cr;
+                cx += 0.5 * cr * (x0 + x1) / 3.;
+                cy += 0.5 * cr * (y0 + y1) / 3.;
+              }
+            else
+              {
+                const double alpha = std::atan2(cr, x0 * x1 + y0 * y1); // signed angle
+                const double area  = 0.5 * R * R * alpha;
+                a += area;
+                if (std::abs(alpha) > 0)
+                  {
+                    const double bis = std::atan2(y0, x0) + 0.5 * alpha;
+                    const double d   = 4. * R * std::sin(0.5 * alpha) / (3. * alpha);
+                    cx += area * d * std::cos(bis);
+                    cy += area * d * std::sin(bis);
+                  }
+              }
+          }
+      }
+    return {a, {{a != 0 ? cx / a : 0., a != 0 ? cy / a : 0.}}};
+  }
+
+  template <int dim>
+  void
+  SlidingInterface<dim>::BinGrid::build(const std::vector<InterfaceFace> &faces,
+                                        const std::vector<unsigned int>  &members,
+                                        const bool                        per)
+  {
+    periodic = per;
+    double w_x = 0, w_y = 0, lo_x = 1e300, hi_x = -1e300, lo_y = 1e300, hi_y = -1e300;
+    for (const unsigned int i : members)
+      {
+        const ParameterPolygon &p = faces[i].polygon;
+        w_x  = std::max(w_x, p.theta_max() - p.theta_min());
+        w_y  = std::max(w_y, p.y_max() - p.y_min());
+        lo_x = std::min(lo_x, p.theta_min());
+        hi_x = std::max(hi_x, p.theta_max());
+        lo_y = std::min(lo_y, p.y_min());
+        hi_y = std::max(hi_y, p.y_max());
+      }
+    if (periodic)
+      {
+        lo_x = 0;
+        hi_x = two_pi;
+      }
+    nx = std::max(1, static_cast<int>((hi_x - lo_x) / std::max(w_x, 1e-300)));
+    ny = std::max(1, static_cast<int>((hi_y - lo_y) / std::max(w_y, 1e-300)));
+    nx = std::min(nx, 1 << 14);
+    ny = std::min(ny, 1 << 14);
+    x0 = lo_x;
+    y0 = lo_y;
+    dx = (hi_x - lo_x) / nx;
+    dy = std::max(hi_y - lo_y, 1e-300) / ny;
+    bins.assign(nx * ny, {});
+    for (const unsigned int i : members)
+      for_each_candidate(faces[i].polygon, [&](std::vector<unsigned int> &bin) { bin.push_back(i); });
+  }
+
+  template <int dim>
+  template <typename F>
+  void
+  SlidingInterface<dim>::BinGrid::for_each_candidate(const ParameterPolygon &p, F &&f) const
+  {
+    const int i0 = static_cast<int>(std::floor((p.theta_min() - x0) / dx));
+    const int i1 = static_cast<int>(std::floor((p.theta_max() - x0) / dx));
+    const int j0 = std::clamp(static_cast<int>(std::floor((p.y_min() - y0) / dy)), 0, ny - 1);
+    const int j1 = std::clamp(static_cast<int>(std::floor((p.y_max() - y0) / dy)), 0, ny - 1);
+    for (int i = i0; i <= i1; ++i)
+      {
+        int ii = i;
+        if (periodic)
+          ii = ((i % nx) + nx) % nx;
+        else if (i < 0 || i >= nx)
+          continue;
+        for (int j = j0; j <= j1; ++j)
+          f(const_cast<std::vector<unsigned int> &>(bins[ii * ny + j]));
+      }
+  }
+
+  template <int dim>
   void
   SlidingInterface<dim>::set_faces(std::vector<InterfaceFace> s, std::vector<InterfaceFace> r)
   {
     stator = std::move(s);
     rotor  = std::move(r);
     mortars.clear();
-    if (dim == 2 || stator.empty())
-      return;
-
-    double w_theta = 0, w_z = 0, z_max = -std::numeric_limits<double>::max();
-    z_min = std::numeric_limits<double>::max();
-    for (const auto &f : stator)
+    for (const int side : {0, 1})
       {
-        w_theta = std::max(w_theta, f.polygon.theta_max() - f.polygon.theta_min());
-        double lo = std::numeric_limits<double>::max(), hi = -lo;
-        for (unsigned int i = 0; i < f.polygon.n; ++i)
-          {
-            lo = std::min(lo, f.polygon.v[i][1]);
-            hi = std::max(hi, f.polygon.v[i][1]);
-          }
-        w_z   = std::max(w_z, hi - lo);
-        z_min = std::min(z_min, lo);
-        z_max = std::max(z_max, hi);
+        const auto &faces = side == 0 ? stator : rotor;
+        measure[side].resize(faces.size());
+        for (unsigned int i = 0; i < faces.size(); ++i)
+          measure[side][i] = faces[i].surface == InterfaceSurface::disc ?
+                               area_inside_circle(faces[i].polygon, R).first :
+                               R * faces[i].polygon.parameter_measure(dim);
       }
-    n_bins_theta = std::max(1u, static_cast<unsigned int>(two_pi / w_theta));
-    n_bins_z     = std::max(1u, static_cast<unsigned int>((z_max - z_min) / w_z));
-    bin_dz       = (z_max - z_min) / n_bins_z;
-    bins.assign(n_bins_theta * n_bins_z, {});
+    surfaces.clear();
+    if (dim == 2)
+      return;
+    // Group the faces by surface: the cylinder, then each disc by its z.
+    auto surface_of = [&](const InterfaceFace &f) -> Surface & {
+      for (auto &surface : surfaces)
+        if (surface.kind == f.surface &&
+            (f.surface == InterfaceSurface::cylinder || std::abs(surface.z - f.plane_z) <= 1e-9 * R))
+          return surface;
+      surfaces.push_back({f.surface, f.plane_z, {}, {}, {}});
+      return surfaces.back();
+    };
+    for (unsigned int i = 0; i < stator.size(); ++i)
+      surface_of(stator[i]).stator_faces.push_back(i);
+    for (unsigned int i = 0; i < rotor.size(); ++i)
+      surface_of(rotor[i]).rotor_faces.push_back(i);
+    for (auto &surface : surfaces)
+      {
+        AssertThrow(!surface.stator_faces.empty() && !surface.rotor_faces.empty(),
+                    ExcMessage(std::string("only one side has interface faces on the ") +
+                               (surface.kind == InterfaceSurface::cylinder ?
+                                  "cylinder r = " + std::to_string(R) :
+                                  "disc z = " + std::to_string(surface.z)) +
+                               ": the stator and the rotor do not meet there"));
+        surface.grid.build(stator, surface.stator_faces,
+                           surface.kind == InterfaceSurface::cylinder);
+      }
     stamp.assign(stator.size(), 0);
     current_stamp = 0;
-    for (unsigned int i = 0; i < stator.size(); ++i)
-      {
-        const ParameterPolygon &p  = stator[i].polygon;
-        double                  lo = std::numeric_limits<double>::max(), hi = -lo;
-        for (unsigned int k = 0; k < p.n; ++k)
-          {
-            lo = std::min(lo, p.v[k][1]);
-            hi = std::max(hi, p.v[k][1]);
-          }
-        const int t0 = static_cast<int>(std::floor(p.theta_min() / two_pi * n_bins_theta));
-        const int t1 = static_cast<int>(std::floor(p.theta_max() / two_pi * n_bins_theta));
-        const int z0 = std::clamp(static_cast<int>(std::floor((lo - z_min) / bin_dz)), 0, int(n_bins_z) - 1);
-        const int z1 = std::clamp(static_cast<int>(std::floor((hi - z_min) / bin_dz)), 0, int(n_bins_z) - 1);
-        for (int t = t0; t <= t1; ++t)
-          for (int z = z0; z <= z1; ++z)
-            bins[((t % int(n_bins_theta)) + n_bins_theta) % n_bins_theta * n_bins_z + z]
-              .push_back(i);
-      }
   }
 
   template <int dim>
   double
   SlidingInterface<dim>::face_measure(const Part p, const unsigned int i) const
   {
-    return R * faces(p)[i].polygon.parameter_measure(dim);
+    return measure[static_cast<int>(p)][i];
   }
 
   template <int dim>
@@ -239,7 +403,8 @@ namespace gyre
     double s = std::numeric_limits<double>::max();
     for (const auto *side : {&stator, &rotor})
       for (const auto &f : *side)
-        s = std::min(s, R * (f.polygon.theta_max() - f.polygon.theta_min()));
+        if (f.surface == InterfaceSurface::cylinder)
+          s = std::min(s, R * (f.polygon.theta_max() - f.polygon.theta_min()));
     return s;
   }
 
@@ -253,8 +418,23 @@ namespace gyre
     m.face = {{is, ir}};
     m.cell = {{stator[is].cell, rotor[ir].cell}};
     // The normal points from the stator into the rotor: outwards when the
-    // stator lies inside the interface.
-    const auto  &c    = stator[is].cell_centroid;
+    // stator lies inside the cylinder, up when it lies below a disc.
+    const auto &c = stator[is].cell_centroid;
+    if (dim == 3 && stator[is].surface == InterfaceSurface::disc)
+      {
+        const double sign           = c[dim - 1] < stator[is].plane_z ? 1. : -1.;
+        const auto [area, centroid] = area_inside_circle(piece, R);
+        // Tangent extensions of the two sides may overlap outside the disc.
+        if (area <= snap_fraction * std::min(measure[0][is], measure[1][ir]))
+          return;
+        m.measure                   = area;
+        m.centroid[0]               = centroid[0];
+        m.centroid[1]               = centroid[1];
+        m.centroid[dim - 1]         = stator[is].plane_z;
+        m.area_vector[dim - 1]      = sign * area;
+        mortars.push_back(m);
+        return;
+      }
     const double sign = std::hypot(c[0], c[1]) < R ? 1. : -1.;
     if (dim == 2)
       {
@@ -380,26 +560,23 @@ namespace gyre
   SlidingInterface<dim>::update_3d(const double theta)
   {
     const double shift = normalised(theta);
-    for (unsigned int ir = 0; ir < rotor.size(); ++ir)
-      {
-        const ParameterPolygon p = normalise_polygon(shifted(rotor[ir].polygon, shift));
-        double                 lo = std::numeric_limits<double>::max(), hi = -lo;
-        for (unsigned int k = 0; k < p.n; ++k)
-          {
-            lo = std::min(lo, p.v[k][1]);
-            hi = std::max(hi, p.v[k][1]);
-          }
-        ++current_stamp;
-        const double rotor_measure = p.parameter_measure(dim);
-        const double pa = p.theta_min(), pb = p.theta_max();
-        const int    t0 = static_cast<int>(std::floor(pa / two_pi * n_bins_theta)) - 1;
-        const int    t1 = static_cast<int>(std::floor(pb / two_pi * n_bins_theta)) + 1;
-        const int z0 = std::clamp(static_cast<int>(std::floor((lo - z_min) / bin_dz)) - 1, 0, int(n_bins_z) - 1);
-        const int z1 = std::clamp(static_cast<int>(std::floor((hi - z_min) / bin_dz)) + 1, 0, int(n_bins_z) - 1);
-        for (int t = t0; t <= t1; ++t)
-          for (int z = z0; z <= z1; ++z)
-            for (const unsigned int is :
-                 bins[((t % int(n_bins_theta)) + n_bins_theta) % n_bins_theta * n_bins_z + z])
+    const double c = std::cos(theta), sn = std::sin(theta);
+    for (const Surface &surface : surfaces)
+      for (const unsigned int ir : surface.rotor_faces)
+        {
+          // The rotor polygon at the current angle.
+          ParameterPolygon p = rotor[ir].polygon;
+          if (surface.kind == InterfaceSurface::cylinder)
+            p = normalise_polygon(shifted(p, shift));
+          else
+            for (unsigned int k = 0; k < p.n; ++k)
+              p.v[k] = {{c * p.v[k][0] - sn * p.v[k][1], sn * p.v[k][0] + c * p.v[k][1]}};
+          // Pieces of rounding-error size at conforming positions are
+          // dropped (they carry < 1e-13 of a face).
+          const double smallest = snap_fraction * p.parameter_measure(dim);
+          ++current_stamp;
+          surface.grid.for_each_candidate(p, [&](const std::vector<unsigned int> &bin) {
+            for (const unsigned int is : bin)
               {
                 if (stamp[is] == current_stamp)
                   continue;
@@ -407,18 +584,19 @@ namespace gyre
                 const ParameterPolygon &q = stator[is].polygon;
                 for (const int k : {-1, 0, 1})
                   {
+                    if (surface.kind == InterfaceSurface::disc && k != 0)
+                      continue;
                     const double d = k * two_pi;
-                    if (pb + d <= q.theta_min() || pa + d >= q.theta_max())
+                    if (p.theta_max() + d <= q.theta_min() || p.theta_min() + d >= q.theta_max() ||
+                        p.y_max() <= q.y_min() || p.y_min() >= q.y_max())
                       continue;
                     const ParameterPolygon piece = clip_polygon(shifted(p, d), q);
-                    // Pieces of rounding-error size at conforming positions
-                    // are dropped (they carry < 1e-13 of a face).
-                    if (piece.n >= 3 &&
-                        piece.parameter_measure(dim) > snap_fraction * rotor_measure)
+                    if (piece.n >= 3 && piece.parameter_measure(dim) > smallest)
                       add_mortar(is, ir, piece);
                   }
               }
-      }
+          });
+        }
   }
 
   template class SlidingInterface<2>;

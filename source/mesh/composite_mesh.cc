@@ -1,10 +1,14 @@
 #include <gyre/mesh/composite_mesh.h>
 
 #include <deal.II/grid/grid_in.h>
+#include <deal.II/grid/grid_tools.h>
 #include <deal.II/grid/tria.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <functional>
+#include <sstream>
 
 namespace gyre
 {
@@ -15,13 +19,16 @@ namespace gyre
     prm.declare_entry(
       "Type",
       "drum",
-      Patterns::Selection("drum|annulus|gmsh"),
+      Patterns::Selection("drum|annulus|cylinder|gmsh"),
       "drum: a disk whose fixed core (a square block inside an O-grid ring) "
       "is the stator and whose outer crown is the rotor. annulus: a ring "
-      "split at the interface radius, the rotor inside or outside. gmsh: read "
-      "each part from a .msh file (boundary ids: 0 outer wall, 1 inner wall, "
-      "2 bottom, 3 top, 10 interface). In 3D every builder extrudes its 2D "
-      "section along z.");
+      "split at the interface radius, the rotor inside or outside. In 3D "
+      "both are extruded along z over the whole height. cylinder (3D only): "
+      "a rotor r < 'Interface radius', 'Rotor bottom' < z < 'Rotor top' "
+      "inside a stator cylinder r < 'Outer radius', 0 < z < 'Height'; the "
+      "interface is a cylinder and two discs. gmsh: read each part from a "
+      ".msh file (boundary ids: 0 outer wall, 1 inner wall, 2 bottom, 3 top, "
+      "10 interface).");
     prm.declare_entry("Outer radius",
                       "0.12",
                       Patterns::Double(0),
@@ -82,6 +89,14 @@ namespace gyre
                       "3D: cells of the rotor along the axis (may differ from "
                       "the stator's: the interface is then non-matching in z "
                       "too).");
+    prm.declare_entry("Rotor bottom",
+                      "0.03",
+                      Patterns::Double(0),
+                      "cylinder: z of the rotor's lower disc [m].");
+    prm.declare_entry("Rotor top",
+                      "0.07",
+                      Patterns::Double(0),
+                      "cylinder: z of the rotor's upper disc [m].");
     prm.declare_entry("Refinements",
                       "0",
                       Patterns::Integer(0, 6),
@@ -122,6 +137,8 @@ namespace gyre
     height              = prm.get_double("Height");
     stator_axial_cells  = prm.get_integer("Stator axial cells");
     rotor_axial_cells   = prm.get_integer("Rotor axial cells");
+    rotor_bottom        = prm.get_double("Rotor bottom");
+    rotor_top           = prm.get_double("Rotor top");
     refinements         = prm.get_integer("Refinements");
     stator_file         = prm.get("Stator file");
     rotor_file          = prm.get("Rotor file");
@@ -174,11 +191,42 @@ namespace gyre
       return s;
     }
 
+    /// Append to s a polar ring from the circle of vertices `inner` (at
+    /// radius r0, angles phase + 2πl/n) out to r1.
+    void
+    append_ring(Section                         &s,
+                const std::vector<unsigned int> &inner,
+                const double                     r0,
+                const double                     r1,
+                const double                     phase,
+                const unsigned int               n_radial)
+    {
+      const unsigned int        n = inner.size();
+      std::vector<unsigned int> previous = inner;
+      for (unsigned int k = 1; k <= n_radial; ++k)
+        {
+          const double              r = r0 + (r1 - r0) * k / n_radial;
+          std::vector<unsigned int> layer(n);
+          for (unsigned int l = 0; l < n; ++l)
+            {
+              const double phi = phase + 2. * numbers::PI * l / n;
+              layer[l]         = s.vertices.size();
+              s.vertices.emplace_back(r * std::cos(phi), r * std::sin(phi));
+            }
+          for (unsigned int l = 0; l < n; ++l)
+            s.quads.push_back({{previous[l], layer[l], previous[(l + 1) % n], layer[(l + 1) % n]}});
+          previous = layer;
+        }
+    }
+
     /// Disk r < radius: an n x n square block of half-width radius/2 inside
     /// an O-grid ring of m layers whose outer vertices lie on the circle at
     /// 4n equal angles.
     Section
-    square_core_disk(const double radius, const unsigned int n, const unsigned int m)
+    square_core_disk(const double               radius,
+                     const unsigned int         n,
+                     const unsigned int         m,
+                     std::vector<unsigned int> *rim = nullptr)
     {
       Section      s;
       const double a = 0.5 * radius;
@@ -229,7 +277,49 @@ namespace gyre
             }
           previous = layer;
         }
+      if (rim)
+        *rim = previous;
       return s;
+    }
+
+    /// Extrude a section through the z levels, keeping quad q in layer k
+    /// where keep(q, k).
+    Triangulation<3> *
+    extrude(const Section                                        &s,
+            const std::vector<double>                            &z,
+            const std::function<bool(unsigned int, unsigned int)> &keep,
+            Triangulation<3>                                     &tria)
+    {
+      const unsigned int    nv = s.vertices.size();
+      std::vector<Point<3>> vertices;
+      for (const double zk : z)
+        for (const auto &p : s.vertices)
+          vertices.emplace_back(p[0], p[1], zk);
+      std::vector<CellData<3>> cells;
+      for (unsigned int k = 0; k + 1 < z.size(); ++k)
+        for (unsigned int q = 0; q < s.quads.size(); ++q)
+          if (keep(q, k))
+            {
+              CellData<3> c;
+              for (unsigned int v = 0; v < 4; ++v)
+                {
+                  c.vertices[v]     = s.quads[q][v] + k * nv;
+                  c.vertices[v + 4] = s.quads[q][v] + (k + 1) * nv;
+                }
+              cells.push_back(c);
+            }
+      SubCellData none;
+      GridTools::delete_unused_vertices(vertices, cells, none);
+      tria.create_triangulation(vertices, cells, none);
+      return &tria;
+    }
+
+    /// n levels from a to b.
+    void
+    append_levels(std::vector<double> &z, const double a, const double b, const unsigned int n)
+    {
+      for (unsigned int k = z.empty() ? 0 : 1; k <= n; ++k)
+        z.push_back(a + (b - a) * k / n);
     }
 
     template <int dim>
@@ -257,34 +347,20 @@ namespace gyre
                  const unsigned int n_axial,
                  Triangulation<3>  &tria)
     {
-      const unsigned int    nv = s.vertices.size();
-      std::vector<Point<3>> vertices;
-      for (unsigned int k = 0; k <= n_axial; ++k)
-        for (const auto &p : s.vertices)
-          vertices.emplace_back(p[0], p[1], height * k / n_axial);
-      std::vector<CellData<3>> cells;
-      for (unsigned int k = 0; k < n_axial; ++k)
-        for (const auto &q : s.quads)
-          {
-            CellData<3> c;
-            for (unsigned int v = 0; v < 4; ++v)
-              {
-                c.vertices[v]     = q[v] + k * nv;
-                c.vertices[v + 4] = q[v] + (k + 1) * nv;
-              }
-            cells.push_back(c);
-          }
-      tria.create_triangulation(vertices, cells, SubCellData());
+      std::vector<double> z;
+      append_levels(z, 0., height, n_axial);
+      extrude(s, z, [](unsigned int, unsigned int) { return true; }, tria);
     }
 
     /// Boundary ids of a built-in part from where its face vertices lie.
     template <int dim>
     void
-    assign_boundary_ids(Triangulation<dim> &tria,
-                        const double        r_interface,
-                        const double        r_inner,
-                        const double        r_outer,
-                        const double        height)
+    assign_boundary_ids(Triangulation<dim>        &tria,
+                        const double               r_interface,
+                        const double               r_inner,
+                        const double               r_outer,
+                        const double               height,
+                        const std::vector<double> &disc_z = {})
     {
       const double tol = 1e-10 * r_outer;
       for (const auto &cell : tria.active_cell_iterators())
@@ -305,6 +381,12 @@ namespace gyre
               if (all([&](const Point<dim> &p) {
                     return std::abs(radius(p) - r_interface) < tol;
                   }))
+                id = BoundaryIds::interface;
+              else if (dim == 3 && std::any_of(disc_z.begin(), disc_z.end(), [&](const double z) {
+                         return all([&](const Point<dim> &p) {
+                           return std::abs(p[dim - 1] - z) < tol && radius(p) < r_interface + tol;
+                         });
+                       }))
                 id = BoundaryIds::interface;
               else if (all([&](const Point<dim> &p) {
                          return std::abs(radius(p) - r_outer) < tol;
@@ -327,6 +409,59 @@ namespace gyre
             }
     }
 
+    /// A rotor r < R_j, z0 < z < z1 inside a stator r < R_o, 0 < z < H.
+    template <int dim>
+    void
+    build_short_rotor_cylinder(const MeshParameters &, Triangulation<dim> &, Triangulation<dim> &)
+    {
+      AssertThrow(false, ExcMessage("Mesh type 'cylinder' is three-dimensional: set Dimension = 3"));
+    }
+
+    template <>
+    void
+    build_short_rotor_cylinder<3>(const MeshParameters &p,
+                                  Triangulation<3>     &stator,
+                                  Triangulation<3>     &rotor)
+    {
+      const unsigned int scale = 1u << p.refinements;
+      const double       z0 = p.rotor_bottom, z1 = p.rotor_top, H = p.height;
+      AssertThrow(0 < z0 && z0 < z1 && z1 < H,
+                  ExcMessage("the rotor must lie strictly inside the stator along the axis: "
+                             "0 < 'Rotor bottom' < 'Rotor top' < 'Height'"));
+      AssertThrow(p.rotor_cells_around % 4 == 0,
+                  ExcMessage("Mesh type 'cylinder': 'Rotor cells around' must be a multiple of 4 "
+                             "(the rotor is a square block inside an O-grid ring)"));
+      const unsigned int n = p.core_square_cells * scale;
+      // Stator section: the core disk (used below and above the rotor) and
+      // the ring out to the wall (used over the whole height).
+      std::vector<unsigned int> rim;
+      Section s = square_core_disk(p.interface_radius, n, p.core_ring_cells * scale, &rim);
+      const unsigned int n_core = s.quads.size();
+      append_ring(s, rim, p.interface_radius, p.outer_radius, 1.25 * numbers::PI,
+                  p.stator_radial_cells * scale);
+      const unsigned int  n_z = p.stator_axial_cells * scale;
+      const unsigned int  n_b = std::max(1u, static_cast<unsigned int>(std::lround(n_z * z0 / H)));
+      const unsigned int  n_m = std::max(1u, static_cast<unsigned int>(std::lround(n_z * (z1 - z0) / H)));
+      const unsigned int  n_t = std::max(1u, static_cast<unsigned int>(std::lround(n_z * (H - z1) / H)));
+      std::vector<double> z;
+      append_levels(z, 0., z0, n_b);
+      append_levels(z, z0, z1, n_m);
+      append_levels(z, z1, H, n_t);
+      extrude(s, z,
+              [&](const unsigned int q, const unsigned int k) {
+                return q >= n_core || k < n_b || k >= n_b + n_m;
+              },
+              stator);
+      // Rotor: its own core disk between the discs.
+      const Section r = square_core_disk(p.interface_radius, p.rotor_cells_around * scale / 4,
+                                         p.rotor_radial_cells * scale);
+      std::vector<double> zr;
+      append_levels(zr, z0, z1, p.rotor_axial_cells * scale);
+      extrude(r, zr, [](unsigned int, unsigned int) { return true; }, rotor);
+      for (Triangulation<3> *t : {&stator, &rotor})
+        assign_boundary_ids(*t, p.interface_radius, 0., p.outer_radius, H, {z0, z1});
+    }
+
     template <int dim>
     void
     read_gmsh(const std::string &file, Triangulation<dim> &tria)
@@ -345,11 +480,15 @@ namespace gyre
   void
   check_interface_surfaces(const CompositeMesh<dim> &mesh, const double relative_tolerance)
   {
-    const double R = mesh.interface_radius;
+    // Every interface face lies on the surface r = R or, in 3D, on a disc
+    // z = const inside it; the cylinder parts of both sides span the same
+    // axial range (the discs are matched when the interface is set up).
+    const double R   = mesh.interface_radius;
+    const double tol = relative_tolerance * R;
     double       z_range[2][2];
     for (const Part part : {Part::stator, Part::rotor})
       {
-        const std::string name = part == Part::stator ? "stator" : "rotor";
+        const std::string name    = part == Part::stator ? "stator" : "rotor";
         unsigned int      n_faces = 0;
         double            worst   = 0;
         double            zmin = std::numeric_limits<double>::max(), zmax = -zmin;
@@ -359,33 +498,43 @@ namespace gyre
                 cell->face(f)->boundary_id() == BoundaryIds::interface)
               {
                 ++n_faces;
-                for (const auto v : cell->face(f)->vertex_indices())
+                const auto face = cell->face(f);
+                double     off = 0, z_lo = std::numeric_limits<double>::max(), z_hi = -z_lo,
+                       r_max = 0;
+                for (const auto v : face->vertex_indices())
                   {
-                    const Point<dim> p = cell->face(f)->vertex(v);
-                    worst = std::max(worst, std::abs(std::hypot(p[0], p[1]) - R));
+                    const Point<dim> p = face->vertex(v);
+                    const double     r = std::hypot(p[0], p[1]);
+                    off                = std::max(off, std::abs(r - R));
+                    r_max              = std::max(r_max, r);
+                    z_lo               = std::min(z_lo, p[dim - 1]);
+                    z_hi               = std::max(z_hi, p[dim - 1]);
+                  }
+                const bool on_disc = dim == 3 && off > tol && z_hi - z_lo <= tol && r_max <= R + tol;
+                if (!on_disc)
+                  {
+                    worst = std::max(worst, off);
                     if (dim == 3)
                       {
-                        zmin = std::min(zmin, p[dim - 1]);
-                        zmax = std::max(zmax, p[dim - 1]);
+                        zmin = std::min(zmin, z_lo);
+                        zmax = std::max(zmax, z_hi);
                       }
                   }
               }
         AssertThrow(n_faces > 0,
                     ExcMessage("the " + name + " has no face with the interface "
                                "boundary id " + std::to_string(BoundaryIds::interface)));
-        AssertThrow(worst <= relative_tolerance * R,
-                    ExcMessage("the " + name + "'s interface does not meet the "
-                               "interface surface r = " + std::to_string(R) +
-                               " m: a vertex lies " + std::to_string(worst) +
-                               " m away (gap tolerance " +
-                               std::to_string(relative_tolerance * R) + " m)"));
+        std::ostringstream what;
+        what << "the " << name << "'s interface does not meet the interface surface r = " << R
+             << " m: a vertex lies " << worst << " m away (gap tolerance " << tol << " m)";
+        AssertThrow(worst <= tol, ExcMessage(what.str()));
         z_range[static_cast<int>(part)][0] = zmin;
         z_range[static_cast<int>(part)][1] = zmax;
       }
     if (dim == 3)
-      AssertThrow(std::abs(z_range[0][0] - z_range[1][0]) <= relative_tolerance * R &&
-                    std::abs(z_range[0][1] - z_range[1][1]) <= relative_tolerance * R,
-                  ExcMessage("the stator's and rotor's interfaces span different "
+      AssertThrow(std::abs(z_range[0][0] - z_range[1][0]) <= tol &&
+                    std::abs(z_range[0][1] - z_range[1][1]) <= tol,
+                  ExcMessage("the stator's and rotor's cylindrical interfaces span different "
                              "axial ranges: the surfaces do not meet"));
   }
 
@@ -406,7 +555,7 @@ namespace gyre
       }
     else
       {
-        const double r_in = p.type == "drum" ? 0. : p.inner_radius;
+        const double r_in = p.type == "annulus" ? p.inner_radius : 0.;
         AssertThrow(p.outer_radius > 0, ExcMessage("'Outer radius' must be positive"));
         AssertThrow(r_in < p.interface_radius && p.interface_radius < p.outer_radius,
                     ExcMessage("'Interface radius' = " +
@@ -415,7 +564,9 @@ namespace gyre
                                "between " + std::to_string(r_in) + " and " +
                                std::to_string(p.outer_radius) + " m"));
         Section s_stator, s_rotor;
-        if (p.type == "drum")
+        if (p.type == "cylinder")
+          build_short_rotor_cylinder(p, stator, rotor);
+        else if (p.type == "drum")
           {
             s_stator = square_core_disk(p.interface_radius,
                                         p.core_square_cells * scale,
@@ -438,10 +589,13 @@ namespace gyre
                                  p.rotor_cells_around * scale,
                                  p.rotor_radial_cells * scale);
           }
-        make_part<dim>(s_stator, p.height, p.stator_axial_cells * scale, stator);
-        make_part<dim>(s_rotor, p.height, p.rotor_axial_cells * scale, rotor);
-        for (Triangulation<dim> *t : {&stator, &rotor})
-          assign_boundary_ids(*t, p.interface_radius, r_in, p.outer_radius, p.height);
+        if (p.type != "cylinder")
+          {
+            make_part<dim>(s_stator, p.height, p.stator_axial_cells * scale, stator);
+            make_part<dim>(s_rotor, p.height, p.rotor_axial_cells * scale, rotor);
+            for (Triangulation<dim> *t : {&stator, &rotor})
+              assign_boundary_ids(*t, p.interface_radius, r_in, p.outer_radius, p.height);
+          }
       }
     mesh.stator.copy_triangulation(stator);
     mesh.rotor.copy_triangulation(rotor);

@@ -181,6 +181,9 @@ namespace gyre
 
     SlidingInterface<dim>     interface;
     std::vector<unsigned int> local_of_interface_face[2];
+    void
+    add_rim_segments(const typename Triangulation<dim>::face_iterator &face,
+                     FvFace<dim>                                      &ff) const;
     double                    theta = 0;
   };
 } // namespace gyre

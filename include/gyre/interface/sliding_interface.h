@@ -20,23 +20,37 @@ namespace gyre
   using namespace dealii;
 
   /**
-   * A convex polygon in the interface's parameter space (θ, z) [rad, m],
-   * counter-clockwise. In 2D it degenerates to the interval [v[0][0],
-   * v[1][0]] of angles (n == 2, z unused).
+   * A convex polygon in the interface's parameter space, counter-clockwise:
+   * (θ, z) [rad, m] on a cylinder, (x, y) [m] on a disc normal to the axis.
+   * On the circle of a 2D interface it degenerates to the interval
+   * [v[0][0], v[1][0]] of angles (n == 2).
    */
   struct ParameterPolygon
   {
-    unsigned int                         n = 0;
-    std::array<std::array<double, 2>, 8> v{};
+    static constexpr unsigned int capacity = 16;
+    unsigned int                                n = 0;
+    std::array<std::array<double, 2>, capacity> v{};
 
-    /// Smallest and largest θ.
+    /// Smallest and largest first coordinate (θ on a cylinder).
     double
     theta_min() const;
     double
     theta_max() const;
-    /// Area in (θ, z), or the angular length in 2D.
+    /// Smallest and largest second coordinate.
+    double
+    y_min() const;
+    double
+    y_max() const;
+    /// Area (shoelace), or the angular length in 2D.
     double
     parameter_measure(const int dim) const;
+  };
+
+  /// Which surface of the interface a face lies on.
+  enum class InterfaceSurface : unsigned char
+  {
+    cylinder = 0, ///< r = R (the circle in 2D)
+    disc     = 1  ///< a plane z = const inside r < R (3D)
   };
 
   /// One face of the stator or the rotor on the interface, in its part's
@@ -45,7 +59,12 @@ namespace gyre
   {
     types::global_dof_index cell = 0;        ///< global cell number
     std::array<double, 3>   cell_centroid{}; ///< reference-frame centroid of the cell
-    ParameterPolygon        polygon;         ///< θ_min in [0, 2π)
+    InterfaceSurface        surface = InterfaceSurface::cylinder;
+    double                  plane_z = 0;     ///< disc: its z
+    /// Cylinder: θ_min in [0, 2π). Disc: the face's (x, y) with each rim
+    /// edge (a chord of r = R) replaced by the two tangents at its ends, so
+    /// that the polygon ∩ {r ≤ R} is the face with its rim made circular.
+    ParameterPolygon polygon;
   };
 
   /**
@@ -72,13 +91,20 @@ namespace gyre
   };
 
   /**
-   * The sliding interface r = R about the z axis. Faces of both sides are
-   * mapped to the parameter space — angle θ in 2D, (θ, z) on a cylinder in
-   * 3D — and, after every rotation of the rotor by θ_r, intersected into
-   * mortar faces: in 2D by a sorted sweep of the two angular partitions
-   * (O(N log N)); in 3D by clipping each rotor polygon against the stator
-   * polygons found in a uniform bin grid (O(N)). 2π-periodicity is handled
-   * in both.
+   * The sliding interface about the z axis: the surface r = R — a circle in
+   * 2D, a cylinder in 3D — and, in 3D, any discs z = const, r < R that close
+   * a rotor shorter than the stator. Faces of both sides are mapped to the
+   * parameter space of their surface — angle θ on the circle, (θ, z) on the
+   * cylinder, (x, y) on a disc — and, after every rotation of the rotor by
+   * θ_r, intersected into mortar faces: on the circle by a sorted sweep of
+   * the two angular partitions (O(N log N)); on the cylinder and the discs by
+   * clipping each rotor polygon against the stator polygons found in a
+   * uniform bin grid (O(N)). 2π-periodicity is handled throughout.
+   *
+   * On a disc the chordal rims of the two sides do not coincide; each face
+   * is taken with its rim made circular (the circular segment between chord
+   * and arc added), which the finite-volume geometry of the rim cells does
+   * as well, so that the pieces still tile the disc exactly.
    */
   template <int dim>
   class SlidingInterface
@@ -86,10 +112,20 @@ namespace gyre
   public:
     explicit SlidingInterface(const double radius = 1.);
 
-    /// Map a face, given by its vertices in deal.II order, to parameter
-    /// space.
+    /// Map a face on the circle / cylinder, given by its vertices in
+    /// deal.II order, to parameter space.
     static ParameterPolygon
     parameter_polygon(const std::vector<Point<dim>> &face_vertices);
+
+    /// Map a face on a disc z = const of radius R to its (x, y) polygon with
+    /// circular rim (see InterfaceFace::polygon).
+    static ParameterPolygon
+    disc_polygon(const std::vector<Point<dim>> &face_vertices, const double R);
+
+    /// Area of polygon ∩ {r ≤ R} and its centroid (exact: triangles and
+    /// circular sectors).
+    static std::pair<double, std::array<double, 2>>
+    area_inside_circle(const ParameterPolygon &polygon, const double R);
 
     /// Set the faces of both sides (global lists, the same on every rank).
     void
@@ -146,12 +182,33 @@ namespace gyre
     std::vector<InterfaceFace>   stator, rotor;
     std::vector<MortarFace<dim>> mortars;
 
-    // 3D search structure over the stator faces (fixed).
-    unsigned int                           n_bins_theta = 1, n_bins_z = 1;
-    double                                 z_min = 0, bin_dz = 1;
-    std::vector<std::vector<unsigned int>> bins;
-    std::vector<unsigned int>              stamp;
-    unsigned int                           current_stamp = 0;
+    /// A uniform grid of bins over the stator polygons of one surface
+    /// (fixed, since the stator does not move).
+    struct BinGrid
+    {
+      bool                                   periodic = false; // in the first coordinate, 2π
+      double                                 x0 = 0, dx = 1, y0 = 0, dy = 1;
+      int                                    nx = 1, ny = 1;
+      std::vector<std::vector<unsigned int>> bins;
+      void
+      build(const std::vector<InterfaceFace> &faces,
+            const std::vector<unsigned int>  &members,
+            const bool                        periodic);
+      template <typename F>
+      void
+      for_each_candidate(const ParameterPolygon &p, F &&f) const;
+    };
+    struct Surface
+    {
+      InterfaceSurface          kind;
+      double                    z = 0;
+      std::vector<unsigned int> stator_faces, rotor_faces;
+      BinGrid                   grid;
+    };
+    std::vector<Surface>      surfaces; // 3D: the cylinder and each disc
+    std::vector<double>       measure[2]; // of each stator / rotor face
+    std::vector<unsigned int> stamp;
+    unsigned int              current_stamp = 0;
   };
 
   /// Intersection of two convex counter-clockwise polygons (Sutherland–Hodgman).

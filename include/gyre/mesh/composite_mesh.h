@@ -48,6 +48,8 @@ namespace gyre
     unsigned int rotor_cells_around  = 256;
     unsigned int rotor_radial_cells  = 5;
     double       height              = 0.1;
+    double       rotor_bottom        = 0.03;
+    double       rotor_top           = 0.07;
     unsigned int stator_axial_cells  = 10;
     unsigned int rotor_axial_cells   = 10;
     unsigned int refinements         = 0;
