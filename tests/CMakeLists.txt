@@ -46,3 +46,7 @@ add_test(NAME prm.rotating_scalar
 add_test(NAME prm.rotating_scalar_cylinder
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_short.sh $<TARGET_FILE:gyre>
   ${CMAKE_SOURCE_DIR}/prm/rotating-scalar-cylinder.prm)
+
+# The parameter reference is itself a valid parameter file with every key.
+add_test(NAME prm.print_parameters
+  COMMAND bash -c "$<TARGET_FILE:gyre> --print-parameters > all.prm && grep -q 'set Angular velocity = 0' all.prm && grep -q 'subsection Scalar transport' all.prm && grep -q 'pattern: \\[Selection drum|annulus|cylinder|gmsh' all.prm")

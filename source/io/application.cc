@@ -1,5 +1,8 @@
 #include <deal.II/base/mpi.h>
 
+#include <boost/property_tree/ptree.hpp>
+#include <boost/property_tree/xml_parser.hpp>
+
 #include <gyre/io/application.h>
 #include <gyre/solver/passive_scalar.h>
 
@@ -92,6 +95,79 @@ namespace gyre
     }
   } // namespace
 
+  namespace
+  {
+    /// deal.II writes entry names in XML with every character other than
+    /// [a-zA-Z0-9] as _XX (hex).
+    std::string
+    demangle(const std::string &s)
+    {
+      std::string out;
+      for (std::size_t i = 0; i < s.size(); ++i)
+        if (s[i] == '_' && i + 2 < s.size() && std::isxdigit(s[i + 1]) && std::isxdigit(s[i + 2]))
+          {
+            out += static_cast<char>(std::stoi(s.substr(i + 1, 2), nullptr, 16));
+            i += 2;
+          }
+        else
+          out += s[i];
+      return out;
+    }
+
+    void
+    print_tree(const boost::property_tree::ptree &tree, const std::string &indent, std::ostream &out)
+    {
+      // Entries first, then subsections, in declaration order.
+      for (const bool entries : {true, false})
+        for (const auto &[key, node] : tree)
+          {
+            const bool is_entry = node.find("value") != node.not_found();
+            if (is_entry != entries)
+              continue;
+            if (is_entry)
+              {
+                out << indent << "set " << demangle(key) << " = "
+                    << node.get<std::string>("default_value") << "\n";
+                std::string doc = node.get<std::string>("documentation", "");
+                std::istringstream words(doc);
+                std::string        word, line;
+                while (words >> word)
+                  {
+                    if (line.size() + word.size() > 74)
+                      {
+                        out << indent << "    # " << line << "\n";
+                        line.clear();
+                      }
+                    line += (line.empty() ? "" : " ") + word;
+                  }
+                if (!line.empty())
+                  out << indent << "    # " << line << "\n";
+                out << indent << "    # pattern: " << node.get<std::string>("pattern_description")
+                    << "\n";
+              }
+            else
+              {
+                out << indent << "subsection " << demangle(key) << "\n";
+                print_tree(node, indent + "  ", out);
+                out << indent << "end\n";
+              }
+          }
+    }
+  } // namespace
+
+  void
+  print_parameter_reference(const ParameterHandler &prm, std::ostream &out)
+  {
+    std::stringstream xml;
+    prm.print_parameters(xml, static_cast<ParameterHandler::OutputStyle>(
+                                ParameterHandler::XML | ParameterHandler::KeepDeclarationOrder));
+    boost::property_tree::ptree tree;
+    boost::property_tree::read_xml(xml, tree);
+    out << "# Every parameter of Gyre with its default, its documentation and the\n"
+        << "# values it accepts. A case file sets only what differs from the defaults.\n\n";
+    print_tree(tree.get_child("ParameterHandler"), "", out);
+  }
+
   void
   declare_all_parameters(ParameterHandler &prm)
   {
@@ -140,7 +216,7 @@ namespace gyre
     if (args.size() == 1 && args[0] == "--print-parameters")
       {
         if (root)
-          prm.print_parameters(std::cout, ParameterHandler::Text);
+          print_parameter_reference(prm, std::cout);
         return 0;
       }
     unsigned int levels = 0;

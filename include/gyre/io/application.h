@@ -7,6 +7,7 @@
 
 #include <deal.II/base/parameter_handler.h>
 
+#include <ostream>
 #include <string>
 
 namespace gyre
@@ -16,6 +17,11 @@ namespace gyre
   /// Declare every parameter Gyre knows (top level and all subsections).
   void
   declare_all_parameters(ParameterHandler &prm);
+
+  /// The parameter reference: every entry with its default, documentation
+  /// and pattern, as a valid parameter file.
+  void
+  print_parameter_reference(const ParameterHandler &prm, std::ostream &out);
 
   /**
    * Read a parameter file into prm. On an unknown key, a value that does not
