@@ -33,6 +33,7 @@ set_tests_properties(mpi2.rotating_scalar_matches_serial PROPERTIES ENVIRONMENT 
 
 # Bad input: one clear message, a non-zero exit, nothing written.
 foreach(case unknown-key wrong-type out-of-range interface-outside zero-cells missing-mesh
+        zero-rotation-limit diverging
         missing-file gap)
   add_test(NAME input.${case}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/expect_error.sh $<TARGET_FILE:gyre>

@@ -32,6 +32,22 @@ namespace gyre
 
     constexpr unsigned int record_size = 1 + 1 + 3 + 2 + 1 + 2 * ParameterPolygon::capacity;
 
+    /// The exact cylinder integrals of the mortar pieces equal the flat mesh
+    /// face's only for edges along θ or along z.
+    void
+    check_aligned_with_axis(const ParameterPolygon &poly)
+    {
+      for (unsigned int i = 0; i < poly.n; ++i)
+        {
+          const auto  &a = poly.v[i], &b = poly.v[(i + 1) % poly.n];
+          const double dt = std::abs(b[0] - a[0]), dz = std::abs(b[1] - a[1]);
+          AssertThrow(dt <= 1e-10 * (dt + dz) || dz <= 1e-10 * (dt + dz),
+                      ExcMessage("an interface face on the cylinder has an edge that runs "
+                                 "neither round the axis nor along it; the sliding interface "
+                                 "needs faces whose edges are one or the other"));
+        }
+    }
+
     template <int dim>
     double
     axial_moment_density(const Point<dim> &x, const Tensor<1, dim> &n)
@@ -87,7 +103,7 @@ namespace gyre
     // interface the faces of both sides then tile the disc exactly.
     if (std::abs(ff.area_vector[dim - 1]) < (1 - 1e-10) * ff.area_vector.norm())
       return;
-    const double R = mesh.interface_radius, tol = 1e-9 * R;
+    const double R = mesh.interface_radius, tol = mesh.gap_tolerance * R;
     const std::array<unsigned int, 5> cycle{{0, 1, 3, 2, 0}};
     double                            segments = 0;
     for (unsigned int e = 0; e < 4; ++e)
@@ -167,7 +183,7 @@ namespace gyre
     const double R_j               = mesh.interface_radius;
     auto         on_interface_circle = [&](const std::vector<Point<dim>> &x) {
       for (const auto &p : x)
-        if (std::abs(std::hypot(p[0], p[1]) - R_j) > 1e-9 * R_j)
+        if (std::abs(std::hypot(p[0], p[1]) - R_j) > mesh.gap_tolerance * R_j)
           return false;
       return true;
     };
@@ -190,8 +206,11 @@ namespace gyre
                 // mesh check has made sure of that).
                 const bool on_disc = dim == 3 && !on_interface_circle(x);
                 const ParameterPolygon poly =
-                  on_disc ? SlidingInterface<dim>::disc_polygon(x, mesh.interface_radius) :
+                  on_disc ? SlidingInterface<dim>::disc_polygon(x, mesh.interface_radius,
+                                                                mesh.gap_tolerance) :
                             SlidingInterface<dim>::parameter_polygon(x);
+                if (dim == 3 && !on_disc)
+                  check_aligned_with_axis(poly);
                 const auto [v, c] = cell_geometry(cell);
                 auto      &rec    = records[static_cast<int>(p)];
                 rec.push_back(global_of(p, cell));
@@ -281,7 +300,17 @@ namespace gyre
                     continue; // counted from the other side
                   ff.cell[1] = partitioner->global_to_local(g_nb);
                 }
-              fe_face_values.reinit(cell, f);
+              // Each face is integrated from one side only, the cell with the
+              // smaller CellId, whichever rank does it, so that its two cells
+              // see exactly opposite area vectors and moments.
+              double sign = 1;
+              if (!face->at_boundary() && cell->neighbor(f)->id() < cell->id())
+                {
+                  fe_face_values.reinit(cell->neighbor(f), cell->neighbor_face_no(f));
+                  sign = -1;
+                }
+              else
+                fe_face_values.reinit(cell, f);
               double area = 0;
               for (unsigned int q = 0; q < face_quadrature.size(); ++q)
                 {
@@ -294,6 +323,8 @@ namespace gyre
                   ff.axial_moment += w * axial_moment_density(x, n);
                 }
               ff.centroid /= area;
+              ff.area_vector *= sign;
+              ff.axial_moment *= sign;
               if (dim == 3)
                 add_rim_segments(face, ff);
               if (face->at_boundary())

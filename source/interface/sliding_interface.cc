@@ -117,13 +117,13 @@ namespace gyre
             const double sp = side(p), sq = side(q);
             if (sp >= 0)
               {
-                AssertIndexRange(out.n, out.v.size());
+                AssertThrow(out.n < out.v.size(), ExcMessage("clipped polygon too large"));
                 out.v[out.n++] = p;
               }
             if ((sp >= 0) != (sq >= 0))
               {
                 const double t = sp / (sp - sq);
-                AssertIndexRange(out.n, out.v.size());
+                AssertThrow(out.n < out.v.size(), ExcMessage("clipped polygon too large"));
                 out.v[out.n++] = {{p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1])}};
               }
           }
@@ -187,7 +187,9 @@ namespace gyre
 
   template <int dim>
   ParameterPolygon
-  SlidingInterface<dim>::disc_polygon(const std::vector<Point<dim>> &x, const double R)
+  SlidingInterface<dim>::disc_polygon(const std::vector<Point<dim>> &x,
+                                      const double                   R,
+                                      const double                   relative_tolerance)
   {
     const std::vector<unsigned int> cycle =
       x.size() == 4 ? std::vector<unsigned int>{0, 1, 3, 2} : std::vector<unsigned int>{0, 1, 2};
@@ -198,7 +200,7 @@ namespace gyre
     if (q.parameter_measure(3) < 0)
       std::reverse(q.v.begin(), q.v.begin() + q.n);
     // Replace every rim chord a→b by the tangents a→t→b.
-    const double     tol = 1e-9 * R;
+    const double     tol = relative_tolerance * R;
     ParameterPolygon p;
     for (unsigned int i = 0; i < q.n; ++i)
       {
@@ -358,7 +360,7 @@ namespace gyre
     auto surface_of = [&](const InterfaceFace &f) -> Surface & {
       for (auto &surface : surfaces)
         if (surface.kind == f.surface &&
-            (f.surface == InterfaceSurface::cylinder || std::abs(surface.z - f.plane_z) <= 1e-9 * R))
+            (f.surface == InterfaceSurface::cylinder || std::abs(surface.z - f.plane_z) <= 1e-8 * R))
           return surface;
       surfaces.push_back({f.surface, f.plane_z, {}, {}, {}});
       return surfaces.back();
@@ -393,7 +395,10 @@ namespace gyre
   double
   SlidingInterface<dim>::snap_tolerance() const
   {
-    return snap_fraction * min_tangential_size() / R;
+    // Angles carry an absolute rounding error of a few ulp of 2π, whatever
+    // the size of the faces.
+    return std::max(snap_fraction * min_tangential_size() / R,
+                    16. * std::numeric_limits<double>::epsilon() * two_pi);
   }
 
   template <int dim>
@@ -573,7 +578,11 @@ namespace gyre
               p.v[k] = {{c * p.v[k][0] - sn * p.v[k][1], sn * p.v[k][0] + c * p.v[k][1]}};
           // Pieces of rounding-error size at conforming positions are
           // dropped (they carry < 1e-13 of a face).
-          const double smallest = snap_fraction * p.parameter_measure(dim);
+          const double extent   = surface.kind == InterfaceSurface::cylinder ?
+                                    two_pi * (p.y_max() - p.y_min()) :
+                                    R * std::max(p.theta_max() - p.theta_min(), p.y_max() - p.y_min());
+          const double smallest = std::max(snap_fraction * p.parameter_measure(dim),
+                                           16. * std::numeric_limits<double>::epsilon() * extent);
           ++current_stamp;
           surface.grid.for_each_candidate(p, [&](const std::vector<unsigned int> &bin) {
             for (const unsigned int is : bin)

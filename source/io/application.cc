@@ -256,6 +256,8 @@ namespace gyre
       }
     catch (const std::exception &e)
       {
+        // Input, mesh and solver errors are raised on every rank alike; rank
+        // 0 reports them.
         if (root)
           std::cerr << "gyre: error: " << message_of(e) << std::endl;
         return 1;

@@ -544,6 +544,7 @@ namespace gyre
   {
     const unsigned int scale = 1u << p.refinements;
     mesh.interface_radius    = p.interface_radius;
+    mesh.gap_tolerance       = p.gap_tolerance;
     Triangulation<dim> stator, rotor;
     if (p.type == "gmsh")
       {

@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <memory>
 #include <sstream>
 
 namespace gyre
@@ -39,7 +40,43 @@ namespace gyre
       return o.str();
     }
 
-    const std::string point_pattern = "[-+0-9.eE]+(, *[-+0-9.eE]+){1,2}";
+    /// Run f on rank 0 only (file output); if it fails there, every rank
+    /// throws the same error, so that no rank is left waiting.
+    template <typename F>
+    void
+    on_root_collectively(const MPI_Comm comm, F &&f)
+    {
+      std::string error;
+      if (Utilities::MPI::this_mpi_process(comm) == 0)
+        try
+          {
+            f();
+          }
+        catch (const std::exception &e)
+          {
+            error = e.what();
+            if (error.empty())
+              error = "output failed";
+          }
+      error = Utilities::MPI::broadcast(comm, error, 0);
+      AssertThrow(error.empty(), ExcMessage(error));
+    }
+
+    /// Puts the rotor's vertices at the current angle for as long as it lives.
+    template <int dim>
+    struct RotorAtCurrentAngle
+    {
+      explicit RotorAtCurrentAngle(FiniteVolumeSpace<dim> &space)
+        : space(space)
+      {
+        space.place_rotor_vertices(true);
+      }
+      ~RotorAtCurrentAngle()
+      {
+        space.place_rotor_vertices(false);
+      }
+      FiniteVolumeSpace<dim> &space;
+    };
   } // namespace
 
   void
@@ -183,6 +220,9 @@ namespace gyre
     progress_interval = prm.get_double("Progress interval");
     prm.leave_subsection();
     AssertThrow(cfl > 0, ExcMessage("'CFL' in subsection Time must be positive"));
+    AssertThrow(rotation_limit > 0,
+                ExcMessage("'Rotation limit' in subsection Time must be positive"));
+    AssertThrow(max_dt > 0, ExcMessage("'Maximum time step' in subsection Time must be positive"));
     AssertThrow(blob_width > 0, ExcMessage("'Blob width' must be positive"));
   }
 
@@ -272,6 +312,26 @@ namespace gyre
     add(space.interior_faces, fluxes.interior);
     add(space.boundary_faces, fluxes.boundary);
     add(space.mortar_faces, fluxes.mortar);
+    // The explicit scheme is also bounded by diffusion: Δt Σ_f κ α_f / V
+    // ≤ CFL/2, with α = |S|²/(S·d) the two-point coefficient.
+    double diffusive_rate = 0;
+    if (parameters.integrator == "explicit" && parameters.diffusivity > 0)
+      {
+        std::vector<double> d(space.n_owned(), 0.);
+        for (const auto *faces : {&space.interior_faces, &space.mortar_faces})
+          for (const auto &f : *faces)
+            {
+              const double alpha =
+                parameters.diffusivity * f.area_vector.norm_square() /
+                (f.area_vector * (space.centroid[f.cell[1]] - space.centroid[f.cell[0]]));
+              for (const unsigned int c : f.cell)
+                if (c < space.n_owned())
+                  d[c] += alpha;
+            }
+        for (unsigned int i = 0; i < space.n_owned(); ++i)
+          diffusive_rate = std::max(diffusive_rate, 2. * d[i] / space.volume[i]);
+      }
+    diffusive_rate = Utilities::MPI::max(diffusive_rate, comm);
     double rate = 0;
     for (unsigned int i = 0; i < space.n_owned(); ++i)
       rate = std::max(rate, out[i] / space.volume[i]);
@@ -284,6 +344,11 @@ namespace gyre
       {
         dt      = dt_cfl;
         binding = "cfl";
+      }
+    if (diffusive_rate > 0 && parameters.cfl / diffusive_rate < dt)
+      {
+        dt      = parameters.cfl / diffusive_rate;
+        binding = "diffusion";
       }
     const double omega_max = motion.max_abs_omega(t, t + dt);
     if (omega_max > 0)
@@ -391,7 +456,21 @@ namespace gyre
         x[g]         = solution.local_element(i);
         b[g]         = rhs.local_element(i);
       }
-    solver.solve(matrix, x, b, ilu);
+    x.compress(VectorOperation::insert);
+    b.compress(VectorOperation::insert);
+    try
+      {
+        solver.solve(matrix, x, b, ilu);
+      }
+    catch (const SolverControl::NoConvergence &e)
+      {
+        AssertThrow(false,
+                    ExcMessage("the implicit solve did not converge at t = " +
+                               std::to_string(t + dt) + " s: residual " +
+                               std::to_string(e.last_residual) + " after " +
+                               std::to_string(e.last_step) +
+                               " iterations (Linear solver/Tolerance, Maximum iterations)"));
+      }
     for (unsigned int i = 0; i < space.n_owned(); ++i)
       u.local_element(i) = x[space.get_partitioner()->local_to_global(i)];
     u.update_ghost_values();
@@ -414,8 +493,9 @@ namespace gyre
               values[cell->active_cell_index()] = u.local_element(space.local_index(p, cell));
               rank[cell->active_cell_index()]   = Utilities::MPI::this_mpi_process(comm);
             }
+        std::unique_ptr<RotorAtCurrentAngle<dim>> at_angle;
         if (p == Part::rotor)
-          space.place_rotor_vertices(true);
+          at_angle = std::make_unique<RotorAtCurrentAngle<dim>>(space);
         DataOut<dim> data_out;
         data_out.attach_triangulation(dh.get_triangulation());
         data_out.add_data_vector(values, "scalar", DataOut<dim>::type_cell_data);
@@ -426,11 +506,8 @@ namespace gyre
         data_out.set_flags(flags);
         files.push_back(data_out.write_vtu_with_pvtu_record(
           dir, p == Part::stator ? "stator" : "rotor", output_count, comm, 4));
-        if (p == Part::rotor)
-          space.place_rotor_vertices(false);
       }
-    if (Utilities::MPI::this_mpi_process(comm) == 0)
-      pvd.add(t, files, dir + "solution.pvd");
+    on_root_collectively(comm, [&]() { pvd.add(t, files, dir + "solution.pvd"); });
     ++output_count;
   }
 
@@ -459,20 +536,17 @@ namespace gyre
     summary.n_cells = space.n_global();
 
     // Everything the input decides has been checked: now touch the disk.
-    const bool root = Utilities::MPI::this_mpi_process(comm) == 0;
     CsvMonitor monitor;
-    if (root)
-      {
-        std::filesystem::create_directories(parameters.output_directory);
-        if (echo)
-          {
-            std::ofstream out(parameters.output_directory + "/parameters.prm");
-            echo->print_parameters(out, ParameterHandler::ShortPRM);
-          }
-        monitor.open(parameters.output_directory + "/monitor.csv",
-                     {"step", "time", "dt", "mass", "min", "max", "rotor_angle"});
-      }
-    MPI_Barrier(comm);
+    on_root_collectively(comm, [&]() {
+      std::filesystem::create_directories(parameters.output_directory);
+      if (echo)
+        {
+          std::ofstream out(parameters.output_directory + "/parameters.prm");
+          echo->print_parameters(out, ParameterHandler::ShortPRM);
+        }
+      monitor.open(parameters.output_directory + "/monitor.csv",
+                   {"step", "time", "dt", "mass", "min", "max", "rotor_angle"});
+    });
 
     auto mass_min_max = [&]() {
       double m = 0, lo = std::numeric_limits<double>::max(), hi = -lo;
@@ -488,6 +562,8 @@ namespace gyre
     };
     auto mmm             = mass_min_max();
     summary.initial_mass = mmm[0];
+    const double data_range =
+      std::max({std::abs(mmm[1]), std::abs(mmm[2]), std::abs(parameters.inflow_value), 1e-300});
     monitor.row({0., 0., 0., mmm[0], mmm[1], mmm[2], 0.});
 
     pcout << "Gyre passive scalar, " << dim << "D: " << mesh.stator.n_global_active_cells()
@@ -516,6 +592,8 @@ namespace gyre
           TimerOutput::Scope scope(timer, "fluxes and time step");
           compute_face_fluxes(t);
           dt = choose_time_step(t, binding);
+          AssertThrow(dt > 0 && std::isfinite(dt),
+                      ExcMessage("no positive time step at t = " + std::to_string(t) + " s"));
         }
         {
           TimerOutput::Scope scope(timer, parameters.integrator == "explicit" ?
@@ -531,10 +609,15 @@ namespace gyre
         dt_sum += dt;
 
         mmm = mass_min_max();
-        AssertThrow(std::isfinite(mmm[0]) && std::isfinite(mmm[1]) && std::isfinite(mmm[2]),
-                    ExcMessage("the scalar is no longer finite at step " + std::to_string(step) +
-                               ", t = " + std::to_string(t) +
-                               " s; the last good output is in " + parameters.output_directory));
+        // Transport cannot create a range far beyond the data's: beyond
+        // 1000 times it the run is diverging.
+        const bool bounded = std::max(std::abs(mmm[1]), std::abs(mmm[2])) <= 1e3 * data_range;
+        AssertThrow(std::isfinite(mmm[0]) && std::isfinite(mmm[1]) && std::isfinite(mmm[2]) &&
+                      bounded,
+                    ExcMessage("the scalar is diverging at step " + std::to_string(step) +
+                               ", t = " + std::to_string(t) + " s (min " +
+                               std::to_string(mmm[1]) + ", max " + std::to_string(mmm[2]) +
+                               "); the last good output is in " + parameters.output_directory));
         summary.max_relative_mass_change =
           std::max(summary.max_relative_mass_change,
                    std::abs(mmm[0] - summary.initial_mass) /

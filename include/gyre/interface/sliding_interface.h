@@ -120,7 +120,9 @@ namespace gyre
     /// Map a face on a disc z = const of radius R to its (x, y) polygon with
     /// circular rim (see InterfaceFace::polygon).
     static ParameterPolygon
-    disc_polygon(const std::vector<Point<dim>> &face_vertices, const double R);
+    disc_polygon(const std::vector<Point<dim>> &face_vertices,
+                 const double                   R,
+                 const double                   relative_tolerance = 1e-8);
 
     /// Area of polygon ∩ {r ≤ R} and its centroid (exact: triangles and
     /// circular sectors).

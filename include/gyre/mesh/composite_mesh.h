@@ -75,6 +75,9 @@ namespace gyre
     parallel::distributed::Triangulation<dim> stator;
     parallel::distributed::Triangulation<dim> rotor;
     double                                    interface_radius = 0;
+    /// Distance from the interface surface, relative to its radius, below
+    /// which a vertex is on it (MeshParameters::gap_tolerance).
+    double gap_tolerance = 1e-8;
 
     const parallel::distributed::Triangulation<dim> &
     part(const Part p) const
