@@ -237,6 +237,19 @@ namespace gyre
     matrix.compress(VectorOperation::add);
   }
 
+  template <int dim>
+  void
+  ScalarOperators<dim>::assemble_laplacian(const double                    coefficient,
+                                           TrilinosWrappers::SparseMatrix &matrix) const
+  {
+    FaceFluxes none;
+    none.interior.assign(space.interior_faces.size(), 0.);
+    none.boundary.assign(space.boundary_faces.size(), 0.);
+    none.mortar.assign(space.mortar_faces.size(), 0.);
+    // The implicit operator with no convection and an infinite time step.
+    assemble_implicit_matrix(none, std::numeric_limits<double>::infinity(), coefficient, matrix);
+  }
+
   template class ScalarOperators<2>;
   template class ScalarOperators<3>;
 } // namespace gyre

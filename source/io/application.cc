@@ -181,6 +181,7 @@ namespace gyre
                       "rotating-scalar: a passive scalar carried by a prescribed "
                       "solid-body rotation through the spinning rotor (V1).");
     MeshParameters::declare(prm);
+    RunParameters::declare(prm);
     PassiveScalarParameters::declare(prm);
   }
 

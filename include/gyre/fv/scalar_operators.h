@@ -109,6 +109,14 @@ namespace gyre
                              const double                     kappa,
                              TrilinosWrappers::SparseMatrix &matrix) const;
 
+    /**
+     * Matrix of the two-point Laplacian −∇·(c ∇u) over interior and mortar
+     * faces (c α_f between the two cells, α = |S|²/(S·d)); zero flux
+     * through the boundary. Symmetric positive semi-definite.
+     */
+    void
+    assemble_laplacian(const double coefficient, TrilinosWrappers::SparseMatrix &matrix) const;
+
   private:
     template <typename Visitor>
     void

@@ -14,6 +14,7 @@
 #include <gyre/mesh/composite_mesh.h>
 #include <gyre/io/pvd_writer.h>
 #include <gyre/mesh/rotor_motion.h>
+#include <gyre/solver/run_parameters.h>
 
 #include <string>
 
@@ -21,33 +22,22 @@ namespace gyre
 {
   using namespace dealii;
 
-  /// Parameters of the passive-scalar case (subsections Rotor, Scalar
-  /// transport, Time, Linear solver, Output).
-  struct PassiveScalarParameters
+  /// Parameters of the passive-scalar case (subsection Scalar transport),
+  /// on top of the run control.
+  struct PassiveScalarParameters : RunParameters
   {
-    std::string    rotor_omega = "0";
-    double         fluid_omega = 1;
-    Point<3>       rotation_centre;
-    std::string    initial_condition = "blob";
-    Point<3>       blob_centre;
-    double         blob_width    = 0.02;
-    double         uniform_value = 1;
-    double         diffusivity   = 0;
-    std::string    reconstruction = "solu";
-    double         inflow_value   = 0;
-    std::string    integrator     = "explicit";
-    double         end_time       = 1;
-    unsigned int   max_steps      = 0;
-    double         cfl            = 0.5;
-    double         rotation_limit = 1;
-    double         max_dt         = 1e100;
-    double         solver_tolerance = 1e-14;
-    unsigned int   solver_max_iterations = 1000;
-    std::string    output_directory = "output";
-    double         output_interval  = 0;
-    bool           write_vtu        = true;
-    double         progress_interval = 5;
+    double      fluid_omega = 1;
+    Point<3>    rotation_centre;
+    std::string initial_condition = "blob";
+    Point<3>    blob_centre;
+    double      blob_width     = 0.02;
+    double      uniform_value  = 1;
+    double      diffusivity    = 0;
+    std::string reconstruction = "solu";
+    double      inflow_value   = 0;
 
+    /// Declares subsection Scalar transport only (RunParameters::declare()
+    /// the rest).
     static void
     declare(ParameterHandler &prm);
     void

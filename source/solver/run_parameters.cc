@@ -1,0 +1,100 @@
+#include <gyre/solver/run_parameters.h>
+
+namespace gyre
+{
+  void
+  RunParameters::declare(ParameterHandler &prm)
+  {
+    prm.enter_subsection("Rotor");
+    prm.declare_entry("Angular velocity",
+                      "0",
+                      Patterns::Anything(),
+                      "Angular velocity ω of the rotor about the z axis [rad/s]: a "
+                      "number, or an expression of t such as '1.21*(1-exp(-t))'. "
+                      "0 keeps the rotor still.");
+    prm.leave_subsection();
+
+    prm.enter_subsection("Time");
+    prm.declare_entry("Integrator",
+                      "explicit",
+                      Patterns::Selection("explicit|implicit"),
+                      "explicit: two-stage SSP Runge–Kutta (Heun), the mesh at "
+                      "t_n for the first stage and at t_n+1 for the second. "
+                      "implicit: backward Euler, first-order upwind and two-point "
+                      "diffusion in the matrix, the SOLU and non-orthogonal "
+                      "corrections deferred (Trilinos GMRES + ILU).");
+    prm.declare_entry("End time", "1", Patterns::Double(0), "[s]");
+    prm.declare_entry("Maximum steps",
+                      "0",
+                      Patterns::Integer(0),
+                      "Stop after this many steps (0: no limit).");
+    prm.declare_entry("CFL",
+                      "0.5",
+                      Patterns::Double(0),
+                      "Largest Courant number Δt Σ_out F/V on the mesh-relative fluxes.");
+    prm.declare_entry("Rotation limit",
+                      "1",
+                      Patterns::Double(0),
+                      "Largest ω R_j Δt / s_j: the rotor turns by at most this "
+                      "fraction of the smallest interface face per step.");
+    prm.declare_entry("Maximum time step", "1e100", Patterns::Double(0), "[s]");
+    prm.leave_subsection();
+
+    prm.enter_subsection("Linear solver");
+    prm.declare_entry("Tolerance",
+                      "1e-14",
+                      Patterns::Double(0),
+                      "Relative residual of the implicit solve. The mass balance "
+                      "of the implicit scheme is exact only to this tolerance.");
+    prm.declare_entry("Maximum iterations", "1000", Patterns::Integer(1), "");
+    prm.leave_subsection();
+
+    prm.enter_subsection("Output");
+    prm.declare_entry("Directory",
+                      "output",
+                      Patterns::Anything(),
+                      "Folder of the results: solution.pvd (stator and rotor VTU "
+                      "series, each drawn at its position), monitor.csv, "
+                      "parameters.prm.");
+    prm.declare_entry("Interval",
+                      "0",
+                      Patterns::Double(0),
+                      "Time between VTU outputs [s]; 0: the first and last only.");
+    prm.declare_entry("Write VTU", "true", Patterns::Bool(), "");
+    prm.declare_entry("Progress interval",
+                      "5",
+                      Patterns::Double(0),
+                      "Wall-clock seconds between progress lines.");
+    prm.leave_subsection();
+  }
+
+  void
+  RunParameters::parse(ParameterHandler &prm)
+  {
+    prm.enter_subsection("Rotor");
+    rotor_omega = prm.get("Angular velocity");
+    prm.leave_subsection();
+    prm.enter_subsection("Time");
+    integrator     = prm.get("Integrator");
+    end_time       = prm.get_double("End time");
+    max_steps      = prm.get_integer("Maximum steps");
+    cfl            = prm.get_double("CFL");
+    rotation_limit = prm.get_double("Rotation limit");
+    max_dt         = prm.get_double("Maximum time step");
+    prm.leave_subsection();
+    prm.enter_subsection("Linear solver");
+    solver_tolerance      = prm.get_double("Tolerance");
+    solver_max_iterations = prm.get_integer("Maximum iterations");
+    prm.leave_subsection();
+    prm.enter_subsection("Output");
+    output_directory  = prm.get("Directory");
+    output_interval   = prm.get_double("Interval");
+    write_vtu         = prm.get_bool("Write VTU");
+    progress_interval = prm.get_double("Progress interval");
+    prm.leave_subsection();
+    AssertThrow(cfl > 0, ExcMessage("'CFL' in subsection Time must be positive"));
+    AssertThrow(rotation_limit > 0,
+                ExcMessage("'Rotation limit' in subsection Time must be positive"));
+    AssertThrow(max_dt > 0, ExcMessage("'Maximum time step' in subsection Time must be positive"));
+  }
+} // namespace gyre
