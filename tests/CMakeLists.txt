@@ -6,7 +6,8 @@ add_executable(unit_tests
   sliding_interface_test.cc
   rotor_motion_test.cc
   mesh_test.cc
-  transport_test.cc)
+  transport_test.cc
+  couette_test.cc)
 target_link_libraries(unit_tests gyre_lib GTest::gtest)
 deal_ii_setup_target(unit_tests)
 target_compile_definitions(unit_tests PRIVATE GYRE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/prm")
@@ -18,18 +19,24 @@ add_test(NAME unit.geometry
   COMMAND unit_tests --gtest_filter=SlidingInterface*:ClipPolygon*:RotorMotion*:CompositeMesh*)
 # Transport through the spinning rotor: conservation, GCL, exactness, order.
 add_test(NAME unit.transport COMMAND unit_tests --gtest_filter=PassiveScalar*:ScalarOperators*:FiniteVolumeSpace*)
+# Incompressible flow: Couette by sliding wall and by rotor/stator.
+add_test(NAME unit.couette COMMAND unit_tests --gtest_filter=Couette*)
 # The same invariants with the mesh split over two ranks.
 add_test(NAME mpi2.unit
   COMMAND ${MPIEXEC_EXECUTABLE} -np 2 $<TARGET_FILE:unit_tests>
   --gtest_filter=CompositeMesh*:ScalarOperators*:FiniteVolumeSpace*:PassiveScalar.mass*:PassiveScalar.uniform*:PassiveScalar.short*)
 
-set_tests_properties(unit.geometry unit.transport mpi2.unit PROPERTIES ENVIRONMENT "${MPI_ENV}")
+set_tests_properties(unit.geometry unit.transport unit.couette mpi2.unit PROPERTIES ENVIRONMENT "${MPI_ENV}")
 
 # The gyre executable: the mass series of 2 ranks equals the serial one.
 add_test(NAME mpi2.rotating_scalar_matches_serial
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compare_serial_parallel.sh
   $<TARGET_FILE:gyre> ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/prm/mpi-scalar.prm)
 set_tests_properties(mpi2.rotating_scalar_matches_serial PROPERTIES ENVIRONMENT "${MPI_ENV}")
+add_test(NAME mpi2.couette_rotor_stator_matches_serial
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compare_serial_parallel.sh
+  $<TARGET_FILE:gyre> ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/prm/mpi-couette.prm 1e-8 1e-13)
+set_tests_properties(mpi2.couette_rotor_stator_matches_serial PROPERTIES ENVIRONMENT "${MPI_ENV}")
 
 # Bad input: one clear message, a non-zero exit, nothing written.
 foreach(case unknown-key wrong-type out-of-range interface-outside zero-cells missing-mesh

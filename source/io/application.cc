@@ -4,6 +4,7 @@
 #include <boost/property_tree/xml_parser.hpp>
 
 #include <gyre/io/application.h>
+#include <gyre/solver/incompressible_flow.h>
 #include <gyre/solver/passive_scalar.h>
 
 #include <cctype>
@@ -44,6 +45,16 @@ namespace gyre
     int
     run_case(ParameterHandler &prm, const MPI_Comm comm)
     {
+      if (prm.get("Case") == "incompressible-flow")
+        {
+          MeshParameters mp;
+          FlowParameters fp;
+          mp.parse(prm);
+          fp.parse(prm);
+          IncompressibleFlowProblem<dim> problem(mp, fp, comm);
+          problem.run(&prm);
+          return 0;
+        }
       MeshParameters          mp;
       PassiveScalarParameters p;
       mp.parse(prm);
@@ -177,12 +188,15 @@ namespace gyre
                       "Space dimension of the case (2 or 3).");
     prm.declare_entry("Case",
                       "rotating-scalar",
-                      Patterns::Selection("rotating-scalar"),
+                      Patterns::Selection("rotating-scalar|incompressible-flow"),
                       "rotating-scalar: a passive scalar carried by a prescribed "
-                      "solid-body rotation through the spinning rotor (V1).");
+                      "solid-body rotation through the spinning rotor (V1). "
+                      "incompressible-flow: one incompressible phase, pressure-based "
+                      "fractional step (subsection Flow).");
     MeshParameters::declare(prm);
     RunParameters::declare(prm);
     PassiveScalarParameters::declare(prm);
+    FlowParameters::declare(prm);
   }
 
   void

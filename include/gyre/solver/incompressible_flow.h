@@ -1,0 +1,135 @@
+/**
+ * @file
+ * Pressure-based incompressible flow on the composite mesh (one phase of
+ * volume fraction 1): the fractional step of design §3 — implicit momentum
+ * prediction, rotation of the rotor and rebuild of the interface, pressure
+ * equation from volumetric continuity of the mesh-relative fluxes, flux and
+ * velocity correction.
+ */
+#ifndef gyre_solver_incompressible_flow_h
+#define gyre_solver_incompressible_flow_h
+
+#include <deal.II/base/conditional_ostream.h>
+#include <deal.II/base/parameter_handler.h>
+
+#include <gyre/fv/scalar_operators.h>
+#include <gyre/io/pvd_writer.h>
+#include <gyre/mesh/composite_mesh.h>
+#include <gyre/mesh/rotor_motion.h>
+#include <gyre/solver/run_parameters.h>
+
+#include <map>
+#include <string>
+
+namespace gyre
+{
+  using namespace dealii;
+
+  /// What a boundary id is.
+  enum class FlowBoundary
+  {
+    wall,        ///< no slip relative to its part (a rotor wall turns with the rotor)
+    moving_wall, ///< tangential velocity ω e_z × x, ω the rotor's: the sliding wall
+    symmetry,    ///< no normal velocity, no shear
+    outlet       ///< pressure 0, zero normal gradient of the velocity
+  };
+
+  /// Parameters of subsection Flow, on top of the run control.
+  struct FlowParameters : RunParameters
+  {
+    std::string                                  method    = "rotor-stator";
+    double                                       density   = 1.2;
+    double                                       viscosity = 1.85e-5;
+    std::map<types::boundary_id, FlowBoundary>   boundaries;
+    std::string                                  reconstruction = "solu";
+    double                                       pressure_tolerance = 1e-12;
+    std::string                                  exact_solution = "none";
+
+    /// Declares subsection Flow only.
+    static void
+    declare(ParameterHandler &prm);
+    void
+    parse(ParameterHandler &prm);
+  };
+
+  /// What a flow run measured.
+  struct FlowSummary
+  {
+    unsigned int n_steps = 0;
+    unsigned int n_cells = 0;
+    double       time    = 0;
+    double       mean_dt = 0;
+    /// L2 error of u_θ against the exact solution, relative to ωR of the
+    /// moving wall (< 0: no exact solution).
+    double u_theta_error = -1;
+    /// Largest |Σ_f φ_f| of a cell after the correction, relative to the
+    /// largest Σ_f |φ_f| of a cell.
+    double max_divergence = 0;
+    /// |Σ φ| over the mortar faces relative to Σ |φ| (last step).
+    double interface_net_flux = 0;
+    /// Torque on each wall boundary id about the axis [N m (per m in 2D)].
+    std::map<types::boundary_id, double> torque;
+    /// The exact torque on the inner and outer cylinder, if known.
+    double exact_torque = 0;
+    /// max |U^{n+1} − U^n| / (Δt ωR) at the end: how steady the run got.
+    double steadiness = 0;
+  };
+
+  template <int dim>
+  class IncompressibleFlowProblem
+  {
+  public:
+    IncompressibleFlowProblem(const MeshParameters &mesh_parameters,
+                              const FlowParameters &parameters,
+                              const MPI_Comm        comm);
+
+    FlowSummary
+    run(const ParameterHandler *echo = nullptr);
+
+  private:
+    double
+    mesh_omega(const double t) const;
+    double
+    wall_omega(const FvFace<dim> &face, const double t) const;
+    FlowBoundary
+    boundary_type(const types::boundary_id id) const;
+    double
+    choose_time_step(const double t, std::string &binding) const;
+    void
+    relative_fluxes(const double t, FaceFluxes &out) const;
+    void
+    refresh_moving_fluxes();
+    void
+    predict_velocity(const double t, const double dt);
+    void
+    correct(const double t_new, const double dt);
+    void
+    write_output(const double t);
+    FlowSummary
+    measure(const double t, const double dt, const std::vector<double> &u_previous) const;
+
+    MeshParameters     mesh_parameters;
+    FlowParameters     parameters;
+    MPI_Comm           comm;
+    ConditionalOStream pcout;
+
+    CompositeMesh<dim>                mesh;
+    FiniteVolumeSpace<dim>            space;
+    std::vector<ScalarOperators<dim>> velocity_operators; // one per component
+    ScalarOperators<dim>              pressure_operators;
+    RotorMotion                       motion;
+    Reconstruction                    reconstruction;
+
+    std::array<DistributedVector, dim> velocity;
+    std::array<DistributedVector, dim> velocity_old; ///< U^{n−1} (BDF2)
+    DistributedVector                  pressure; ///< kinematic: p / ρ
+    double                             previous_dt   = 0;
+    double                             projection_dt = 0; ///< Δt / a0
+    FaceFluxes                         flux;     ///< absolute volume fluxes U·S
+    double                             last_max_divergence = 0;
+    unsigned int                       output_count        = 0;
+    PvdWriter                          pvd;
+  };
+} // namespace gyre
+
+#endif

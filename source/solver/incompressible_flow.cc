@@ -1,0 +1,949 @@
+#include <deal.II/base/timer.h>
+#include <deal.II/base/utilities.h>
+#include <deal.II/lac/solver_control.h>
+#include <deal.II/lac/trilinos_precondition.h>
+#include <deal.II/lac/trilinos_solver.h>
+#include <deal.II/lac/trilinos_vector.h>
+#include <deal.II/numerics/data_out.h>
+
+#include <gyre/io/csv_monitor.h>
+#include <gyre/solver/incompressible_flow.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <memory>
+#include <sstream>
+
+namespace gyre
+{
+  namespace
+  {
+    FlowBoundary
+    boundary_from_name(const std::string &name)
+    {
+      if (name == "wall")
+        return FlowBoundary::wall;
+      if (name == "moving-wall")
+        return FlowBoundary::moving_wall;
+      if (name == "symmetry")
+        return FlowBoundary::symmetry;
+      if (name == "outlet")
+        return FlowBoundary::outlet;
+      AssertThrow(false,
+                  ExcMessage("unknown boundary type '" + name +
+                             "' in Flow/Boundary conditions: use wall, moving-wall, "
+                             "symmetry or outlet"));
+      return FlowBoundary::wall;
+    }
+
+    /// Solve with Trilinos, turning non-convergence into a message.
+    template <typename Solver, typename Preconditioner>
+    void
+    solve(const std::string                    &what,
+          const double                          t,
+          const TrilinosWrappers::SparseMatrix &matrix,
+          const DistributedVector              &rhs,
+          DistributedVector                    &solution,
+          const Preconditioner                 &preconditioner,
+          const double                          tolerance,
+          const unsigned int                    max_iterations)
+    {
+      const auto                   &part = *solution.get_partitioner();
+      TrilinosWrappers::MPI::Vector x(part.locally_owned_range(), part.get_mpi_communicator()),
+        b(part.locally_owned_range(), part.get_mpi_communicator());
+      for (unsigned int i = 0; i < part.locally_owned_size(); ++i)
+        {
+          x[part.local_to_global(i)] = solution.local_element(i);
+          b[part.local_to_global(i)] = rhs.local_element(i);
+        }
+      x.compress(VectorOperation::insert);
+      b.compress(VectorOperation::insert);
+      SolverControl control(max_iterations, std::max(tolerance * b.l2_norm(), 1e-300));
+      Solver        solver(control);
+      try
+        {
+          solver.solve(matrix, x, b, preconditioner);
+        }
+      catch (const SolverControl::NoConvergence &e)
+        {
+          AssertThrow(false,
+                      ExcMessage("the " + what + " solve did not converge at t = " +
+                                 std::to_string(t) + " s: residual " +
+                                 std::to_string(e.last_residual) + " after " +
+                                 std::to_string(e.last_step) + " iterations"));
+        }
+      for (unsigned int i = 0; i < part.locally_owned_size(); ++i)
+        solution.local_element(i) = x[part.local_to_global(i)];
+      solution.update_ghost_values();
+    }
+
+    /// Tangential velocity ω e_z × x.
+    template <int dim>
+    Tensor<1, dim>
+    rotation_velocity(const double omega, const Point<dim> &x)
+    {
+      Tensor<1, dim> w;
+      w[0] = -omega * x[1];
+      w[1] = omega * x[0];
+      return w;
+    }
+  } // namespace
+
+  void
+  FlowParameters::declare(ParameterHandler &prm)
+  {
+    prm.enter_subsection("Flow");
+    prm.declare_entry("Rotation method",
+                      "rotor-stator",
+                      Patterns::Selection("rotor-stator|sliding-wall"),
+                      "rotor-stator: the rotor mesh turns at the rotor's angular "
+                      "velocity and its walls with it. sliding-wall: no mesh "
+                      "moves; boundaries of type moving-wall have the tangential "
+                      "velocity ω e_z × x. (The rotating frame comes later.)");
+    prm.declare_entry("Density", "1.2", Patterns::Double(0), "ρ [kg/m³].");
+    prm.declare_entry("Viscosity", "1.85e-5", Patterns::Double(0), "μ [Pa s].");
+    prm.declare_entry("Boundary conditions",
+                      "0: wall, 1: wall, 2: wall, 3: wall",
+                      Patterns::Map(Patterns::Integer(0, 255),
+                                    Patterns::Selection("wall|moving-wall|symmetry|outlet")),
+                      "Type of each boundary id: wall (no slip relative to the part "
+                      "it belongs to), moving-wall (tangential velocity ω e_z × x "
+                      "with the rotor's ω: the sliding wall), symmetry, outlet "
+                      "(pressure 0). Built-in meshes: 0 outer wall, 1 inner wall, "
+                      "2 bottom, 3 top.");
+    prm.declare_entry("Reconstruction",
+                      "solu",
+                      Patterns::Selection("first-order|solu|solu-limited"),
+                      "Face values of the velocity in the convective flux.");
+    prm.declare_entry("Pressure tolerance",
+                      "1e-12",
+                      Patterns::Double(0),
+                      "Relative residual of the pressure solve (CG + AMG): the "
+                      "discrete divergence of every cell is below it.");
+    prm.declare_entry("Exact solution",
+                      "none",
+                      Patterns::Selection("none|couette"),
+                      "couette: report the error of u_θ against A r + B/r between "
+                      "the annulus walls, and the exact wall torque 4πμB.");
+    prm.leave_subsection();
+  }
+
+  void
+  FlowParameters::parse(ParameterHandler &prm)
+  {
+    RunParameters::parse(prm);
+    prm.enter_subsection("Flow");
+    method         = prm.get("Rotation method");
+    density        = prm.get_double("Density");
+    viscosity      = prm.get_double("Viscosity");
+    reconstruction = prm.get("Reconstruction");
+    pressure_tolerance = prm.get_double("Pressure tolerance");
+    exact_solution     = prm.get("Exact solution");
+    boundaries.clear();
+    for (const std::string &pair : Utilities::split_string_list(prm.get("Boundary conditions"), ','))
+      {
+        const auto parts = Utilities::split_string_list(pair, ':');
+        boundaries[Utilities::string_to_int(parts[0])] = boundary_from_name(parts[1]);
+      }
+    prm.leave_subsection();
+    AssertThrow(density > 0 && viscosity > 0,
+                ExcMessage("Flow/Density and Flow/Viscosity must be positive"));
+  }
+
+  template <int dim>
+  IncompressibleFlowProblem<dim>::IncompressibleFlowProblem(const MeshParameters &mp,
+                                                            const FlowParameters &p,
+                                                            const MPI_Comm        comm)
+    : mesh_parameters(mp)
+    , parameters(p)
+    , comm(comm)
+    , pcout(std::cout, Utilities::MPI::this_mpi_process(comm) == 0)
+    , mesh(comm)
+    , space(mesh, comm)
+    , pressure_operators(space)
+    , motion(p.rotor_omega)
+  {
+    reconstruction = p.reconstruction == "first-order" ? Reconstruction::first_order :
+                     p.reconstruction == "solu"        ? Reconstruction::solu :
+                                                         Reconstruction::solu_limited;
+    velocity_operators.reserve(dim);
+    for (unsigned int d = 0; d < dim; ++d)
+      velocity_operators.emplace_back(space);
+  }
+
+  template <int dim>
+  double
+  IncompressibleFlowProblem<dim>::mesh_omega(const double t) const
+  {
+    return parameters.method == "rotor-stator" ? motion.omega(t) : 0.;
+  }
+
+  template <int dim>
+  FlowBoundary
+  IncompressibleFlowProblem<dim>::boundary_type(const types::boundary_id id) const
+  {
+    const auto it = parameters.boundaries.find(id);
+    AssertThrow(it != parameters.boundaries.end(),
+                ExcMessage("boundary id " + std::to_string(id) +
+                           " of the mesh has no type in Flow/Boundary conditions"));
+    return it->second;
+  }
+
+  template <int dim>
+  double
+  IncompressibleFlowProblem<dim>::wall_omega(const FvFace<dim> &face, const double t) const
+  {
+    switch (boundary_type(face.boundary_id))
+      {
+        case FlowBoundary::wall:
+          return face.on_rotor ? mesh_omega(t) : 0.;
+        case FlowBoundary::moving_wall:
+          return motion.omega(t);
+        default:
+          return 0.;
+      }
+  }
+
+  template <int dim>
+  void
+  IncompressibleFlowProblem<dim>::relative_fluxes(const double t, FaceFluxes &out) const
+  {
+    // U·S − W·S with W·S = ω M_f on rotor faces and 0 on mortar faces.
+    const double w = mesh_omega(t);
+    out            = flux;
+    for (unsigned int f = 0; f < space.interior_faces.size(); ++f)
+      if (space.interior_faces[f].on_rotor)
+        out.interior[f] -= w * space.interior_faces[f].axial_moment;
+    for (unsigned int f = 0; f < space.boundary_faces.size(); ++f)
+      if (space.boundary_faces[f].on_rotor)
+        out.boundary[f] -= w * space.boundary_faces[f].axial_moment;
+  }
+
+  template <int dim>
+  double
+  IncompressibleFlowProblem<dim>::choose_time_step(const double t, std::string &binding) const
+  {
+    FaceFluxes rel;
+    relative_fluxes(t, rel);
+    std::vector<double> out(space.n_owned(), 0.);
+    auto add = [&](const std::vector<FvFace<dim>> &faces, const std::vector<double> &F) {
+      for (unsigned int f = 0; f < faces.size(); ++f)
+        {
+          const auto &c = faces[f].cell;
+          if (c[0] < space.n_owned())
+            out[c[0]] += std::max(F[f], 0.);
+          if (c[1] != FiniteVolumeSpace<dim>::invalid && c[1] < space.n_owned())
+            out[c[1]] += std::max(-F[f], 0.);
+        }
+    };
+    add(space.interior_faces, rel.interior);
+    add(space.boundary_faces, rel.boundary);
+    add(space.mortar_faces, rel.mortar);
+    // A wall sliding past its cells (relative to the mesh) will drag them
+    // along at its speed: count its speed over the cell's size too, so that
+    // a flow starting from rest does not take one huge step.
+    for (const FvFace<dim> &face : space.boundary_faces)
+      {
+        const double w = wall_omega(face, t) - (face.on_rotor ? mesh_omega(t) : 0.);
+        if (w != 0)
+          out[face.cell[0]] = std::max(out[face.cell[0]], std::abs(w) *
+                                                            std::hypot(face.centroid[0], face.centroid[1]) *
+                                                            face.area_vector.norm());
+      }
+    double rate = 0;
+    for (unsigned int i = 0; i < space.n_owned(); ++i)
+      rate = std::max(rate, out[i] / space.volume[i]);
+    rate = Utilities::MPI::max(rate, comm);
+
+    double dt = parameters.max_dt;
+    binding   = "maximum";
+    if (rate > 0 && parameters.cfl / rate < dt)
+      {
+        dt      = parameters.cfl / rate;
+        binding = "cfl";
+      }
+    const double w = parameters.method == "rotor-stator" ?
+                       motion.max_abs_omega(t, t + std::min(dt, parameters.end_time)) :
+                       0.;
+    if (w > 0)
+      {
+        const double dt_rot = parameters.rotation_limit * space.min_interface_tangential_size() /
+                              (w * space.interface_radius());
+        if (dt_rot < dt)
+          {
+            dt      = dt_rot;
+            binding = "rotation";
+          }
+      }
+    if (t + dt > parameters.end_time * (1 - 1e-12))
+      {
+        dt      = parameters.end_time - t;
+        binding = "end";
+      }
+    return dt;
+  }
+
+  template <int dim>
+  void
+  IncompressibleFlowProblem<dim>::refresh_moving_fluxes()
+  {
+    // φ = Û_f·S − Δt_p [α (P_r − P_l) + ∇P_f·k], Û = U + Δt_p ∇P: the
+    // projected flux of the current fields on the faces' new positions.
+    const double dtp = projection_dt;
+    pressure_operators.compute_gradients(pressure, false);
+    const auto &g = pressure_operators.gradients();
+    auto flux_of = [&](const FvFace<dim> &face) {
+      const unsigned int l = face.cell[0], r = face.cell[1];
+      const double       dl = (face.centroid - space.centroid[l]).norm();
+      const double       dr = (face.centroid - space.centroid[r]).norm();
+      const double       wl = dr / (dl + dr);
+      Tensor<1, dim>     u;
+      for (unsigned int d = 0; d < dim; ++d)
+        u[d] = wl * (velocity[d].local_element(l) + dtp * g[l][d]) +
+               (1 - wl) * (velocity[d].local_element(r) + dtp * g[r][d]);
+      const Tensor<1, dim> dd    = space.centroid[r] - space.centroid[l];
+      const double         alpha = face.area_vector.norm_square() / (face.area_vector * dd);
+      const Tensor<1, dim> k     = face.area_vector - alpha * dd;
+      return u * face.area_vector -
+             dtp * (alpha * (pressure.local_element(r) - pressure.local_element(l)) +
+                    0.5 * (g[l] + g[r]) * k);
+    };
+    for (unsigned int f = 0; f < space.interior_faces.size(); ++f)
+      if (space.interior_faces[f].on_rotor)
+        flux.interior[f] = flux_of(space.interior_faces[f]);
+    flux.mortar.resize(space.mortar_faces.size());
+    for (unsigned int f = 0; f < space.mortar_faces.size(); ++f)
+      flux.mortar[f] = flux_of(space.mortar_faces[f]);
+  }
+
+  template <int dim>
+  void
+  IncompressibleFlowProblem<dim>::predict_velocity(const double t, const double dt)
+  {
+    // ∂U/∂t + ∇·((U − W) ⊗ U) − ν ∇²U = −∇P with the mesh at t_n;
+    // BDF2 in time along each cell's (rigid) path, backward Euler on the
+    // first step; first-order upwind and two-point diffusion in the matrix,
+    // SOLU and the non-orthogonal part deferred. Second order in time
+    // matters on the rotor: there a steady flow is not steady in the cells,
+    // whose velocity turns at ω, and backward Euler would leave an O(ω Δt)
+    // error in the steady state.
+    const double r  = previous_dt > 0 ? dt / previous_dt : 0.;
+    const double a0 = (1 + 2 * r) / (1 + r), a1 = -(1 + r), a2 = r * r / (1 + r);
+    projection_dt   = dt / a0;
+    const double nu    = parameters.viscosity / parameters.density;
+    const unsigned int n_owned = space.n_owned();
+    FaceFluxes   rel;
+    relative_fluxes(t, rel);
+
+    TrilinosWrappers::SparseMatrix matrix;
+    velocity_operators[0].assemble_implicit_matrix(rel, projection_dt, nu, matrix);
+    const auto &part = *space.get_partitioner();
+    // Walls: the two-point diffusive flux to the wall (implicit part).
+    std::vector<double> wall_coefficient(space.boundary_faces.size(), 0.);
+    for (unsigned int f = 0; f < space.boundary_faces.size(); ++f)
+      {
+        const FvFace<dim> &face = space.boundary_faces[f];
+        const FlowBoundary type = boundary_type(face.boundary_id);
+        const Tensor<1, dim> d  = face.centroid - space.centroid[face.cell[0]];
+        const double alpha = nu * face.area_vector.norm_square() / (face.area_vector * d);
+        if (type == FlowBoundary::wall || type == FlowBoundary::moving_wall)
+          {
+            wall_coefficient[f] = alpha;
+            matrix.add(part.local_to_global(face.cell[0]), part.local_to_global(face.cell[0]), alpha);
+          }
+        else if (type == FlowBoundary::outlet)
+          matrix.add(part.local_to_global(face.cell[0]), part.local_to_global(face.cell[0]),
+                     std::min(rel.boundary[f], 0.)); // inflow of the cell's own value
+      }
+    // Convect with Σ_f φ_f (u_f − u_c): the fluxes that moved were
+    // re-evaluated and are divergence-free only to O(Δt); without the
+    // −u_c Σ_f φ_f part that residual would act as a source of momentum.
+    {
+      std::vector<double> net(n_owned, 0.);
+      for (const auto &[faces, phi] : {std::make_pair(&space.interior_faces, &rel.interior),
+                                       std::make_pair(&space.mortar_faces, &rel.mortar),
+                                       std::make_pair(&space.boundary_faces, &rel.boundary)})
+        for (unsigned int f = 0; f < faces->size(); ++f)
+          for (const int side : {0, 1})
+            {
+              const unsigned int c = (*faces)[f].cell[side];
+              if (c != FiniteVolumeSpace<dim>::invalid && c < n_owned)
+                net[c] += (side == 0 ? 1 : -1) * (*phi)[f];
+            }
+      for (unsigned int i = 0; i < n_owned; ++i)
+        matrix.add(part.local_to_global(i), part.local_to_global(i), -net[i]);
+    }
+    matrix.compress(VectorOperation::add);
+    TrilinosWrappers::PreconditionILU ilu;
+    ilu.initialize(matrix);
+
+    pressure_operators.compute_gradients(pressure, false);
+    const auto &grad_p = pressure_operators.gradients();
+    for (unsigned int d = 0; d < dim; ++d)
+      velocity_operators[d].compute_gradients(velocity[d],
+                                              reconstruction == Reconstruction::solu_limited);
+
+    std::array<DistributedVector, dim> predicted;
+    for (unsigned int d = 0; d < dim; ++d)
+      {
+        const unsigned int c = d;
+        // Ghost state on the boundary: the wall's velocity, else the cell's.
+        auto boundary_value = [&, c](types::boundary_id id, const Point<dim> &x, double u_in) {
+          const FlowBoundary type = boundary_type(id);
+          if (type == FlowBoundary::outlet || type == FlowBoundary::symmetry)
+            return u_in;
+          return 0. * x[0] + u_in; // walls carry no flux; the value is not used
+        };
+        std::vector<double> high(n_owned, 0.), low(n_owned, 0.);
+        if (reconstruction != Reconstruction::first_order)
+          {
+            velocity_operators[d].add_convective_outflow(velocity[d], rel, reconstruction,
+                                                         boundary_value, high);
+            velocity_operators[d].add_convective_outflow(velocity[d], rel,
+                                                         Reconstruction::first_order,
+                                                         boundary_value, low);
+          }
+        velocity_operators[d].add_diffusive_outflow(velocity[d], nu, false, high);
+
+        DistributedVector rhs(space.get_partitioner());
+        for (unsigned int i = 0; i < n_owned; ++i)
+          rhs.local_element(i) = -space.volume[i] / dt *
+                                   (a1 * velocity[d].local_element(i) +
+                                    a2 * velocity_old[d].local_element(i)) -
+                                 (high[i] - low[i]) - space.volume[i] * grad_p[i][d];
+        for (unsigned int f = 0; f < space.boundary_faces.size(); ++f)
+          {
+            const FvFace<dim> &face = space.boundary_faces[f];
+            const unsigned int i    = face.cell[0];
+            const FlowBoundary type = boundary_type(face.boundary_id);
+            if (type == FlowBoundary::wall || type == FlowBoundary::moving_wall)
+              rhs.local_element(i) +=
+                wall_coefficient[f] * rotation_velocity(wall_omega(face, t), face.centroid)[d];
+            else if (type == FlowBoundary::symmetry)
+              {
+                // Face value: the cell's velocity without its normal part.
+                const Tensor<1, dim> n = face.area_vector / face.area_vector.norm();
+                Tensor<1, dim>       u;
+                for (unsigned int e = 0; e < dim; ++e)
+                  u[e] = velocity[e].local_element(i);
+                const Tensor<1, dim> dd = face.centroid - space.centroid[i];
+                const double alpha = nu * face.area_vector.norm_square() / (face.area_vector * dd);
+                rhs.local_element(i) -= alpha * (u * n) * n[d];
+              }
+          }
+        predicted[d].reinit(space.get_partitioner());
+        for (unsigned int i = 0; i < n_owned; ++i)
+          predicted[d].local_element(i) = velocity[d].local_element(i);
+        solve<TrilinosWrappers::SolverGMRES>("momentum", t, matrix, rhs, predicted[d], ilu,
+                                             parameters.solver_tolerance,
+                                             parameters.solver_max_iterations);
+      }
+    // Keep U^n for the next step; remove the old pressure gradient:
+    // Û = U* + (Δt/a0) ∇P^n.
+    for (unsigned int d = 0; d < dim; ++d)
+      {
+        for (unsigned int i = 0; i < n_owned; ++i)
+          {
+            velocity_old[d].local_element(i) = velocity[d].local_element(i);
+            velocity[d].local_element(i) =
+              predicted[d].local_element(i) + projection_dt * grad_p[i][d];
+          }
+        velocity[d].update_ghost_values();
+        velocity_old[d].update_ghost_values();
+      }
+    previous_dt = dt;
+  }
+
+  template <int dim>
+  void
+  IncompressibleFlowProblem<dim>::correct(const double t_new, const double)
+  {
+    // Face fluxes of Û, with the compact pressure difference of P^{n+1}
+    // along d and the interpolated gradient of P^n along k = S − αd
+    // (Rhie–Chow): φ = Û_f·S − Δt [α (P_r − P_l) + ∇P^n_f·k].
+    const unsigned int n_owned = space.n_owned();
+    const double       dt      = projection_dt; // Δt/a0 of the time scheme
+    const auto        &grad_p  = pressure_operators.gradients(); // of P^n, ghosts included
+    auto               face_velocity = [&](const FvFace<dim> &face) {
+      const unsigned int l = face.cell[0], r = face.cell[1];
+      const double       dl = (face.centroid - space.centroid[l]).norm();
+      const double       dr = (face.centroid - space.centroid[r]).norm();
+      const double       wl = dr / (dl + dr);
+      Tensor<1, dim>     u;
+      for (unsigned int d = 0; d < dim; ++d)
+        u[d] = wl * velocity[d].local_element(l) + (1 - wl) * velocity[d].local_element(r);
+      return u;
+    };
+    auto alpha_of = [&](const FvFace<dim> &face, const Point<dim> &xl, const Point<dim> &xr) {
+      return face.area_vector.norm_square() / (face.area_vector * (xr - xl));
+    };
+
+    FaceFluxes predicted = flux;
+    std::vector<double> divergence(n_owned, 0.);
+    auto inner = [&](const std::vector<FvFace<dim>> &faces, std::vector<double> &phi) {
+      phi.resize(faces.size());
+      for (unsigned int f = 0; f < faces.size(); ++f)
+        {
+          const FvFace<dim> &face = faces[f];
+          const unsigned int l = face.cell[0], r = face.cell[1];
+          const double alpha = alpha_of(face, space.centroid[l], space.centroid[r]);
+          const Tensor<1, dim> k = face.area_vector - alpha * (space.centroid[r] - space.centroid[l]);
+          phi[f] = face_velocity(face) * face.area_vector - dt * (0.5 * (grad_p[l] + grad_p[r]) * k);
+          if (l < n_owned)
+            divergence[l] += phi[f];
+          if (r < n_owned)
+            divergence[r] -= phi[f];
+        }
+    };
+    inner(space.interior_faces, predicted.interior);
+    inner(space.mortar_faces, predicted.mortar);
+    predicted.boundary.resize(space.boundary_faces.size());
+    for (unsigned int f = 0; f < space.boundary_faces.size(); ++f)
+      {
+        const FvFace<dim> &face = space.boundary_faces[f];
+        const unsigned int i    = face.cell[0];
+        switch (boundary_type(face.boundary_id))
+          {
+            case FlowBoundary::wall:
+            case FlowBoundary::moving_wall:
+              predicted.boundary[f] = wall_omega(face, t_new) * face.axial_moment;
+              break;
+            case FlowBoundary::symmetry:
+              predicted.boundary[f] = 0;
+              break;
+            case FlowBoundary::outlet:
+              {
+                Tensor<1, dim> u;
+                for (unsigned int d = 0; d < dim; ++d)
+                  u[d] = velocity[d].local_element(i);
+                predicted.boundary[f] = u * face.area_vector;
+              }
+          }
+        divergence[i] += predicted.boundary[f];
+      }
+
+    // Pressure: L P = −div φ̂ with L the two-point Laplacian times Δt; the
+    // outlets hold P = 0; without an outlet one cell is pinned by a large
+    // diagonal, which leaves every other equation exact.
+    TrilinosWrappers::SparseMatrix matrix;
+    pressure_operators.assemble_laplacian(dt, matrix);
+    const auto &part       = *space.get_partitioner();
+    bool        has_outlet = false;
+    for (const auto &face : space.boundary_faces)
+      has_outlet |= boundary_type(face.boundary_id) == FlowBoundary::outlet;
+    has_outlet = Utilities::MPI::logical_or(has_outlet, comm);
+    const double pin = !has_outlet && part.in_local_range(0) ? matrix.diag_element(0) : 0.;
+    if (pin != 0)
+      matrix.add(0, 0, pin);
+    for (const auto &face : space.boundary_faces)
+      if (boundary_type(face.boundary_id) == FlowBoundary::outlet)
+        matrix.add(part.local_to_global(face.cell[0]), part.local_to_global(face.cell[0]),
+                   dt * alpha_of(face, space.centroid[face.cell[0]], face.centroid));
+    matrix.compress(VectorOperation::add);
+
+    DistributedVector rhs(space.get_partitioner()), p_new(space.get_partitioner());
+    for (unsigned int i = 0; i < n_owned; ++i)
+      {
+        rhs.local_element(i)   = -divergence[i];
+        p_new.local_element(i) = pressure.local_element(i);
+      }
+    TrilinosWrappers::PreconditionAMG                 amg;
+    TrilinosWrappers::PreconditionAMG::AdditionalData amg_data;
+    amg_data.elliptic = true;
+    amg.initialize(matrix, amg_data);
+    solve<TrilinosWrappers::SolverCG>("pressure", t_new, matrix, rhs, p_new, amg,
+                                      parameters.pressure_tolerance,
+                                      parameters.solver_max_iterations);
+
+    // Corrected fluxes, then the velocity.
+    auto correct_inner = [&](const std::vector<FvFace<dim>> &faces, const std::vector<double> &phi,
+                             std::vector<double> &out) {
+      out.resize(faces.size());
+      for (unsigned int f = 0; f < faces.size(); ++f)
+        {
+          const FvFace<dim> &face = faces[f];
+          const unsigned int l = face.cell[0], r = face.cell[1];
+          out[f] = phi[f] - dt * alpha_of(face, space.centroid[l], space.centroid[r]) *
+                              (p_new.local_element(r) - p_new.local_element(l));
+        }
+    };
+    correct_inner(space.interior_faces, predicted.interior, flux.interior);
+    correct_inner(space.mortar_faces, predicted.mortar, flux.mortar);
+    flux.boundary = predicted.boundary;
+    for (unsigned int f = 0; f < space.boundary_faces.size(); ++f)
+      {
+        const FvFace<dim> &face = space.boundary_faces[f];
+        if (boundary_type(face.boundary_id) == FlowBoundary::outlet)
+          flux.boundary[f] += dt * alpha_of(face, space.centroid[face.cell[0]], face.centroid) *
+                              p_new.local_element(face.cell[0]);
+      }
+
+    // Divergence after the correction, relative to the largest gross flux.
+    std::vector<double> net(n_owned, 0.), gross(n_owned, 0.);
+    for (const auto &[faces, phi] :
+         {std::make_pair(&space.interior_faces, &flux.interior),
+          std::make_pair(&space.mortar_faces, &flux.mortar),
+          std::make_pair(&space.boundary_faces, &flux.boundary)})
+      for (unsigned int f = 0; f < faces->size(); ++f)
+        for (const int side : {0, 1})
+          {
+            const unsigned int c = (*faces)[f].cell[side];
+            if (c != FiniteVolumeSpace<dim>::invalid && c < n_owned)
+              {
+                net[c] += (side == 0 ? 1 : -1) * (*phi)[f];
+                gross[c] += std::abs((*phi)[f]);
+              }
+          }
+    double worst = 0, scale = 0;
+    for (unsigned int i = 0; i < n_owned; ++i)
+      {
+        worst = std::max(worst, std::abs(net[i]));
+        scale = std::max(scale, gross[i]);
+      }
+    worst = Utilities::MPI::max(worst, comm);
+    scale = Utilities::MPI::max(scale, comm);
+    last_max_divergence = scale > 0 ? worst / scale : 0;
+
+    pressure = p_new;
+    pressure.update_ghost_values();
+    pressure_operators.compute_gradients(pressure, false);
+    const auto &grad_new = pressure_operators.gradients();
+    for (unsigned int d = 0; d < dim; ++d)
+      {
+        for (unsigned int i = 0; i < n_owned; ++i)
+          velocity[d].local_element(i) -= dt * grad_new[i][d];
+        velocity[d].update_ghost_values();
+      }
+  }
+
+  template <int dim>
+  FlowSummary
+  IncompressibleFlowProblem<dim>::measure(const double               t,
+                                          const double               dt,
+                                          const std::vector<double> &u_previous) const
+  {
+    FlowSummary  s;
+    const double mu = parameters.viscosity;
+    // Wall torques: force on the wall ρν α_w (U_c − U_w) at the face centroid.
+    for (const auto &[id, type] : parameters.boundaries)
+      if (type == FlowBoundary::wall || type == FlowBoundary::moving_wall)
+        s.torque[id] = 0;
+    for (const FvFace<dim> &face : space.boundary_faces)
+      {
+        const FlowBoundary type = boundary_type(face.boundary_id);
+        if (type != FlowBoundary::wall && type != FlowBoundary::moving_wall)
+          continue;
+        const unsigned int   i = face.cell[0];
+        const Tensor<1, dim> d = face.centroid - space.centroid[i];
+        const double alpha = mu * face.area_vector.norm_square() / (face.area_vector * d);
+        // Rigid rotation carries no stress, so the traction is that of the
+        // velocity relative to the wall's rigid rotation, which vanishes on
+        // the wall: take that rotation at the cell's centroid.
+        const Tensor<1, dim> w = rotation_velocity(wall_omega(face, t), space.centroid[i]);
+        Tensor<1, dim>       force;
+        for (unsigned int e = 0; e < dim; ++e)
+          force[e] = alpha * (velocity[e].local_element(i) - w[e]);
+        s.torque[face.boundary_id] += face.centroid[0] * force[1] - face.centroid[1] * force[0];
+      }
+    for (auto &[id, torque] : s.torque)
+      torque = Utilities::MPI::sum(torque, comm);
+
+    // Couette: u_θ = A r + B/r between the walls r = R1 (id 1) and R2 (id 0).
+    double       reference_speed = 0;
+    const double R1 = mesh_parameters.inner_radius, R2 = mesh_parameters.outer_radius;
+    if (parameters.exact_solution == "couette")
+      {
+        auto omega_of_wall = [&](const types::boundary_id id, const bool on_rotor) {
+          const FlowBoundary type = boundary_type(id);
+          if (type == FlowBoundary::moving_wall)
+            return motion.omega(t);
+          if (type == FlowBoundary::wall && on_rotor)
+            return mesh_omega(t);
+          return 0.;
+        };
+        const bool   rotor_out = mesh_parameters.rotor_outside;
+        const double w1 = omega_of_wall(BoundaryIds::inner_wall, !rotor_out);
+        const double w2 = omega_of_wall(BoundaryIds::outer_wall, rotor_out);
+        const double A = (w2 * R2 * R2 - w1 * R1 * R1) / (R2 * R2 - R1 * R1);
+        const double B = (w1 - w2) * R1 * R1 * R2 * R2 / (R2 * R2 - R1 * R1);
+        reference_speed = std::max(std::abs(w1) * R1, std::abs(w2) * R2);
+        double e = 0, v = 0;
+        for (unsigned int i = 0; i < space.n_owned(); ++i)
+          {
+            const Point<dim> &x = space.centroid[i];
+            const double      r = std::hypot(x[0], x[1]);
+            const double u_theta = (-x[1] * velocity[0].local_element(i) +
+                                    x[0] * velocity[1].local_element(i)) / r;
+            e += space.volume[i] * std::pow(u_theta - (A * r + B / r), 2);
+            v += space.volume[i];
+          }
+        e = Utilities::MPI::sum(e, comm);
+        v = Utilities::MPI::sum(v, comm);
+        s.u_theta_error = std::sqrt(e / v) / std::max(reference_speed, 1e-300);
+        s.exact_torque  = 4 * numbers::PI * mu * std::abs(B) * (dim == 3 ? mesh_parameters.height : 1.);
+      }
+    if (reference_speed == 0)
+      reference_speed = std::max(std::abs(motion.omega(t)) * mesh_parameters.outer_radius, 1e-300);
+    // Steadiness in polar components (u_r, u_θ, rest): a rotor cell moving
+    // through a steady field sees its Cartesian components turn.
+    double change = 0;
+    auto   polar  = [&](const unsigned int i, const auto &component) {
+      const Point<dim> &x = space.centroid[i];
+      const double      r = std::max(std::hypot(x[0], x[1]), 1e-300);
+      Tensor<1, dim>    p;
+      p[0] = (x[0] * component(0) + x[1] * component(1)) / r;
+      p[1] = (-x[1] * component(0) + x[0] * component(1)) / r;
+      for (unsigned int d = 2; d < dim; ++d)
+        p[d] = component(d);
+      return p;
+    };
+    for (unsigned int i = 0; i < space.n_owned(); ++i)
+      {
+        const Tensor<1, dim> now =
+          polar(i, [&](const unsigned int d) { return velocity[d].local_element(i); });
+        Tensor<1, dim> before;
+        for (unsigned int d = 0; d < dim; ++d)
+          before[d] = u_previous[d * space.n_owned() + i];
+        change = std::max(change, (now - before).norm());
+      }
+    s.steadiness = dt > 0 ? Utilities::MPI::max(change, comm) / (dt * reference_speed) : 0;
+
+    double net = 0, gross = 0;
+    for (unsigned int f = 0; f < space.mortar_faces.size(); ++f)
+      if (space.mortar_faces[f].cell[0] < space.n_owned())
+        {
+          net += flux.mortar[f];
+          gross += std::abs(flux.mortar[f]);
+        }
+    net   = Utilities::MPI::sum(net, comm);
+    gross = Utilities::MPI::sum(gross, comm);
+    s.interface_net_flux = gross > 0 ? std::abs(net) / gross : 0;
+    s.max_divergence     = last_max_divergence;
+    return s;
+  }
+
+  template <int dim>
+  void
+  IncompressibleFlowProblem<dim>::write_output(const double t)
+  {
+    const std::string        dir = parameters.output_directory + "/";
+    std::vector<std::string> files;
+    for (const Part p : {Part::stator, Part::rotor})
+      {
+        const auto                 &dh = space.dof_handler(p);
+        const unsigned int          n  = dh.get_triangulation().n_active_cells();
+        std::vector<Vector<double>> fields(dim + 2, Vector<double>(n));
+        for (const auto &cell : dh.active_cell_iterators())
+          if (cell->is_locally_owned())
+            {
+              const unsigned int i = space.local_index(p, cell), c = cell->active_cell_index();
+              const Point<dim>  &x = space.centroid[i];
+              for (unsigned int d = 0; d < dim; ++d)
+                fields[d][c] = velocity[d].local_element(i);
+              fields[dim][c] = parameters.density * pressure.local_element(i);
+              fields[dim + 1][c] =
+                (-x[1] * velocity[0].local_element(i) + x[0] * velocity[1].local_element(i)) /
+                std::max(std::hypot(x[0], x[1]), 1e-300);
+            }
+        struct Guard
+        {
+          FiniteVolumeSpace<dim> &space;
+          bool                    active;
+          ~Guard()
+          {
+            if (active)
+              space.place_rotor_vertices(false);
+          }
+        } guard{space, p == Part::rotor};
+        if (guard.active)
+          space.place_rotor_vertices(true);
+        DataOut<dim> data_out;
+        data_out.attach_triangulation(dh.get_triangulation());
+        const char *names[] = {"u_x", "u_y", "u_z"};
+        for (unsigned int d = 0; d < dim; ++d)
+          data_out.add_data_vector(fields[d], names[d], DataOut<dim>::type_cell_data);
+        data_out.add_data_vector(fields[dim], "pressure", DataOut<dim>::type_cell_data);
+        data_out.add_data_vector(fields[dim + 1], "u_theta", DataOut<dim>::type_cell_data);
+        data_out.build_patches();
+        DataOutBase::VtkFlags flags;
+        flags.time = t;
+        data_out.set_flags(flags);
+        files.push_back(data_out.write_vtu_with_pvtu_record(
+          dir, p == Part::stator ? "stator" : "rotor", output_count, comm, 4));
+      }
+    if (Utilities::MPI::this_mpi_process(comm) == 0)
+      pvd.add(t, files, dir + "solution.pvd");
+    ++output_count;
+  }
+
+  template <int dim>
+  FlowSummary
+  IncompressibleFlowProblem<dim>::run(const ParameterHandler *echo)
+  {
+    TimerOutput timer(comm, pcout, TimerOutput::summary, TimerOutput::wall_times);
+    {
+      TimerOutput::Scope scope(timer, "setup");
+      build_composite_mesh(mesh_parameters, mesh);
+      space.setup();
+      for (auto &ops : velocity_operators)
+        ops.reinit();
+      pressure_operators.reinit();
+    }
+    for (const auto &face : space.boundary_faces)
+      boundary_type(face.boundary_id); // every boundary id must have a type
+    for (auto &v : velocity)
+      space.initialize_vector(v);
+    for (auto &v : velocity_old)
+      space.initialize_vector(v);
+    space.initialize_vector(pressure);
+    flux.interior.assign(space.interior_faces.size(), 0.);
+    flux.boundary.assign(space.boundary_faces.size(), 0.);
+    flux.mortar.assign(space.mortar_faces.size(), 0.);
+
+    CsvMonitor monitor;
+    std::vector<std::string> columns = {"step", "time", "dt", "max_divergence",
+                                        "interface_net_flux", "steadiness"};
+    for (const auto &[id, type] : parameters.boundaries)
+      if (type == FlowBoundary::wall || type == FlowBoundary::moving_wall)
+        columns.push_back("torque_" + std::to_string(id));
+    if (parameters.exact_solution == "couette")
+      columns.push_back("u_theta_error");
+    if (Utilities::MPI::this_mpi_process(comm) == 0)
+      {
+        std::filesystem::create_directories(parameters.output_directory);
+        if (echo)
+          {
+            std::ofstream out(parameters.output_directory + "/parameters.prm");
+            echo->print_parameters(out, ParameterHandler::ShortPRM);
+          }
+        monitor.open(parameters.output_directory + "/monitor.csv", columns);
+      }
+    pcout << "Gyre incompressible flow (" << parameters.method << "), " << dim
+          << "D: " << mesh.stator.n_global_active_cells() << " stator + "
+          << mesh.rotor.n_global_active_cells() << " rotor cells, "
+          << Utilities::MPI::n_mpi_processes(comm) << " rank(s)\n";
+    if (parameters.write_vtu)
+      write_output(0.);
+
+    double       t = 0, next_output = parameters.output_interval, dt_sum = 0;
+    unsigned int step = 0;
+    FlowSummary  summary;
+    const auto   wall_start    = std::chrono::steady_clock::now();
+    auto         last_progress = wall_start;
+    std::vector<double> previous(dim * space.n_owned());
+    while (t < parameters.end_time * (1 - 1e-14) &&
+           (parameters.max_steps == 0 || step < parameters.max_steps))
+      {
+        std::string binding;
+        const double dt = choose_time_step(t, binding);
+        AssertThrow(dt > 0 && std::isfinite(dt),
+                    ExcMessage("no positive time step at t = " + std::to_string(t) + " s"));
+        // Polar components at the cells' positions before the step.
+        for (unsigned int i = 0; i < space.n_owned(); ++i)
+          {
+            const Point<dim> &x = space.centroid[i];
+            const double      r = std::max(std::hypot(x[0], x[1]), 1e-300);
+            const double ux = velocity[0].local_element(i), uy = velocity[1].local_element(i);
+            previous[i]                  = (x[0] * ux + x[1] * uy) / r;
+            previous[space.n_owned() + i] = (-x[1] * ux + x[0] * uy) / r;
+            for (unsigned int d = 2; d < dim; ++d)
+              previous[d * space.n_owned() + i] = velocity[d].local_element(i);
+          }
+        // The rotor is turned first, so that the whole step — prediction and
+        // correction — sees the geometry of t_{n+1}, the time level of its
+        // unknowns; the fluxes through the faces that moved are then
+        // re-evaluated there. (Predicting on the geometry of t_n leaves an
+        // O(ω Δt) lag in the steady state of a rotor.)
+        {
+          TimerOutput::Scope scope(timer, "rotation + interface rebuild");
+          const double theta = motion.advance_to(t + dt);
+          if (parameters.method == "rotor-stator")
+            {
+              space.set_rotor_angle(theta);
+              refresh_moving_fluxes();
+            }
+        }
+        {
+          TimerOutput::Scope scope(timer, "prediction");
+          predict_velocity(t + dt, dt);
+        }
+        {
+          TimerOutput::Scope scope(timer, "pressure + correction");
+          correct(t + dt, dt);
+        }
+        t = motion.time();
+        ++step;
+        dt_sum += dt;
+        summary = measure(t, dt, previous);
+        {
+          double worst = 0;
+          for (unsigned int d = 0; d < dim; ++d)
+            for (unsigned int i = 0; i < space.n_owned(); ++i)
+              if (!std::isfinite(velocity[d].local_element(i)) ||
+                  !std::isfinite(pressure.local_element(i)))
+                worst = 1;
+          AssertThrow(Utilities::MPI::max(worst, comm) == 0,
+                      ExcMessage("the flow is no longer finite at step " + std::to_string(step) +
+                                 ", t = " + std::to_string(t) + " s; the last good output is in " +
+                                 parameters.output_directory));
+        }
+        std::vector<double> row = {double(step), t, dt, summary.max_divergence,
+                                   summary.interface_net_flux, summary.steadiness};
+        for (const auto &[id, torque] : summary.torque)
+          row.push_back(torque);
+        if (parameters.exact_solution == "couette")
+          row.push_back(summary.u_theta_error);
+        monitor.row(row);
+
+        const bool last = !(t < parameters.end_time * (1 - 1e-14) &&
+                            (parameters.max_steps == 0 || step < parameters.max_steps));
+        if (parameters.write_vtu &&
+            (last || (parameters.output_interval > 0 && t >= next_output * (1 - 1e-12))))
+          {
+            TimerOutput::Scope scope(timer, "output");
+            write_output(t);
+            while (next_output <= t * (1 + 1e-12) && parameters.output_interval > 0)
+              next_output += parameters.output_interval;
+          }
+        const auto now = std::chrono::steady_clock::now();
+        if (last || std::chrono::duration<double>(now - last_progress).count() >=
+                      parameters.progress_interval)
+          {
+            last_progress        = now;
+            const double elapsed = std::chrono::duration<double>(now - wall_start).count();
+            const double done    = std::max(t / parameters.end_time,
+                                         parameters.max_steps ? double(step) / parameters.max_steps : 0.);
+            pcout << "step " << std::setw(6) << step << "  t = " << std::setw(10)
+                  << std::setprecision(5) << t << " s  dt = " << std::setw(10) << dt << " s ("
+                  << binding << ")  " << std::setw(5) << std::setprecision(3) << 100 * done
+                  << " %  ETA " << std::setprecision(0) << std::fixed
+                  << (done > 0 ? elapsed * (1 - done) / done : 0.) << " s" << std::defaultfloat
+                  << std::setprecision(3) << "  div " << summary.max_divergence << "  steady "
+                  << summary.steadiness;
+            if (summary.u_theta_error >= 0)
+              pcout << "  u_theta error " << summary.u_theta_error;
+            pcout << std::setprecision(6) << std::endl;
+          }
+      }
+    summary.n_steps = step;
+    summary.time    = t;
+    summary.mean_dt = step ? dt_sum / step : 0;
+    summary.n_cells = space.n_global();
+    for (const auto &[id, torque] : summary.torque)
+      pcout << "torque on boundary " << id << ": " << torque << " N m"
+            << (dim == 2 ? "/m" : "")
+            << (summary.exact_torque > 0 ?
+                  " (exact " + std::to_string(summary.exact_torque) + ", relative error " +
+                    std::to_string(std::abs(std::abs(torque) - summary.exact_torque) /
+                                   summary.exact_torque) + ")" :
+                  std::string())
+            << "\n";
+    return summary;
+  }
+
+  template class IncompressibleFlowProblem<2>;
+  template class IncompressibleFlowProblem<3>;
+} // namespace gyre
