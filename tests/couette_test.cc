@@ -59,50 +59,72 @@ namespace
   }
 } // namespace
 
-TEST(Couette, sliding_wall_converges_at_second_order_with_exact_torque)
+void
+expect_second_order_with_exact_torque(const std::string &method)
 {
   std::vector<FlowSummary> runs;
   for (unsigned int level = 0; level < 3; ++level)
     {
-      IncompressibleFlowProblem<2> problem(annulus(level), couette("sliding-wall", 1.), MPI_COMM_WORLD);
+      IncompressibleFlowProblem<2> problem(annulus(level), couette(method, 1.), MPI_COMM_WORLD);
       runs.push_back(problem.run());
     }
-  std::cout << "\n  cells  steps  u_theta L2 error  order  torque error inner  outer\n";
+  std::cout << "\n" << method << ", CFL 1:\n"
+            << "  cells  steps  u_theta L2 error  order  torque error inner     outer"
+               "  divergence  net interface flux\n";
   for (unsigned int k = 0; k < runs.size(); ++k)
     {
       std::cout << std::setw(7) << runs[k].n_cells << std::setw(7) << runs[k].n_steps
                 << std::setw(18) << std::setprecision(4) << runs[k].u_theta_error << std::setw(7);
       if (k > 0)
-        std::cout << std::setprecision(3) << std::log2(runs[k - 1].u_theta_error / runs[k].u_theta_error);
+        std::cout << std::setprecision(3)
+                  << std::log2(runs[k - 1].u_theta_error / runs[k].u_theta_error);
       else
         std::cout << "-";
-      std::cout << std::setw(20) << std::setprecision(3) << torque_error(runs[k], BoundaryIds::inner_wall)
-                << std::setw(10) << torque_error(runs[k], BoundaryIds::outer_wall) << "\n";
+      std::cout << std::setw(20) << std::setprecision(3)
+                << torque_error(runs[k], BoundaryIds::inner_wall) << std::setw(10)
+                << torque_error(runs[k], BoundaryIds::outer_wall) << std::setw(12)
+                << runs[k].max_divergence << std::setw(20) << runs[k].interface_net_flux << "\n";
     }
   for (unsigned int k = 1; k < runs.size(); ++k)
-    EXPECT_GE(std::log2(runs[k - 1].u_theta_error / runs[k].u_theta_error), 1.8);
-  EXPECT_LE(torque_error(runs.back(), BoundaryIds::inner_wall), 0.01);
-  EXPECT_LE(torque_error(runs.back(), BoundaryIds::outer_wall), 0.01);
+    EXPECT_GE(std::log2(runs[k - 1].u_theta_error / runs[k].u_theta_error), 1.8) << method;
+  EXPECT_LE(torque_error(runs.back(), BoundaryIds::inner_wall), 0.01) << method;
+  EXPECT_LE(torque_error(runs.back(), BoundaryIds::outer_wall), 0.01) << method;
   for (const auto &s : runs)
-    EXPECT_LE(s.max_divergence, 1e-12);
+    {
+      // Every cell, those next to mortar faces included, is divergence-free
+      // to the pressure tolerance; the interface passes no net volume.
+      EXPECT_LE(s.max_divergence, 1e-12) << method;
+      EXPECT_LE(s.interface_net_flux, 1e-12) << method;
+    }
 }
 
-TEST(Couette, rotor_stator_is_divergence_free_and_matches_the_exact_torque_at_small_steps)
+TEST(Couette, sliding_wall_converges_at_second_order_with_exact_torque)
 {
-  // The rotor (inner half of the gap) turns with the inner wall. At CFL 1/8
-  // the coupling through the moving interface reproduces the exact torque
-  // on both walls; every cell, those next to mortar faces included, is
-  // divergence-free to the pressure tolerance and the interface passes no
-  // net volume.
-  IncompressibleFlowProblem<2> problem(annulus(0), couette("rotor-stator", 0.125), MPI_COMM_WORLD);
-  const FlowSummary            s = problem.run();
-  std::cout << "rotor/stator, 448 cells, CFL 1/8: u_theta error " << s.u_theta_error
-            << ", torque errors " << torque_error(s, BoundaryIds::inner_wall) << " (inner) "
-            << torque_error(s, BoundaryIds::outer_wall) << " (outer), divergence "
-            << s.max_divergence << ", net interface flux " << s.interface_net_flux << std::endl;
-  EXPECT_LE(torque_error(s, BoundaryIds::inner_wall), 0.01);
-  EXPECT_LE(torque_error(s, BoundaryIds::outer_wall), 0.01);
-  EXPECT_LE(s.u_theta_error, 0.005);
-  EXPECT_LE(s.max_divergence, 1e-12);
-  EXPECT_LE(s.interface_net_flux, 1e-11);
+  expect_second_order_with_exact_torque("sliding-wall");
+}
+
+TEST(Couette, rotor_stator_converges_at_second_order_with_exact_torque)
+{
+  expect_second_order_with_exact_torque("rotor-stator");
+}
+
+TEST(Couette, rotor_stator_error_does_not_depend_on_the_interface_radius)
+{
+  // The same radial spacing (16 cells over the gap at this level), the
+  // interface at three radii.
+  std::vector<double> errors;
+  for (const auto &[radius, n_rotor, n_stator] :
+       {std::make_tuple(0.0625, 2u, 6u), std::make_tuple(0.075, 4u, 4u),
+        std::make_tuple(0.0875, 6u, 2u)})
+    {
+      MeshParameters m      = annulus(1);
+      m.interface_radius    = radius;
+      m.rotor_radial_cells  = n_rotor;
+      m.stator_radial_cells = n_stator;
+      IncompressibleFlowProblem<2> problem(m, couette("rotor-stator", 1.), MPI_COMM_WORLD);
+      errors.push_back(problem.run().u_theta_error);
+      std::cout << "interface at r = " << radius << " m: u_theta L2 error " << errors.back() << "\n";
+    }
+  for (const double e : errors)
+    EXPECT_NEAR(e / errors[1], 1., 0.1);
 }

@@ -288,13 +288,26 @@ namespace gyre
 
   template <int dim>
   void
-  IncompressibleFlowProblem<dim>::refresh_moving_fluxes()
+  IncompressibleFlowProblem<dim>::refresh_moving_fluxes(const double rotation)
   {
     // φ = Û_f·S − Δt_p [α (P_r − P_l) + ∇P_f·k], Û = U + Δt_p ∇P: the
     // projected flux of the current fields on the faces' new positions.
+    // A rotor cell's velocity is taken turned with the cell by the step's
+    // rotation: in a flow that is steady in either frame (axisymmetric, or
+    // steady relative to the rotor) that is its velocity at the new place;
+    // left unturned it would show a steady swirl as a spurious radial flux
+    // of O(ω Δt).
     const double dtp = projection_dt;
     pressure_operators.compute_gradients(pressure, false);
     const auto &g = pressure_operators.gradients();
+    std::vector<Tensor<1, dim>> u_carried(space.n_local());
+    for (unsigned int i = 0; i < space.n_local(); ++i)
+      {
+        for (unsigned int d = 0; d < dim; ++d)
+          u_carried[i][d] = velocity[d].local_element(i);
+        if (space.on_rotor[i])
+          u_carried[i] = RotorMotion::rotate<dim>(u_carried[i], rotation);
+      }
     auto flux_of = [&](const FvFace<dim> &face) {
       const unsigned int l = face.cell[0], r = face.cell[1];
       const double       dl = (face.centroid - space.centroid[l]).norm();
@@ -302,8 +315,7 @@ namespace gyre
       const double       wl = dr / (dl + dr);
       Tensor<1, dim>     u;
       for (unsigned int d = 0; d < dim; ++d)
-        u[d] = wl * (velocity[d].local_element(l) + dtp * g[l][d]) +
-               (1 - wl) * (velocity[d].local_element(r) + dtp * g[r][d]);
+        u[d] = wl * (u_carried[l][d] + dtp * g[l][d]) + (1 - wl) * (u_carried[r][d] + dtp * g[r][d]);
       const Tensor<1, dim> dd    = space.centroid[r] - space.centroid[l];
       const double         alpha = face.area_vector.norm_square() / (face.area_vector * dd);
       const Tensor<1, dim> k     = face.area_vector - alpha * dd;
@@ -859,11 +871,12 @@ namespace gyre
         // O(ω Δt) lag in the steady state of a rotor.)
         {
           TimerOutput::Scope scope(timer, "rotation + interface rebuild");
-          const double theta = motion.advance_to(t + dt);
+          const double theta_old = motion.angle();
+          const double theta     = motion.advance_to(t + dt);
           if (parameters.method == "rotor-stator")
             {
               space.set_rotor_angle(theta);
-              refresh_moving_fluxes();
+              refresh_moving_fluxes(theta - theta_old);
             }
         }
         {

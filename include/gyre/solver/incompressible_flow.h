@@ -98,7 +98,7 @@ namespace gyre
     void
     relative_fluxes(const double t, FaceFluxes &out) const;
     void
-    refresh_moving_fluxes();
+    refresh_moving_fluxes(const double rotation);
     void
     predict_velocity(const double t, const double dt);
     void
