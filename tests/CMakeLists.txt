@@ -20,7 +20,7 @@ add_test(NAME unit.geometry
 # Transport through the spinning rotor: conservation, GCL, exactness, order.
 add_test(NAME unit.transport COMMAND unit_tests --gtest_filter=PassiveScalar*:ScalarOperators*:FiniteVolumeSpace*)
 # Incompressible flow: Couette by sliding wall and by rotor/stator.
-add_test(NAME unit.couette COMMAND unit_tests --gtest_filter=Couette*)
+add_test(NAME unit.couette COMMAND unit_tests --gtest_filter=Couette*:SpinUp*)
 # The same invariants with the mesh split over two ranks.
 add_test(NAME mpi2.unit
   COMMAND ${MPIEXEC_EXECUTABLE} -np 2 $<TARGET_FILE:unit_tests>

@@ -95,6 +95,8 @@ expect_second_order_with_exact_torque(const std::string &method)
       // to the pressure tolerance; the interface passes no net volume.
       EXPECT_LE(s.max_divergence, 1e-12) << method;
       EXPECT_LE(s.interface_net_flux, 1e-12) << method;
+      // No step turned the rotor by more than the rotation limit allows.
+      EXPECT_LE(s.max_rotation_ratio, 1. + 1e-12) << method;
     }
 }
 
@@ -127,4 +129,48 @@ TEST(Couette, rotor_stator_error_does_not_depend_on_the_interface_radius)
     }
   for (const double e : errors)
     EXPECT_NEAR(e / errors[1], 1., 0.1);
+}
+
+TEST(SpinUp, rotor_stator_matches_sliding_wall_within_one_percent)
+{
+  // Fluid at rest in a drum R = 0.12 m whose wall starts turning at 1 rad/s;
+  // profiles at 0.1, 0.3 and 1 viscous time R²ρ/μ = 17.28 s.
+  MeshParameters m;
+  m.core_square_cells  = 24;
+  m.core_ring_cells    = 4;
+  m.rotor_cells_around = 128;
+  m.rotor_radial_cells = 3;
+  std::vector<FlowSummary> runs;
+  for (const std::string method : {"rotor-stator", "sliding-wall"})
+    {
+      FlowParameters p = couette(method, 1.);
+      p.exact_solution = "none";
+      p.end_time       = 17.28;
+      p.profile_times  = {1.728, 5.184, 17.28};
+      p.profile_bins   = 24;
+      p.boundaries     = {{BoundaryIds::outer_wall, method == "sliding-wall" ?
+                                                      FlowBoundary::moving_wall :
+                                                      FlowBoundary::wall}};
+      IncompressibleFlowProblem<2> problem(m, p, MPI_COMM_WORLD);
+      runs.push_back(problem.run());
+    }
+  ASSERT_EQ(runs[0].profiles.size(), 3u);
+  ASSERT_EQ(runs[1].profiles.size(), 3u);
+  const double omega_R = 0.12;
+  for (unsigned int k = 0; k < 3; ++k)
+    {
+      double worst = 0, largest = 0;
+      for (unsigned int b = 0; b < runs[0].profiles[k].second.size(); ++b)
+        {
+          worst = std::max(worst, std::abs(runs[0].profiles[k].second[b] -
+                                           runs[1].profiles[k].second[b]));
+          largest = std::max(largest, std::abs(runs[1].profiles[k].second[b]));
+        }
+      std::cout << "t = " << runs[0].profiles[k].first << " s: largest u_theta difference "
+                << worst / omega_R << " of omega R (largest u_theta " << largest / omega_R
+                << " of omega R)" << std::endl;
+      EXPECT_DOUBLE_EQ(runs[0].profiles[k].first, runs[1].profiles[k].first);
+      EXPECT_LE(worst, 0.01 * omega_R);
+      EXPECT_GT(largest, 0.5 * omega_R); // the wall region has spun up
+    }
 }

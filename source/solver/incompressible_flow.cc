@@ -123,6 +123,17 @@ namespace gyre
                       Patterns::Double(0),
                       "Relative residual of the pressure solve (CG + AMG): the "
                       "discrete divergence of every cell is below it.");
+    prm.declare_entry("Profile times",
+                      "",
+                      Patterns::List(Patterns::Double(0)),
+                      "Times [s] at which angle-averaged radial profiles (u_θ, u_r, "
+                      "pressure) are written to profile-t<time>.csv; the time step "
+                      "is shortened to land on them.");
+    prm.declare_entry("Profile bins",
+                      "40",
+                      Patterns::Integer(1),
+                      "Rings of equal width between the smallest and largest radius "
+                      "over which the profiles average.");
     prm.declare_entry("Exact solution",
                       "none",
                       Patterns::Selection("none|couette"),
@@ -142,6 +153,9 @@ namespace gyre
     reconstruction = prm.get("Reconstruction");
     pressure_tolerance = prm.get_double("Pressure tolerance");
     exact_solution     = prm.get("Exact solution");
+    profile_times      = Utilities::string_to_double(
+      Utilities::split_string_list(prm.get("Profile times"), ','));
+    profile_bins = prm.get_integer("Profile bins");
     boundaries.clear();
     for (const std::string &pair : Utilities::split_string_list(prm.get("Boundary conditions"), ','))
       {
@@ -278,12 +292,61 @@ namespace gyre
             binding = "rotation";
           }
       }
+    for (const double tp : parameters.profile_times)
+      if (tp > t * (1 + 1e-12) && t + dt > tp * (1 - 1e-12))
+        {
+          dt      = tp - t;
+          binding = "profile";
+          break;
+        }
     if (t + dt > parameters.end_time * (1 - 1e-12))
       {
         dt      = parameters.end_time - t;
         binding = "end";
       }
     return dt;
+  }
+
+  template <int dim>
+  void
+  IncompressibleFlowProblem<dim>::write_profile(const double t)
+  {
+    // Volume-weighted averages over rings of equal width between the
+    // smallest and largest radius of the domain.
+    const unsigned int n = parameters.profile_bins;
+    const double r0 = mesh_parameters.type == "annulus" ? mesh_parameters.inner_radius : 0.;
+    const double r1 = mesh_parameters.outer_radius;
+    std::vector<double> volume(n, 0.), ut(n, 0.), ur(n, 0.), p(n, 0.);
+    for (unsigned int i = 0; i < space.n_owned(); ++i)
+      {
+        const Point<dim> &x = space.centroid[i];
+        const double      r = std::hypot(x[0], x[1]);
+        const unsigned int k =
+          std::min<unsigned int>(n - 1, static_cast<unsigned int>((r - r0) / (r1 - r0) * n));
+        const double ux = velocity[0].local_element(i), uy = velocity[1].local_element(i);
+        const double v  = space.volume[i];
+        volume[k] += v;
+        ut[k] += v * (-x[1] * ux + x[0] * uy) / std::max(r, 1e-300);
+        ur[k] += v * (x[0] * ux + x[1] * uy) / std::max(r, 1e-300);
+        p[k] += v * parameters.density * pressure.local_element(i);
+      }
+    for (auto *a : {&volume, &ut, &ur, &p})
+      Utilities::MPI::sum(*a, comm, *a);
+    std::vector<double> mean(n, 0.);
+    for (unsigned int k = 0; k < n; ++k)
+      mean[k] = volume[k] > 0 ? ut[k] / volume[k] : 0.;
+    profiles.emplace_back(t, mean);
+    if (Utilities::MPI::this_mpi_process(comm) != 0)
+      return;
+    std::ostringstream name;
+    name << parameters.output_directory << "/profile-t" << std::fixed << std::setprecision(3) << t
+         << ".csv";
+    std::ofstream out(name.str());
+    out << "r,u_theta,u_r,pressure,volume\n" << std::setprecision(12);
+    for (unsigned int k = 0; k < n; ++k)
+      if (volume[k] > 0)
+        out << r0 + (k + 0.5) * (r1 - r0) / n << ',' << ut[k] / volume[k] << ','
+            << ur[k] / volume[k] << ',' << p[k] / volume[k] << ',' << volume[k] << '\n';
   }
 
   template <int dim>
@@ -743,11 +806,13 @@ namespace gyre
   {
     const std::string        dir = parameters.output_directory + "/";
     std::vector<std::string> files;
+    for (unsigned int d = 0; d < 2; ++d)
+      velocity_operators[d].compute_gradients(velocity[d], false);
     for (const Part p : {Part::stator, Part::rotor})
       {
         const auto                 &dh = space.dof_handler(p);
         const unsigned int          n  = dh.get_triangulation().n_active_cells();
-        std::vector<Vector<double>> fields(dim + 2, Vector<double>(n));
+        std::vector<Vector<double>> fields(dim + 3, Vector<double>(n));
         for (const auto &cell : dh.active_cell_iterators())
           if (cell->is_locally_owned())
             {
@@ -759,6 +824,8 @@ namespace gyre
               fields[dim + 1][c] =
                 (-x[1] * velocity[0].local_element(i) + x[0] * velocity[1].local_element(i)) /
                 std::max(std::hypot(x[0], x[1]), 1e-300);
+              fields[dim + 2][c] = velocity_operators[1].gradients()[i][0] -
+                                   velocity_operators[0].gradients()[i][1];
             }
         struct Guard
         {
@@ -779,6 +846,7 @@ namespace gyre
           data_out.add_data_vector(fields[d], names[d], DataOut<dim>::type_cell_data);
         data_out.add_data_vector(fields[dim], "pressure", DataOut<dim>::type_cell_data);
         data_out.add_data_vector(fields[dim + 1], "u_theta", DataOut<dim>::type_cell_data);
+        data_out.add_data_vector(fields[dim + 2], "vorticity_z", DataOut<dim>::type_cell_data);
         data_out.build_patches();
         DataOutBase::VtkFlags flags;
         flags.time = t;
@@ -816,7 +884,7 @@ namespace gyre
     flux.mortar.assign(space.mortar_faces.size(), 0.);
 
     CsvMonitor monitor;
-    std::vector<std::string> columns = {"step", "time", "dt", "max_divergence",
+    std::vector<std::string> columns = {"step", "time", "dt", "binding", "max_divergence",
                                         "interface_net_flux", "steadiness"};
     for (const auto &[id, type] : parameters.boundaries)
       if (type == FlowBoundary::wall || type == FlowBoundary::moving_wall)
@@ -843,6 +911,13 @@ namespace gyre
     double       t = 0, next_output = parameters.output_interval, dt_sum = 0;
     unsigned int step = 0;
     FlowSummary  summary;
+    double       reference_speed = 0;
+    for (const FvFace<dim> &face : space.boundary_faces)
+      reference_speed = std::max(reference_speed,
+                                 std::abs(motion.max_abs_omega(0, parameters.end_time)) *
+                                   std::hypot(face.centroid[0], face.centroid[1]));
+    reference_speed = Utilities::MPI::max(reference_speed, comm);
+    double max_rotation_ratio = 0;
     const auto   wall_start    = std::chrono::steady_clock::now();
     auto         last_progress = wall_start;
     std::vector<double> previous(dim * space.n_owned());
@@ -853,6 +928,10 @@ namespace gyre
         const double dt = choose_time_step(t, binding);
         AssertThrow(dt > 0 && std::isfinite(dt),
                     ExcMessage("no positive time step at t = " + std::to_string(t) + " s"));
+        if (parameters.method == "rotor-stator")
+          max_rotation_ratio =
+            std::max(max_rotation_ratio, motion.max_abs_omega(t, t + dt) * space.interface_radius() *
+                                           dt / space.min_interface_tangential_size());
         // Polar components at the cells' positions before the step.
         for (unsigned int i = 0; i < space.n_owned(); ++i)
           {
@@ -892,24 +971,64 @@ namespace gyre
         dt_sum += dt;
         summary = measure(t, dt, previous);
         {
-          double worst = 0;
-          for (unsigned int d = 0; d < dim; ++d)
-            for (unsigned int i = 0; i < space.n_owned(); ++i)
-              if (!std::isfinite(velocity[d].local_element(i)) ||
-                  !std::isfinite(pressure.local_element(i)))
-                worst = 1;
-          AssertThrow(Utilities::MPI::max(worst, comm) == 0,
-                      ExcMessage("the flow is no longer finite at step " + std::to_string(step) +
-                                 ", t = " + std::to_string(t) + " s; the last good output is in " +
-                                 parameters.output_directory));
+          // A speed far beyond every wall's (or not finite) means the run
+          // is diverging: say which field, where and when, and stop before
+          // anything of this step is written.
+          const double speed_scale =
+            std::max({std::abs(motion.omega(t)) * mesh_parameters.outer_radius,
+                      reference_speed, 1e-300});
+          double       worst = 0;
+          unsigned int where = 0;
+          std::string  field = "velocity";
+          for (unsigned int i = 0; i < space.n_owned(); ++i)
+            {
+              double u2 = 0;
+              for (unsigned int d = 0; d < dim; ++d)
+                u2 += std::pow(velocity[d].local_element(i), 2);
+              const double bad = std::isfinite(u2) && std::isfinite(pressure.local_element(i)) ?
+                                   std::sqrt(u2) / speed_scale :
+                                   std::numeric_limits<double>::max();
+              if (bad > worst)
+                {
+                  worst = bad;
+                  where = i;
+                  field = std::isfinite(u2) ? (std::isfinite(pressure.local_element(i)) ?
+                                                 "velocity" : "pressure") :
+                                              "velocity";
+                }
+            }
+          const double global_worst = Utilities::MPI::max(worst, comm);
+          if (global_worst > 1e3)
+            {
+              std::ostringstream what;
+              if (worst == global_worst)
+                what << "the " << field << " diverges at step " << step << ", t = " << t
+                     << " s, in the cell at (" << space.centroid[where] << ") m of the "
+                     << (space.on_rotor[where] ? "rotor" : "stator") << " (|U| = "
+                     << worst * speed_scale << " m/s); the last good output is in "
+                     << parameters.output_directory;
+              std::string message = what.str();
+              // The rank that saw it tells the others.
+              const unsigned int owner = Utilities::MPI::max(
+                worst == global_worst ? Utilities::MPI::this_mpi_process(comm) : 0u, comm);
+              message = Utilities::MPI::broadcast(comm, message, owner);
+              AssertThrow(false, ExcMessage(message));
+            }
         }
-        std::vector<double> row = {double(step), t, dt, summary.max_divergence,
+        // The limit that set Δt, as a number: 0 maximum, 1 CFL, 2 rotation,
+        // 3 profile time, 4 end time.
+        const double binding_code = binding == "maximum" ? 0 : binding == "cfl" ? 1 :
+                                    binding == "rotation" ? 2 : binding == "profile" ? 3 : 4;
+        std::vector<double> row = {double(step), t, dt, binding_code, summary.max_divergence,
                                    summary.interface_net_flux, summary.steadiness};
         for (const auto &[id, torque] : summary.torque)
           row.push_back(torque);
         if (parameters.exact_solution == "couette")
           row.push_back(summary.u_theta_error);
         monitor.row(row);
+        for (const double tp : parameters.profile_times)
+          if (std::abs(t - tp) <= 1e-9 * std::max(1., tp))
+            write_profile(t);
 
         const bool last = !(t < parameters.end_time * (1 - 1e-14) &&
                             (parameters.max_steps == 0 || step < parameters.max_steps));
@@ -941,8 +1060,10 @@ namespace gyre
             pcout << std::setprecision(6) << std::endl;
           }
       }
-    summary.n_steps = step;
-    summary.time    = t;
+    summary.max_rotation_ratio = max_rotation_ratio;
+    summary.n_steps  = step;
+    summary.time     = t;
+    summary.profiles = profiles;
     summary.mean_dt = step ? dt_sum / step : 0;
     summary.n_cells = space.n_global();
     for (const auto &[id, torque] : summary.torque)

@@ -44,6 +44,8 @@ namespace gyre
     std::string                                  reconstruction = "solu";
     double                                       pressure_tolerance = 1e-12;
     std::string                                  exact_solution = "none";
+    std::vector<double>                          profile_times;
+    unsigned int                                 profile_bins = 40;
 
     /// Declares subsection Flow only.
     static void
@@ -73,6 +75,10 @@ namespace gyre
     double exact_torque = 0;
     /// max |U^{n+1} − U^n| / (Δt ωR) at the end: how steady the run got.
     double steadiness = 0;
+    /// Largest ω R_j Δt / s_j of the run (rotor/stator).
+    double max_rotation_ratio = 0;
+    /// Angle-averaged u_θ in the profile rings at each profile time.
+    std::vector<std::pair<double, std::vector<double>>> profiles;
   };
 
   template <int dim>
@@ -105,6 +111,8 @@ namespace gyre
     correct(const double t_new, const double dt);
     void
     write_output(const double t);
+    void
+    write_profile(const double t);
     FlowSummary
     measure(const double t, const double dt, const std::vector<double> &u_previous) const;
 
@@ -128,6 +136,7 @@ namespace gyre
     FaceFluxes                         flux;     ///< absolute volume fluxes U·S
     double                             last_max_divergence = 0;
     unsigned int                       output_count        = 0;
+    std::vector<std::pair<double, std::vector<double>>> profiles;
     PvdWriter                          pvd;
   };
 } // namespace gyre
