@@ -58,3 +58,12 @@ add_test(NAME prm.rotating_scalar_cylinder
 # The parameter reference is itself a valid parameter file with every key.
 add_test(NAME prm.print_parameters
   COMMAND bash -c "$<TARGET_FILE:gyre> --print-parameters > all.prm && grep -q 'set Angular velocity = 0' all.prm && grep -q 'subsection Scalar transport' all.prm && grep -q 'pattern: \\[Selection drum|annulus|cylinder|gmsh' all.prm")
+foreach(case couette/rotor-stator couette/sliding-wall spin-up/rotor-stator)
+  string(REPLACE "/" "." name ${case})
+  add_test(NAME prm.${name}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_short.sh $<TARGET_FILE:gyre>
+    ${CMAKE_SOURCE_DIR}/prm/${case}.prm)
+endforeach()
+# gyre --convergence on a flow case prints the table with observed orders.
+add_test(NAME prm.couette_convergence_table
+  COMMAND bash -c "$<TARGET_FILE:gyre> --convergence 2 ${CMAKE_SOURCE_DIR}/prm/couette/sliding-wall.prm > table.txt && cat table.txt | sed -n '/^Convergence/,$p' && awk '$1 == 1 && $5 + 0 > 0 { found = 1; if ($6 < 1.8) exit 1 } END { exit !found }' table.txt")

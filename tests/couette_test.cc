@@ -13,14 +13,14 @@ using namespace gyre;
 namespace
 {
   MeshParameters
-  annulus(const unsigned int refinements)
+  annulus(const unsigned int refinements, const bool rotor_outside = false)
   {
     MeshParameters m;
     m.type                = "annulus";
     m.inner_radius        = 0.05;
     m.outer_radius        = 0.1;
     m.interface_radius    = 0.075;
-    m.rotor_outside       = false;
+    m.rotor_outside       = rotor_outside;
     m.rotor_cells_around  = 64;
     m.rotor_radial_cells  = 4;
     m.stator_cells_around = 48;
@@ -30,7 +30,7 @@ namespace
   }
 
   FlowParameters
-  couette(const std::string &method, const double cfl)
+  couette(const std::string &method, const double cfl, const bool outer_turns = false)
   {
     FlowParameters p;
     p.method             = method;
@@ -45,10 +45,12 @@ namespace
     p.write_vtu          = false;
     p.progress_interval  = 1e9;
     p.output_directory   = "output-couette-" + method;
-    p.boundaries         = {{BoundaryIds::outer_wall, FlowBoundary::wall},
-                            {BoundaryIds::inner_wall,
-                             method == "sliding-wall" ? FlowBoundary::moving_wall :
-                                                        FlowBoundary::wall}};
+    // The turning wall: moving-wall for the sliding wall, a wall of the
+    // rotor (which turns with it) for rotor/stator.
+    const FlowBoundary turning = method == "sliding-wall" ? FlowBoundary::moving_wall :
+                                                            FlowBoundary::wall;
+    p.boundaries = {{BoundaryIds::outer_wall, outer_turns ? turning : FlowBoundary::wall},
+                    {BoundaryIds::inner_wall, outer_turns ? FlowBoundary::wall : turning}};
     return p;
   }
 
@@ -60,15 +62,19 @@ namespace
 } // namespace
 
 void
-expect_second_order_with_exact_torque(const std::string &method)
+expect_second_order_with_exact_torque(const std::string &method,
+                                      const bool         outer_turns = false,
+                                      const unsigned int n_levels    = 3)
 {
   std::vector<FlowSummary> runs;
-  for (unsigned int level = 0; level < 3; ++level)
+  for (unsigned int level = 0; level < n_levels; ++level)
     {
-      IncompressibleFlowProblem<2> problem(annulus(level), couette(method, 1.), MPI_COMM_WORLD);
+      IncompressibleFlowProblem<2> problem(annulus(level, outer_turns),
+                                           couette(method, 1., outer_turns), MPI_COMM_WORLD);
       runs.push_back(problem.run());
     }
-  std::cout << "\n" << method << ", CFL 1:\n"
+  std::cout << "\n" << method << (outer_turns ? ", outer wall turning" : ", inner wall turning")
+            << ", CFL 1:\n"
             << "  cells  steps  u_theta L2 error  order  torque error inner     outer"
                "  divergence  net interface flux\n";
   for (unsigned int k = 0; k < runs.size(); ++k)
@@ -108,6 +114,14 @@ TEST(Couette, sliding_wall_converges_at_second_order_with_exact_torque)
 TEST(Couette, rotor_stator_converges_at_second_order_with_exact_torque)
 {
   expect_second_order_with_exact_torque("rotor-stator");
+}
+
+TEST(Couette, outer_wall_turning_converges_at_second_order_both_methods)
+{
+  // The other way round: the rotor is the outer half, next to the turning
+  // outer wall.
+  expect_second_order_with_exact_torque("sliding-wall", true, 2);
+  expect_second_order_with_exact_torque("rotor-stator", true, 2);
 }
 
 TEST(Couette, rotor_stator_error_does_not_depend_on_the_interface_radius)
@@ -173,4 +187,29 @@ TEST(SpinUp, rotor_stator_matches_sliding_wall_within_one_percent)
       EXPECT_LE(worst, 0.01 * omega_R);
       EXPECT_GT(largest, 0.5 * omega_R); // the wall region has spun up
     }
+}
+
+TEST(Couette, extruded_with_symmetry_planes_equals_the_2d_flow)
+{
+  // The 2D case extruded over 2 cells in z with symmetry planes at both
+  // ends: the 3D solver must reproduce the 2D error and torque.
+  const FlowParameters         p2 = couette("sliding-wall", 1.);
+  IncompressibleFlowProblem<2> problem2(annulus(0), p2, MPI_COMM_WORLD);
+  const FlowSummary            s2 = problem2.run();
+  MeshParameters               m  = annulus(0);
+  m.height                        = 0.01;
+  m.stator_axial_cells            = 2;
+  m.rotor_axial_cells             = 2;
+  FlowParameters p3               = p2;
+  p3.boundaries[BoundaryIds::bottom] = FlowBoundary::symmetry;
+  p3.boundaries[BoundaryIds::top]    = FlowBoundary::symmetry;
+  IncompressibleFlowProblem<3> problem3(m, p3, MPI_COMM_WORLD);
+  const FlowSummary            s3 = problem3.run();
+  std::cout << "u_theta error 2D " << s2.u_theta_error << ", 3D " << s3.u_theta_error
+            << "; inner torque error 2D " << torque_error(s2, BoundaryIds::inner_wall) << ", 3D "
+            << torque_error(s3, BoundaryIds::inner_wall) << std::endl;
+  EXPECT_NEAR(s3.u_theta_error / s2.u_theta_error, 1., 0.01);
+  EXPECT_NEAR(torque_error(s3, BoundaryIds::inner_wall), torque_error(s2, BoundaryIds::inner_wall),
+              1e-3);
+  EXPECT_LE(s3.max_divergence, 1e-12);
 }

@@ -177,7 +177,41 @@ namespace gyre
           v += fe_values.JxW(q);
           c += fe_values.JxW(q) * fe_values.quadrature_point(q);
         }
-      return std::make_pair(v, Point<dim>(c / v));
+      c /= v;
+      // A cell with a side on the interface cylinder is taken with that
+      // side circular (see add_rim_segments()): its volume gains or loses
+      // the circular segment times its height.
+      if (dim == 3)
+        {
+          double z_lo = std::numeric_limits<double>::max(), z_hi = -z_lo;
+          for (const auto w : cell->vertex_indices())
+            {
+              z_lo = std::min(z_lo, cell->vertex(w)[dim - 1]);
+              z_hi = std::max(z_hi, cell->vertex(w)[dim - 1]);
+            }
+          for (const auto f : cell->face_indices())
+            {
+              FvFace<dim> probe;
+              const auto  face = cell->face(f);
+              double      zf_lo = std::numeric_limits<double>::max(), zf_hi = -zf_lo;
+              for (const auto w : face->vertex_indices())
+                {
+                  zf_lo = std::min(zf_lo, face->vertex(w)[dim - 1]);
+                  zf_hi = std::max(zf_hi, face->vertex(w)[dim - 1]);
+                }
+              if (zf_hi - zf_lo > 1e-12 * (z_hi - z_lo))
+                continue; // not normal to the axis
+              probe.area_vector[dim - 1] = 1;
+              probe.centroid             = face->center();
+              add_rim_segments(face, probe);
+              if (probe.area_vector[dim - 1] != 1)
+                {
+                  v += (probe.area_vector[dim - 1] - 1) * (z_hi - z_lo);
+                  break; // top and bottom carry the same segment
+                }
+            }
+        }
+      return std::make_pair(v, c);
     };
 
     const double R_j               = mesh.interface_radius;

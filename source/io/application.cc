@@ -64,10 +64,75 @@ namespace gyre
       return 0;
     }
 
+    /// Flow: the u_θ error against the exact solution where there is one,
+    /// else successive differences of the wall torques.
+    template <int dim>
+    int
+    run_flow_convergence(ParameterHandler &prm, const unsigned int n_levels, const MPI_Comm comm)
+    {
+      MeshParameters mp;
+      FlowParameters fp;
+      mp.parse(prm);
+      fp.parse(prm);
+      const bool         exact = fp.exact_solution != "none";
+      std::ostringstream table;
+      table << std::setw(6) << "level" << std::setw(10) << "cells" << std::setw(8) << "steps"
+            << std::setw(13) << "mean dt" << std::setw(18)
+            << (exact ? "u_theta error" : "torque change") << std::setw(8) << "order";
+      std::vector<FlowSummary> runs;
+      for (unsigned int k = 0; k < n_levels; ++k)
+        {
+          MeshParameters m = mp;
+          FlowParameters f = fp;
+          m.refinements += k;
+          f.output_directory = fp.output_directory + "/level-" + std::to_string(m.refinements);
+          IncompressibleFlowProblem<dim> problem(m, f, comm);
+          runs.push_back(problem.run(&prm));
+        }
+      for (const auto &[id, torque] : runs[0].torque)
+        table << std::setw(14) << "torque " + std::to_string(id);
+      table << "\n";
+      auto measure = [&](const unsigned int k) {
+        if (exact)
+          return runs[k].u_theta_error;
+        double d = 0;
+        for (const auto &[id, torque] : runs[k].torque)
+          d = std::max(d, std::abs(torque - runs[k - 1].torque.at(id)));
+        return d;
+      };
+      for (unsigned int k = 0; k < runs.size(); ++k)
+        {
+          table << std::setw(6) << mp.refinements + k << std::setw(10) << runs[k].n_cells
+                << std::setw(8) << runs[k].n_steps << std::setw(13) << std::setprecision(4)
+                << runs[k].mean_dt << std::setw(18);
+          if (exact || k > 0)
+            table << measure(k);
+          else
+            table << "-";
+          table << std::setw(8);
+          if ((exact && k > 0) || k > 1)
+            table << std::setprecision(3) << std::log2(measure(k - 1) / measure(k));
+          else
+            table << "-";
+          for (const auto &[id, torque] : runs[k].torque)
+            table << std::setw(14) << std::setprecision(6) << torque;
+          table << "\n";
+        }
+      if (exact && runs.back().exact_torque > 0)
+        table << "exact torque magnitude " << runs.back().exact_torque << "\n";
+      if (Utilities::MPI::this_mpi_process(comm) == 0)
+        std::cout << "\nConvergence under refinement in space and time (Δt from the "
+                     "CFL and rotation limits):\n"
+                  << table.str() << std::flush;
+      return 0;
+    }
+
     template <int dim>
     int
     run_convergence(ParameterHandler &prm, const unsigned int n_levels, const MPI_Comm comm)
     {
+      if (prm.get("Case") == "incompressible-flow")
+        return run_flow_convergence<dim>(prm, n_levels, comm);
       MeshParameters          mp;
       PassiveScalarParameters p;
       mp.parse(prm);
