@@ -213,3 +213,22 @@ TEST(Couette, extruded_with_symmetry_planes_equals_the_2d_flow)
               1e-3);
   EXPECT_LE(s3.max_divergence, 1e-12);
 }
+
+TEST(Couette, outlet_as_outer_boundary_gives_the_zero_gradient_solution)
+{
+  // Inner wall turning, the outer boundary an outlet (p = 0, zero normal
+  // gradient of the velocity): u_θ = A r + B/r with u_θ'(R2) = 0.
+  std::vector<FlowSummary> runs;
+  for (unsigned int level = 0; level < 2; ++level)
+    {
+      FlowParameters p = couette("rotor-stator", 1.);
+      p.boundaries[BoundaryIds::outer_wall] = FlowBoundary::outlet;
+      IncompressibleFlowProblem<2> problem(annulus(level), p, MPI_COMM_WORLD);
+      runs.push_back(problem.run());
+      std::cout << "outlet, " << runs.back().n_cells << " cells: u_theta error "
+                << runs.back().u_theta_error << ", inner torque error "
+                << torque_error(runs.back(), BoundaryIds::inner_wall) << std::endl;
+    }
+  EXPECT_GE(std::log2(runs[0].u_theta_error / runs[1].u_theta_error), 1.8);
+  EXPECT_LE(torque_error(runs[1], BoundaryIds::inner_wall), 0.01);
+}

@@ -742,8 +742,15 @@ namespace gyre
         const bool   rotor_out = mesh_parameters.rotor_outside;
         const double w1 = omega_of_wall(BoundaryIds::inner_wall, !rotor_out);
         const double w2 = omega_of_wall(BoundaryIds::outer_wall, rotor_out);
-        const double A = (w2 * R2 * R2 - w1 * R1 * R1) / (R2 * R2 - R1 * R1);
-        const double B = (w1 - w2) * R1 * R1 * R2 * R2 / (R2 * R2 - R1 * R1);
+        double A = (w2 * R2 * R2 - w1 * R1 * R1) / (R2 * R2 - R1 * R1);
+        double B = (w1 - w2) * R1 * R1 * R2 * R2 / (R2 * R2 - R1 * R1);
+        // An outlet as the outer boundary: zero normal gradient of the
+        // velocity, u_θ'(R2) = A − B/R2² = 0.
+        if (boundary_type(BoundaryIds::outer_wall) == FlowBoundary::outlet)
+          {
+            B = w1 * R1 * R1 * R2 * R2 / (R1 * R1 + R2 * R2);
+            A = B / (R2 * R2);
+          }
         reference_speed = std::max(std::abs(w1) * R1, std::abs(w2) * R2);
         double e = 0, v = 0;
         for (unsigned int i = 0; i < space.n_owned(); ++i)
