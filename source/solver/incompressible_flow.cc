@@ -6,6 +6,7 @@
 #include <deal.II/lac/trilinos_vector.h>
 #include <deal.II/numerics/data_out.h>
 
+#include <gyre/io/composite_output.h>
 #include <gyre/io/csv_monitor.h>
 #include <gyre/solver/incompressible_flow.h>
 
@@ -180,9 +181,7 @@ namespace gyre
     , pressure_operators(space)
     , motion(p.rotor_omega)
   {
-    reconstruction = p.reconstruction == "first-order" ? Reconstruction::first_order :
-                     p.reconstruction == "solu"        ? Reconstruction::solu :
-                                                         Reconstruction::solu_limited;
+    reconstruction = reconstruction_from_name(p.reconstruction);
     velocity_operators.reserve(dim);
     for (unsigned int d = 0; d < dim; ++d)
       velocity_operators.emplace_back(space);
@@ -242,20 +241,8 @@ namespace gyre
   {
     FaceFluxes rel;
     relative_fluxes(t, rel);
-    std::vector<double> out(space.n_owned(), 0.);
-    auto add = [&](const std::vector<FvFace<dim>> &faces, const std::vector<double> &F) {
-      for (unsigned int f = 0; f < faces.size(); ++f)
-        {
-          const auto &c = faces[f].cell;
-          if (c[0] < space.n_owned())
-            out[c[0]] += std::max(F[f], 0.);
-          if (c[1] != FiniteVolumeSpace<dim>::invalid && c[1] < space.n_owned())
-            out[c[1]] += std::max(-F[f], 0.);
-        }
-    };
-    add(space.interior_faces, rel.interior);
-    add(space.boundary_faces, rel.boundary);
-    add(space.mortar_faces, rel.mortar);
+    std::vector<double> out;
+    cell_flux_sums(space, rel, nullptr, nullptr, &out);
     // A wall sliding past its cells (relative to the mesh) will drag them
     // along at its speed: count its speed over the cell's size too, so that
     // a flow starting from rest does not take one huge step.
@@ -437,17 +424,8 @@ namespace gyre
     // re-evaluated and are divergence-free only to O(Δt); without the
     // −u_c Σ_f φ_f part that residual would act as a source of momentum.
     {
-      std::vector<double> net(n_owned, 0.);
-      for (const auto &[faces, phi] : {std::make_pair(&space.interior_faces, &rel.interior),
-                                       std::make_pair(&space.mortar_faces, &rel.mortar),
-                                       std::make_pair(&space.boundary_faces, &rel.boundary)})
-        for (unsigned int f = 0; f < faces->size(); ++f)
-          for (const int side : {0, 1})
-            {
-              const unsigned int c = (*faces)[f].cell[side];
-              if (c != FiniteVolumeSpace<dim>::invalid && c < n_owned)
-                net[c] += (side == 0 ? 1 : -1) * (*phi)[f];
-            }
+      std::vector<double> net;
+      cell_flux_sums(space, rel, &net);
       for (unsigned int i = 0; i < n_owned; ++i)
         matrix.add(part.local_to_global(i), part.local_to_global(i), -net[i]);
     }
@@ -657,21 +635,8 @@ namespace gyre
       }
 
     // Divergence after the correction, relative to the largest gross flux.
-    std::vector<double> net(n_owned, 0.), gross(n_owned, 0.);
-    for (const auto &[faces, phi] :
-         {std::make_pair(&space.interior_faces, &flux.interior),
-          std::make_pair(&space.mortar_faces, &flux.mortar),
-          std::make_pair(&space.boundary_faces, &flux.boundary)})
-      for (unsigned int f = 0; f < faces->size(); ++f)
-        for (const int side : {0, 1})
-          {
-            const unsigned int c = (*faces)[f].cell[side];
-            if (c != FiniteVolumeSpace<dim>::invalid && c < n_owned)
-              {
-                net[c] += (side == 0 ? 1 : -1) * (*phi)[f];
-                gross[c] += std::abs((*phi)[f]);
-              }
-          }
+    std::vector<double> net, gross;
+    cell_flux_sums(space, flux, &net, &gross);
     double worst = 0, scale = 0;
     for (unsigned int i = 0; i < n_owned; ++i)
       {
@@ -811,56 +776,28 @@ namespace gyre
   void
   IncompressibleFlowProblem<dim>::write_output(const double t)
   {
-    const std::string        dir = parameters.output_directory + "/";
-    std::vector<std::string> files;
     for (unsigned int d = 0; d < 2; ++d)
       velocity_operators[d].compute_gradients(velocity[d], false);
-    for (const Part p : {Part::stator, Part::rotor})
-      {
-        const auto                 &dh = space.dof_handler(p);
-        const unsigned int          n  = dh.get_triangulation().n_active_cells();
-        std::vector<Vector<double>> fields(dim + 3, Vector<double>(n));
-        for (const auto &cell : dh.active_cell_iterators())
-          if (cell->is_locally_owned())
-            {
-              const unsigned int i = space.local_index(p, cell), c = cell->active_cell_index();
-              const Point<dim>  &x = space.centroid[i];
-              for (unsigned int d = 0; d < dim; ++d)
-                fields[d][c] = velocity[d].local_element(i);
-              fields[dim][c] = parameters.density * pressure.local_element(i);
-              fields[dim + 1][c] =
-                (-x[1] * velocity[0].local_element(i) + x[0] * velocity[1].local_element(i)) /
-                std::max(std::hypot(x[0], x[1]), 1e-300);
-              fields[dim + 2][c] = velocity_operators[1].gradients()[i][0] -
-                                   velocity_operators[0].gradients()[i][1];
-            }
-        struct Guard
-        {
-          FiniteVolumeSpace<dim> &space;
-          bool                    active;
-          ~Guard()
-          {
-            if (active)
-              space.place_rotor_vertices(false);
-          }
-        } guard{space, p == Part::rotor};
-        if (guard.active)
-          space.place_rotor_vertices(true);
-        DataOut<dim> data_out;
-        data_out.attach_triangulation(dh.get_triangulation());
-        const char *names[] = {"u_x", "u_y", "u_z"};
-        for (unsigned int d = 0; d < dim; ++d)
-          data_out.add_data_vector(fields[d], names[d], DataOut<dim>::type_cell_data);
-        data_out.add_data_vector(fields[dim], "pressure", DataOut<dim>::type_cell_data);
-        data_out.add_data_vector(fields[dim + 1], "u_theta", DataOut<dim>::type_cell_data);
-        data_out.add_data_vector(fields[dim + 2], "vorticity_z", DataOut<dim>::type_cell_data);
-        data_out.build_patches();
-        DataOutBase::VtkFlags flags;
-        flags.time = t;
-        data_out.set_flags(flags);
-        files.push_back(data_out.write_vtu_with_pvtu_record(
-          dir, p == Part::stator ? "stator" : "rotor", output_count, comm, 4));
-      }
+    const auto u_theta = [this](const unsigned int i) {
+      const Point<dim> &x = space.centroid[i];
+      return (-x[1] * velocity[0].local_element(i) + x[0] * velocity[1].local_element(i)) /
+             std::max(std::hypot(x[0], x[1]), 1e-300);
+    };
+    std::vector<CellField> fields;
+    const char            *names[] = {"u_x", "u_y", "u_z"};
+    for (unsigned int d = 0; d < dim; ++d)
+      fields.emplace_back(names[d], [this, d](const unsigned int i) {
+        return velocity[d].local_element(i);
+      });
+    fields.emplace_back("pressure", [this](const unsigned int i) {
+      return parameters.density * pressure.local_element(i);
+    });
+    fields.emplace_back("u_theta", u_theta);
+    fields.emplace_back("vorticity_z", [this](const unsigned int i) {
+      return velocity_operators[1].gradients()[i][0] - velocity_operators[0].gradients()[i][1];
+    });
+    const std::string dir   = parameters.output_directory + "/";
+    const auto        files = write_composite_vtu(space, fields, dir, output_count, t);
     if (Utilities::MPI::this_mpi_process(comm) == 0)
       pvd.add(t, files, dir + "solution.pvd");
     ++output_count;

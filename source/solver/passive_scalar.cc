@@ -5,6 +5,7 @@
 #include <deal.II/lac/trilinos_vector.h>
 #include <deal.II/numerics/data_out.h>
 
+#include <gyre/io/composite_output.h>
 #include <gyre/io/csv_monitor.h>
 #include <gyre/solver/passive_scalar.h>
 
@@ -62,21 +63,6 @@ namespace gyre
       AssertThrow(error.empty(), ExcMessage(error));
     }
 
-    /// Puts the rotor's vertices at the current angle for as long as it lives.
-    template <int dim>
-    struct RotorAtCurrentAngle
-    {
-      explicit RotorAtCurrentAngle(FiniteVolumeSpace<dim> &space)
-        : space(space)
-      {
-        space.place_rotor_vertices(true);
-      }
-      ~RotorAtCurrentAngle()
-      {
-        space.place_rotor_vertices(false);
-      }
-      FiniteVolumeSpace<dim> &space;
-    };
   } // namespace
 
   void
@@ -153,9 +139,7 @@ namespace gyre
     , operators(space)
     , motion(p.rotor_omega)
   {
-    reconstruction = p.reconstruction == "first-order" ? Reconstruction::first_order :
-                     p.reconstruction == "solu"        ? Reconstruction::solu :
-                                                         Reconstruction::solu_limited;
+    reconstruction = reconstruction_from_name(p.reconstruction);
   }
 
   template <int dim>
@@ -212,20 +196,8 @@ namespace gyre
   double
   PassiveScalarProblem<dim>::choose_time_step(const double t, std::string &binding) const
   {
-    std::vector<double> out(space.n_owned(), 0.);
-    auto                add = [&](const std::vector<FvFace<dim>> &faces, const std::vector<double> &F) {
-      for (unsigned int f = 0; f < faces.size(); ++f)
-        {
-          const auto &c = faces[f].cell;
-          if (c[0] < space.n_owned())
-            out[c[0]] += std::max(F[f], 0.);
-          if (c[1] != FiniteVolumeSpace<dim>::invalid && c[1] < space.n_owned())
-            out[c[1]] += std::max(-F[f], 0.);
-        }
-    };
-    add(space.interior_faces, fluxes.interior);
-    add(space.boundary_faces, fluxes.boundary);
-    add(space.mortar_faces, fluxes.mortar);
+    std::vector<double> out;
+    cell_flux_sums(space, fluxes, nullptr, nullptr, &out);
     // The explicit scheme is also bounded by diffusion: Δt Σ_f κ α_f / V
     // ≤ CFL/2, with α = |S|²/(S·d) the two-point coefficient.
     double diffusive_rate = 0;
@@ -394,33 +366,10 @@ namespace gyre
   void
   PassiveScalarProblem<dim>::write_output(const double t)
   {
-    const std::string        dir = parameters.output_directory + "/";
-    std::vector<std::string> files;
-    for (const Part p : {Part::stator, Part::rotor})
-      {
-        const auto    &dh = space.dof_handler(p);
-        Vector<double> values(dh.get_triangulation().n_active_cells());
-        Vector<float>  rank(dh.get_triangulation().n_active_cells());
-        for (const auto &cell : dh.active_cell_iterators())
-          if (cell->is_locally_owned())
-            {
-              values[cell->active_cell_index()] = u.local_element(space.local_index(p, cell));
-              rank[cell->active_cell_index()]   = Utilities::MPI::this_mpi_process(comm);
-            }
-        std::unique_ptr<RotorAtCurrentAngle<dim>> at_angle;
-        if (p == Part::rotor)
-          at_angle = std::make_unique<RotorAtCurrentAngle<dim>>(space);
-        DataOut<dim> data_out;
-        data_out.attach_triangulation(dh.get_triangulation());
-        data_out.add_data_vector(values, "scalar", DataOut<dim>::type_cell_data);
-        data_out.add_data_vector(rank, "rank", DataOut<dim>::type_cell_data);
-        data_out.build_patches();
-        DataOutBase::VtkFlags flags;
-        flags.time = t;
-        data_out.set_flags(flags);
-        files.push_back(data_out.write_vtu_with_pvtu_record(
-          dir, p == Part::stator ? "stator" : "rotor", output_count, comm, 4));
-      }
+    const std::string dir   = parameters.output_directory + "/";
+    const auto        files = write_composite_vtu(
+      space, {{"scalar", [this](const unsigned int i) { return u.local_element(i); }}}, dir,
+      output_count, t);
     on_root_collectively(comm, [&]() { pvd.add(t, files, dir + "solution.pvd"); });
     ++output_count;
   }

@@ -48,6 +48,50 @@ namespace gyre
     solu_limited ///< the same with the Barth–Jespersen limiter
   };
 
+  /// "first-order", "solu" or "solu-limited" (the parameter values).
+  inline Reconstruction
+  reconstruction_from_name(const std::string &name)
+  {
+    return name == "first-order" ? Reconstruction::first_order :
+           name == "solu"        ? Reconstruction::solu :
+                                   Reconstruction::solu_limited;
+  }
+
+  /**
+   * Per owned cell, from face fluxes (φ on each face from cell[0] to
+   * cell[1]): the net outflow Σ ±φ, and optionally the gross Σ |φ| and the
+   * outflow Σ max(±φ, 0) (the CFL rate times the volume).
+   */
+  template <int dim>
+  void
+  cell_flux_sums(const FiniteVolumeSpace<dim> &space,
+                 const FaceFluxes             &fluxes,
+                 std::vector<double>          *net,
+                 std::vector<double>          *gross   = nullptr,
+                 std::vector<double>          *outflow = nullptr)
+  {
+    for (auto *v : {net, gross, outflow})
+      if (v)
+        v->assign(space.n_owned(), 0.);
+    for (const auto &[faces, phi] : {std::make_pair(&space.interior_faces, &fluxes.interior),
+                                     std::make_pair(&space.mortar_faces, &fluxes.mortar),
+                                     std::make_pair(&space.boundary_faces, &fluxes.boundary)})
+      for (unsigned int f = 0; f < faces->size(); ++f)
+        for (const int side : {0, 1})
+          {
+            const unsigned int c = (*faces)[f].cell[side];
+            if (c == FiniteVolumeSpace<dim>::invalid || c >= space.n_owned())
+              continue;
+            const double out = side == 0 ? (*phi)[f] : -(*phi)[f];
+            if (net)
+              (*net)[c] += out;
+            if (gross)
+              (*gross)[c] += std::abs(out);
+            if (outflow)
+              (*outflow)[c] += std::max(out, 0.);
+          }
+  }
+
   template <int dim>
   class ScalarOperators
   {
