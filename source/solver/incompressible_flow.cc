@@ -9,6 +9,7 @@
 #include <gyre/io/composite_output.h>
 #include <gyre/io/csv_monitor.h>
 #include <gyre/solver/incompressible_flow.h>
+#include <gyre/solver/run_schedule.h>
 
 #include <chrono>
 #include <cmath>
@@ -852,8 +853,9 @@ namespace gyre
     if (parameters.write_vtu)
       write_output(0.);
 
-    double       t = 0, next_output = parameters.output_interval, dt_sum = 0;
+    double       t = 0, dt_sum = 0;
     unsigned int step = 0;
+    RunSchedule  schedule(parameters);
     FlowSummary  summary;
     double       reference_speed = 0;
     for (const FvFace<dim> &face : space.boundary_faces)
@@ -862,11 +864,8 @@ namespace gyre
                                    std::hypot(face.centroid[0], face.centroid[1]));
     reference_speed = Utilities::MPI::max(reference_speed, comm);
     double max_rotation_ratio = 0;
-    const auto   wall_start    = std::chrono::steady_clock::now();
-    auto         last_progress = wall_start;
     std::vector<double> previous(dim * space.n_owned());
-    while (t < parameters.end_time * (1 - 1e-14) &&
-           (parameters.max_steps == 0 || step < parameters.max_steps))
+    while (!schedule.finished(t, step))
       {
         std::string binding;
         const double dt = choose_time_step(t, binding);
@@ -974,31 +973,15 @@ namespace gyre
           if (std::abs(t - tp) <= 1e-9 * std::max(1., tp))
             write_profile(t);
 
-        const bool last = !(t < parameters.end_time * (1 - 1e-14) &&
-                            (parameters.max_steps == 0 || step < parameters.max_steps));
-        if (parameters.write_vtu &&
-            (last || (parameters.output_interval > 0 && t >= next_output * (1 - 1e-12))))
+        if (schedule.output_due(t, step))
           {
             TimerOutput::Scope scope(timer, "output");
             write_output(t);
-            while (next_output <= t * (1 + 1e-12) && parameters.output_interval > 0)
-              next_output += parameters.output_interval;
           }
-        const auto now = std::chrono::steady_clock::now();
-        if (last || std::chrono::duration<double>(now - last_progress).count() >=
-                      parameters.progress_interval)
+        if (schedule.progress_due(t, step))
           {
-            last_progress        = now;
-            const double elapsed = std::chrono::duration<double>(now - wall_start).count();
-            const double done    = std::max(t / parameters.end_time,
-                                         parameters.max_steps ? double(step) / parameters.max_steps : 0.);
-            pcout << "step " << std::setw(6) << step << "  t = " << std::setw(10)
-                  << std::setprecision(5) << t << " s  dt = " << std::setw(10) << dt << " s ("
-                  << binding << ")  " << std::setw(5) << std::setprecision(3) << 100 * done
-                  << " %  ETA " << std::setprecision(0) << std::fixed
-                  << (done > 0 ? elapsed * (1 - done) / done : 0.) << " s" << std::defaultfloat
-                  << std::setprecision(3) << "  div " << summary.max_divergence << "  steady "
-                  << summary.steadiness;
+            pcout << schedule.progress_line(step, t, dt, binding) << std::setprecision(3)
+                  << "  div " << summary.max_divergence << "  steady " << summary.steadiness;
             if (summary.u_theta_error >= 0)
               pcout << "  u_theta error " << summary.u_theta_error;
             pcout << std::setprecision(6) << std::endl;

@@ -8,6 +8,7 @@
 #include <gyre/io/composite_output.h>
 #include <gyre/io/csv_monitor.h>
 #include <gyre/solver/passive_scalar.h>
+#include <gyre/solver/run_schedule.h>
 
 #include <chrono>
 #include <cmath>
@@ -31,15 +32,6 @@ namespace gyre
       return p;
     }
 
-    std::string
-    format_duration(const double seconds)
-    {
-      const long        s = std::lround(seconds);
-      std::ostringstream o;
-      o << s / 3600 << ':' << std::setw(2) << std::setfill('0') << (s / 60) % 60 << ':'
-        << std::setw(2) << std::setfill('0') << s % 60;
-      return o.str();
-    }
 
     /// Run f on rank 0 only (file output); if it fails there, every rank
     /// throws the same error, so that no rank is left waiting.
@@ -441,13 +433,10 @@ namespace gyre
         write_output(0.);
       }
 
-    double       t = 0, next_output = parameters.output_interval;
+    double       t = 0, dt_sum = 0;
     unsigned int step = 0;
-    const auto   wall_start = std::chrono::steady_clock::now();
-    auto         last_progress = wall_start;
-    double       dt_sum        = 0;
-    while (t < parameters.end_time * (1 - 1e-14) &&
-           (parameters.max_steps == 0 || step < parameters.max_steps))
+    RunSchedule  schedule(parameters);
+    while (!schedule.finished(t, step))
       {
         std::string binding;
         double      dt;
@@ -492,32 +481,14 @@ namespace gyre
                       std::abs(mmm[1] - parameters.uniform_value),
                       std::abs(mmm[2] - parameters.uniform_value)});
 
-        const bool last = !(t < parameters.end_time * (1 - 1e-14) &&
-                            (parameters.max_steps == 0 || step < parameters.max_steps));
-        if (parameters.write_vtu &&
-            (last || (parameters.output_interval > 0 && t >= next_output * (1 - 1e-12))))
+        if (schedule.output_due(t, step))
           {
             TimerOutput::Scope scope(timer, "output");
             write_output(t);
-            while (next_output <= t * (1 + 1e-12) && parameters.output_interval > 0)
-              next_output += parameters.output_interval;
           }
-        const auto now = std::chrono::steady_clock::now();
-        if (last || std::chrono::duration<double>(now - last_progress).count() >=
-                      parameters.progress_interval)
-          {
-            last_progress        = now;
-            const double elapsed = std::chrono::duration<double>(now - wall_start).count();
-            double       done    = t / parameters.end_time;
-            if (parameters.max_steps > 0)
-              done = std::max(done, double(step) / parameters.max_steps);
-            pcout << "step " << std::setw(6) << step << "  t = " << std::setw(10)
-                  << std::setprecision(5) << t << " s  dt = " << std::setw(10) << dt << " s ("
-                  << binding << ")  " << std::setw(5) << std::setprecision(3) << 100 * done
-                  << " %  ETA " << format_duration(done > 0 ? elapsed * (1 - done) / done : 0)
-                  << "  mass " << std::setprecision(15) << mmm[0] << std::setprecision(6)
-                  << std::endl;
-          }
+        if (schedule.progress_due(t, step))
+          pcout << schedule.progress_line(step, t, dt, binding) << "  mass "
+                << std::setprecision(15) << mmm[0] << std::setprecision(6) << std::endl;
       }
 
     summary.n_steps    = step;
