@@ -440,6 +440,14 @@ namespace gyre
       velocity_operators[d].compute_gradients(velocity[d],
                                               reconstruction == Reconstruction::solu_limited);
 
+    std::vector<Tensor<1, dim>> guess(n_owned);
+    for (unsigned int i = 0; i < n_owned; ++i)
+      {
+        for (unsigned int d = 0; d < dim; ++d)
+          guess[i][d] = velocity[d].local_element(i);
+        if (space.on_rotor[i])
+          guess[i] = RotorMotion::rotate<dim>(guess[i], step_rotation);
+      }
     std::array<DistributedVector, dim> predicted;
     for (unsigned int d = 0; d < dim; ++d)
       {
@@ -488,9 +496,11 @@ namespace gyre
                 rhs.local_element(i) -= alpha * (u * n) * n[d];
               }
           }
+        // Initial guess: U^n, turned with the cell on the rotor (see
+        // refresh_moving_fluxes()).
         predicted[d].reinit(space.get_partitioner());
         for (unsigned int i = 0; i < n_owned; ++i)
-          predicted[d].local_element(i) = velocity[d].local_element(i);
+          predicted[d].local_element(i) = guess[i][d];
         solve<TrilinosWrappers::SolverGMRES>("momentum", t, matrix, rhs, predicted[d], ilu,
                                              parameters.solver_tolerance,
                                              parameters.solver_max_iterations);
@@ -898,7 +908,8 @@ namespace gyre
           if (parameters.method == "rotor-stator")
             {
               space.set_rotor_angle(theta);
-              refresh_moving_fluxes(theta - theta_old);
+              step_rotation = theta - theta_old;
+              refresh_moving_fluxes(step_rotation);
             }
         }
         {

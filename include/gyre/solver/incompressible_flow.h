@@ -133,6 +133,7 @@ namespace gyre
     DistributedVector                  pressure; ///< kinematic: p / ρ
     double                             previous_dt   = 0;
     double                             projection_dt = 0; ///< Δt / a0
+    double                             step_rotation = 0; ///< θ_{n+1} − θ_n
     FaceFluxes                         flux;     ///< absolute volume fluxes U·S
     double                             last_max_divergence = 0;
     unsigned int                       output_count        = 0;
