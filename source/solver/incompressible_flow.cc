@@ -501,7 +501,7 @@ namespace gyre
         predicted[d].reinit(space.get_partitioner());
         for (unsigned int i = 0; i < n_owned; ++i)
           predicted[d].local_element(i) = guess[i][d];
-        solve<TrilinosWrappers::SolverGMRES>("momentum", t, matrix, rhs, predicted[d], ilu,
+        solve<TrilinosWrappers::SolverBicgstab>("momentum", t, matrix, rhs, predicted[d], ilu,
                                              parameters.solver_tolerance,
                                              parameters.solver_max_iterations);
       }
