@@ -304,7 +304,7 @@ namespace gyre
     const unsigned int n = parameters.profile_bins;
     const double r0 = mesh_parameters.type == "annulus" ? mesh_parameters.inner_radius : 0.;
     const double r1 = mesh_parameters.outer_radius;
-    std::vector<double> volume(n, 0.), ut(n, 0.), ur(n, 0.), p(n, 0.);
+    std::vector<double> volume(n, 0.), rm(n, 0.), ut(n, 0.), ur(n, 0.), p(n, 0.);
     for (unsigned int i = 0; i < space.n_owned(); ++i)
       {
         const Point<dim> &x = space.centroid[i];
@@ -314,11 +314,12 @@ namespace gyre
         const double ux = velocity[0].local_element(i), uy = velocity[1].local_element(i);
         const double v  = space.volume[i];
         volume[k] += v;
+        rm[k] += v * r;
         ut[k] += v * (-x[1] * ux + x[0] * uy) / std::max(r, 1e-300);
         ur[k] += v * (x[0] * ux + x[1] * uy) / std::max(r, 1e-300);
         p[k] += v * parameters.density * pressure.local_element(i);
       }
-    for (auto *a : {&volume, &ut, &ur, &p})
+    for (auto *a : {&volume, &rm, &ut, &ur, &p})
       Utilities::MPI::sum(*a, comm, *a);
     std::vector<double> mean(n, 0.);
     for (unsigned int k = 0; k < n; ++k)
@@ -330,11 +331,14 @@ namespace gyre
     name << parameters.output_directory << "/profile-t" << std::fixed << std::setprecision(3) << t
          << ".csv";
     std::ofstream out(name.str());
-    out << "r,u_theta,u_r,pressure,volume\n" << std::setprecision(12);
+    // r: the volume-weighted mean radius of the cells in the ring (cells
+    // may be larger than a ring, so its mid-radius would misplace them).
+    out << "r,u_theta,u_r,pressure,volume,ring_mid_radius\n" << std::setprecision(12);
     for (unsigned int k = 0; k < n; ++k)
       if (volume[k] > 0)
-        out << r0 + (k + 0.5) * (r1 - r0) / n << ',' << ut[k] / volume[k] << ','
-            << ur[k] / volume[k] << ',' << p[k] / volume[k] << ',' << volume[k] << '\n';
+        out << rm[k] / volume[k] << ',' << ut[k] / volume[k] << ',' << ur[k] / volume[k] << ','
+            << p[k] / volume[k] << ',' << volume[k] << ',' << r0 + (k + 0.5) * (r1 - r0) / n
+            << '\n';
   }
 
   template <int dim>
