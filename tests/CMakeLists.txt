@@ -7,7 +7,8 @@ add_executable(unit_tests
   rotor_motion_test.cc
   mesh_test.cc
   transport_test.cc
-  couette_test.cc)
+  couette_test.cc
+  closures_test.cc)
 target_link_libraries(unit_tests gyre_lib GTest::gtest)
 deal_ii_setup_target(unit_tests)
 target_compile_definitions(unit_tests PRIVATE GYRE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/prm")
@@ -17,6 +18,8 @@ set(MPI_ENV "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_
 # Geometry and closures: serial, fast.
 add_test(NAME unit.geometry
   COMMAND unit_tests --gtest_filter=SlidingInterface*:ClipPolygon*:RotorMotion*:CompositeMesh*)
+# Granular closures against hand-computed values.
+add_test(NAME unit.closures COMMAND unit_tests --gtest_filter=Drag*:RadialDistribution*:Friction*:KineticTheory*)
 # Transport through the spinning rotor: conservation, GCL, exactness, order.
 add_test(NAME unit.transport COMMAND unit_tests --gtest_filter=PassiveScalar*:ScalarOperators*:FiniteVolumeSpace*)
 # Incompressible flow: Couette by sliding wall and by rotor/stator.

@@ -1,0 +1,89 @@
+/**
+ * @file
+ * Frictional stress of the packed regime, Σ^f_p = p_c I − μ_f S_p
+ * (design.md §6), with S_p = ∇U_p + ∇U_pᵀ − (2/3)(∇·U_p) I.
+ */
+#ifndef gyre_physics_friction_h
+#define gyre_physics_friction_h
+
+#include <memory>
+#include <string>
+
+namespace gyre
+{
+  struct FrictionInputs
+  {
+    double alpha_p;     ///< particle volume fraction
+    double strain_norm; ///< S_p : S_p [1/s²]
+    double q2p;         ///< particle agitation [m²/s²]
+    double d_p;         ///< diameter [m]
+  };
+
+  struct FrictionOutputs
+  {
+    double pressure;            ///< p_c [Pa]
+    double dpressure_dalpha;    ///< ∂p_c/∂α_p [Pa]
+    double viscosity;           ///< μ_f [Pa s], the coefficient of −S_p
+  };
+
+  class FrictionModel
+  {
+  public:
+    virtual ~FrictionModel() = default;
+    virtual FrictionOutputs
+    evaluate(const FrictionInputs &in) const = 0;
+    /// "srivastava-sundaresan|schaeffer|none".
+    static std::string
+    names();
+  };
+
+  /// Srivastava & Sundaresan (2003), paper Table 1:
+  /// p_c = F (α_p − α_min)^r / (α_max − α_p)^s for α_p > α_min, else 0;
+  /// μ_f = √2 sin φ p_c / √(S_p:S_p + 8 q2p / (3 d_p²)).
+  class SrivastavaSundaresanFriction : public FrictionModel
+  {
+  public:
+    SrivastavaSundaresanFriction(const double F = 0.05,
+                                 const double r = 2,
+                                 const double s = 5,
+                                 const double alpha_min = 0.5,
+                                 const double alpha_max = 0.64,
+                                 const double phi_degrees = 25);
+    FrictionOutputs
+    evaluate(const FrictionInputs &in) const override;
+
+  private:
+    double F, r, s, alpha_min, alpha_max, sin_phi;
+  };
+
+  /// Schaeffer (1987): p_c = A (α_p − α_min)^n for α_p > α_min, else 0;
+  /// μ_f = p_c sin φ / (2 √(S_p:S_p / 2)) (the second invariant of the
+  /// deviatoric strain rate), bounded by a largest viscosity.
+  class SchaefferFriction : public FrictionModel
+  {
+  public:
+    SchaefferFriction(const double A = 1e25,
+                      const double n = 10,
+                      const double alpha_min = 0.5,
+                      const double phi_degrees = 25,
+                      const double max_viscosity = 1e3);
+    FrictionOutputs
+    evaluate(const FrictionInputs &in) const override;
+
+  private:
+    double A, n, alpha_min, sin_phi, max_viscosity;
+  };
+
+  /// No friction.
+  class NoFriction : public FrictionModel
+  {
+  public:
+    FrictionOutputs
+    evaluate(const FrictionInputs &) const override
+    {
+      return {0., 0., 0.};
+    }
+  };
+} // namespace gyre
+
+#endif

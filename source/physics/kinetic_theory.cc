@@ -1,0 +1,34 @@
+#include <deal.II/base/numbers.h>
+
+#include <gyre/physics/kinetic_theory.h>
+
+#include <cmath>
+
+namespace gyre
+{
+  KineticTheoryOutputs
+  simonin_kinetic_theory(const KineticTheoryInputs &in)
+  {
+    const double pi = dealii::numbers::PI;
+    const double a = in.alpha_p, e = in.e_c, q = in.q2p, g0 = in.g0, d = in.d_p;
+    KineticTheoryOutputs out;
+    out.pressure       = 2. / 3. * a * in.rho_p * q * (1 + 2 * a * g0 * (1 + e));
+    out.bulk_viscosity = 4. / 3. * a * a * in.rho_p * d * g0 * (1 + e) * std::sqrt(2 * q / (3 * pi));
+    const double n_p   = 6 * a / (pi * d * d * d);
+    out.inverse_tau_c  = 4 * g0 * n_p * d * d * std::sqrt(2 * pi / 3 * q);
+    const double sigma_c = (1 + e) * (3 - e) / 5, Phi_c = 2 * (1 + e) * (3 * e - 1) / 5;
+    const double phi_c = 3. / 5. * (1 + e) * (1 + e) * (2 * e - 1), xi_c = (1 + e) * (49 - 33 * e) / 100;
+    // Written with 1/τ^F_gp, so that the limit without drag (1/τ^F → 0)
+    // is the plain kinetic theory rather than 0/0.
+    const double inv_tf = in.inverse_tau, inv_tc = out.inverse_tau_c;
+    out.nu_kinetic      = (1. / 3. * q * (1 + a * g0 * Phi_c)) / (inv_tf + sigma_c / 2 * inv_tc);
+    out.nu_collisional = 4. / 5. * a * g0 * (1 + e) * (out.nu_kinetic + d * std::sqrt(2 * q / (3 * pi)));
+    out.viscosity      = a * in.rho_p * (out.nu_kinetic + out.nu_collisional);
+    out.K_kinetic =
+      (5. / 9. * 2. / 3. * q * (1 + a * g0 * phi_c)) / (inv_tf + 5. / 9. * xi_c * inv_tc);
+    out.K_collisional =
+      a * g0 * (1 + e) * (6. / 5. * out.K_kinetic + 4. / 3. * d * std::sqrt(2 * q / (3 * pi)));
+    out.dissipation = a * in.rho_p * (1 - e * e) * q / 3. * out.inverse_tau_c;
+    return out;
+  }
+} // namespace gyre
