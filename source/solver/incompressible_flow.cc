@@ -8,6 +8,7 @@
 
 #include <gyre/io/composite_output.h>
 #include <gyre/io/csv_monitor.h>
+#include <gyre/io/run_directory.h>
 #include <gyre/solver/incompressible_flow.h>
 #include <gyre/solver/run_schedule.h>
 
@@ -813,8 +814,7 @@ namespace gyre
     });
     const std::string dir   = parameters.output_directory + "/";
     const auto        files = write_composite_vtu(space, fields, dir, output_count, t);
-    if (Utilities::MPI::this_mpi_process(comm) == 0)
-      pvd.add(t, files, dir + "solution.pvd");
+    on_root_collectively(comm, [&]() { pvd.add(t, files, dir + "solution.pvd"); });
     ++output_count;
   }
 
@@ -850,16 +850,7 @@ namespace gyre
         columns.push_back("torque_" + std::to_string(id));
     if (parameters.exact_solution == "couette")
       columns.push_back("u_theta_error");
-    if (Utilities::MPI::this_mpi_process(comm) == 0)
-      {
-        std::filesystem::create_directories(parameters.output_directory);
-        if (echo)
-          {
-            std::ofstream out(parameters.output_directory + "/parameters.prm");
-            echo->print_parameters(out, ParameterHandler::ShortPRM);
-          }
-        monitor.open(parameters.output_directory + "/monitor.csv", columns);
-      }
+    open_run_directory(comm, parameters.output_directory, echo, columns, monitor);
     pcout << "Gyre incompressible flow (" << parameters.method << "), " << dim
           << "D: " << mesh.stator.n_global_active_cells() << " stator + "
           << mesh.rotor.n_global_active_cells() << " rotor cells, "

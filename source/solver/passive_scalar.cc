@@ -7,6 +7,7 @@
 
 #include <gyre/io/composite_output.h>
 #include <gyre/io/csv_monitor.h>
+#include <gyre/io/run_directory.h>
 #include <gyre/solver/passive_scalar.h>
 #include <gyre/solver/run_schedule.h>
 
@@ -32,28 +33,6 @@ namespace gyre
       return p;
     }
 
-
-    /// Run f on rank 0 only (file output); if it fails there, every rank
-    /// throws the same error, so that no rank is left waiting.
-    template <typename F>
-    void
-    on_root_collectively(const MPI_Comm comm, F &&f)
-    {
-      std::string error;
-      if (Utilities::MPI::this_mpi_process(comm) == 0)
-        try
-          {
-            f();
-          }
-        catch (const std::exception &e)
-          {
-            error = e.what();
-            if (error.empty())
-              error = "output failed";
-          }
-      error = Utilities::MPI::broadcast(comm, error, 0);
-      AssertThrow(error.empty(), ExcMessage(error));
-    }
 
   } // namespace
 
@@ -392,16 +371,8 @@ namespace gyre
 
     // Everything the input decides has been checked: now touch the disk.
     CsvMonitor monitor;
-    on_root_collectively(comm, [&]() {
-      std::filesystem::create_directories(parameters.output_directory);
-      if (echo)
-        {
-          std::ofstream out(parameters.output_directory + "/parameters.prm");
-          echo->print_parameters(out, ParameterHandler::ShortPRM);
-        }
-      monitor.open(parameters.output_directory + "/monitor.csv",
-                   {"step", "time", "dt", "mass", "min", "max", "rotor_angle"});
-    });
+    open_run_directory(comm, parameters.output_directory, echo,
+                       {"step", "time", "dt", "mass", "min", "max", "rotor_angle"}, monitor);
 
     auto mass_min_max = [&]() {
       double m = 0, lo = std::numeric_limits<double>::max(), hi = -lo;
