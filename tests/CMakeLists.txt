@@ -44,7 +44,7 @@ set_tests_properties(mpi2.couette_rotor_stator_matches_serial PROPERTIES ENVIRON
 # Bad input: one clear message, a non-zero exit, nothing written.
 foreach(case unknown-key wrong-type out-of-range interface-outside zero-cells missing-mesh
         zero-rotation-limit diverging
-        missing-file gap)
+        missing-file gap nonfinite-omega)
   add_test(NAME input.${case}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/expect_error.sh $<TARGET_FILE:gyre>
     ${CMAKE_CURRENT_SOURCE_DIR}/prm/bad-${case}.prm)

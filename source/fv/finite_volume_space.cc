@@ -406,6 +406,10 @@ namespace gyre
           }
 
     interface.update(theta);
+    std::vector<std::array<unsigned int, 2>> old_pairs;
+    old_pairs.reserve(mortar_faces.size());
+    for (const FvFace<dim> &m : mortar_faces)
+      old_pairs.push_back(m.cell);
     mortar_faces.clear();
     for (const MortarFace<dim> &m : interface.mortar_faces())
       {
@@ -422,6 +426,11 @@ namespace gyre
         ff.axial_moment = 0;
         mortar_faces.push_back(ff);
       }
+    bool same = old_pairs.size() == mortar_faces.size();
+    for (unsigned int f = 0; same && f < mortar_faces.size(); ++f)
+      same = old_pairs[f] == mortar_faces[f].cell;
+    if (!same)
+      ++version;
   }
 
   template <int dim>

@@ -185,23 +185,39 @@ namespace gyre
   {
     const auto        &part    = *space.get_partitioner();
     const unsigned int n_owned = space.n_owned();
-    IndexSet           relevant = part.locally_owned_range();
-    relevant.add_indices(part.ghost_indices());
-    DynamicSparsityPattern dsp(space.n_global(), space.n_global(), relevant);
-    auto                   g = [&](const unsigned int l) { return part.local_to_global(l); };
-    for (unsigned int i = 0; i < n_owned; ++i)
-      dsp.add(g(i), g(i));
-    for_each_inner_face([&](const FvFace<dim> &face, int, unsigned int) {
-      const unsigned int l = face.cell[0], r = face.cell[1];
-      for (const unsigned int c : {l, r})
-        if (c < n_owned)
-          {
-            dsp.add(g(c), g(l));
-            dsp.add(g(c), g(r));
-          }
-    });
-    matrix.reinit(part.locally_owned_range(), part.locally_owned_range(), dsp,
-                  space.get_communicator());
+    auto g = [&](const unsigned int l) { return part.local_to_global(l); };
+    if (!pattern || pattern_version != space.connectivity_version())
+      {
+        IndexSet relevant = part.locally_owned_range();
+        relevant.add_indices(part.ghost_indices());
+        DynamicSparsityPattern dsp(space.n_global(), space.n_global(), relevant);
+        for (unsigned int i = 0; i < n_owned; ++i)
+          dsp.add(g(i), g(i));
+        for_each_inner_face([&](const FvFace<dim> &face, int, unsigned int) {
+          const unsigned int l = face.cell[0], r = face.cell[1];
+          for (const unsigned int c : {l, r})
+            if (c < n_owned)
+              {
+                dsp.add(g(c), g(l));
+                dsp.add(g(c), g(r));
+              }
+        });
+        pattern = std::make_unique<TrilinosWrappers::SparsityPattern>();
+        pattern->reinit(part.locally_owned_range(), part.locally_owned_range(), dsp,
+                        space.get_communicator());
+        pattern_version = space.connectivity_version();
+        structured.clear();
+      }
+    // (The address alone could be a new matrix in the place of an old one.)
+    if (std::find(structured.begin(), structured.end(), &matrix) != structured.end() &&
+        matrix.m() == space.n_global() &&
+        matrix.n_nonzero_elements() == pattern->n_nonzero_elements())
+      matrix = 0.;
+    else
+      {
+        matrix.reinit(*pattern);
+        structured.push_back(&matrix);
+      }
 
     // Entries are summed per row locally, then written once (owned rows only).
     for (unsigned int i = 0; i < n_owned; ++i)

@@ -20,7 +20,8 @@ namespace gyre
       }
     if (used == omega.size() && used > 0)
       return;
-    function = std::make_unique<FunctionParser<1>>(1);
+    expression = omega;
+    function   = std::make_unique<FunctionParser<1>>(1);
     try
       {
         function->initialize("t", omega, {{"pi", numbers::PI}}, false);
@@ -37,7 +38,13 @@ namespace gyre
   double
   RotorMotion::omega(const double t) const
   {
-    return function ? function->value(Point<1>(t)) : omega_constant;
+    if (!function)
+      return omega_constant;
+    const double w = function->value(Point<1>(t));
+    AssertThrow(std::isfinite(w),
+                ExcMessage("the rotor's angular velocity '" + expression + "' is " +
+                           std::to_string(w) + " at t = " + std::to_string(t) + " s"));
+    return w;
   }
 
   double

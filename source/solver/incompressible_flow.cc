@@ -44,7 +44,7 @@ namespace gyre
 
     /// Solve with Trilinos, turning non-convergence into a message.
     template <typename Solver, typename Preconditioner>
-    void
+    unsigned int
     solve(const std::string                    &what,
           const double                          t,
           const TrilinosWrappers::SparseMatrix &matrix,
@@ -81,6 +81,7 @@ namespace gyre
       for (unsigned int i = 0; i < part.locally_owned_size(); ++i)
         solution.local_element(i) = x[part.local_to_global(i)];
       solution.update_ghost_values();
+      return control.last_step();
     }
 
     /// Tangential velocity ω e_z × x.
@@ -406,7 +407,7 @@ namespace gyre
     FaceFluxes   rel;
     relative_fluxes(t, rel);
 
-    TrilinosWrappers::SparseMatrix matrix;
+    TrilinosWrappers::SparseMatrix &matrix = momentum_matrix;
     velocity_operators[0].assemble_implicit_matrix(rel, projection_dt, nu, matrix);
     const auto &part = *space.get_partitioner();
     // Walls: the two-point diffusive flux to the wall (implicit part).
@@ -594,24 +595,43 @@ namespace gyre
         divergence[i] += predicted.boundary[f];
       }
 
-    // Pressure: L P = −div φ̂ with L the two-point Laplacian times Δt; the
+    // Pressure: Δt L P = −div φ̂ with L the two-point Laplacian; the
     // outlets hold P = 0; without an outlet one cell is pinned by a large
-    // diagonal, which leaves every other equation exact.
-    TrilinosWrappers::SparseMatrix matrix;
-    pressure_operators.assemble_laplacian(dt, matrix);
-    const auto &part       = *space.get_partitioner();
-    bool        has_outlet = false;
-    for (const auto &face : space.boundary_faces)
-      has_outlet |= boundary_type(face.boundary_id) == FlowBoundary::outlet;
-    has_outlet = Utilities::MPI::logical_or(has_outlet, comm);
-    const double pin = !has_outlet && part.in_local_range(0) ? matrix.diag_element(0) : 0.;
-    if (pin != 0)
-      matrix.add(0, 0, pin);
-    for (const auto &face : space.boundary_faces)
-      if (boundary_type(face.boundary_id) == FlowBoundary::outlet)
-        matrix.add(part.local_to_global(face.cell[0]), part.local_to_global(face.cell[0]),
-                   dt * alpha_of(face, space.centroid[face.cell[0]], face.centroid));
-    matrix.compress(VectorOperation::add);
+    // diagonal, which leaves every other equation exact. L is geometry
+    // alone: it and its AMG hierarchy are built when the mortar couplings
+    // change, so never with a sliding wall. (Keeping the hierarchy of an
+    // earlier rotor position was tried: at 5 000 cells CG then needs over
+    // 25 % more iterations, which costs more than the set-up saves, and the
+    // residual it leaves gathers on the interface rows.) The matrix is kept
+    // as Δt L, rescaled when Δt changes: solving L (Δt P) = −div φ̂ instead,
+    // which is the same system, left cell divergences 100× larger (6e-14
+    // against 8e-16 of the gross flux at 448 cells) with ML's hierarchy
+    // built from the unscaled L.
+    const auto &part = *space.get_partitioner();
+    if (pressure_matrix_version != space.connectivity_version())
+      {
+        TrilinosWrappers::SparseMatrix &matrix = pressure_matrix;
+        pressure_operators.assemble_laplacian(1., matrix);
+        bool has_outlet = false;
+        for (const auto &face : space.boundary_faces)
+          has_outlet |= boundary_type(face.boundary_id) == FlowBoundary::outlet;
+        has_outlet = Utilities::MPI::logical_or(has_outlet, comm);
+        const double pin = !has_outlet && part.in_local_range(0) ? matrix.diag_element(0) : 0.;
+        if (pin != 0)
+          matrix.add(0, 0, pin);
+        for (const auto &face : space.boundary_faces)
+          if (boundary_type(face.boundary_id) == FlowBoundary::outlet)
+            matrix.add(part.local_to_global(face.cell[0]), part.local_to_global(face.cell[0]),
+                       alpha_of(face, space.centroid[face.cell[0]], face.centroid));
+        matrix.compress(VectorOperation::add);
+        pressure_matrix_version = space.connectivity_version();
+        pressure_matrix_scale   = 1;
+      }
+    if (pressure_matrix_scale != dt)
+      {
+        pressure_matrix *= dt / pressure_matrix_scale;
+        pressure_matrix_scale = dt;
+      }
 
     DistributedVector rhs(space.get_partitioner()), p_new(space.get_partitioner());
     for (unsigned int i = 0; i < n_owned; ++i)
@@ -619,13 +639,20 @@ namespace gyre
         rhs.local_element(i)   = -divergence[i];
         p_new.local_element(i) = pressure.local_element(i);
       }
-    TrilinosWrappers::PreconditionAMG                 amg;
-    TrilinosWrappers::PreconditionAMG::AdditionalData amg_data;
-    amg_data.elliptic = true;
-    amg.initialize(matrix, amg_data);
-    solve<TrilinosWrappers::SolverCG>("pressure", t_new, matrix, rhs, p_new, amg,
-                                      parameters.pressure_tolerance,
-                                      parameters.solver_max_iterations);
+    const bool fresh = amg_version != pressure_matrix_version;
+    if (fresh)
+      {
+        TrilinosWrappers::PreconditionAMG::AdditionalData amg_data;
+        amg_data.elliptic = true;
+        amg.initialize(pressure_matrix, amg_data); // rebuilt with every change of the matrix
+        amg_version = pressure_matrix_version;
+        ++amg_builds;
+      }
+    pressure_last_iterations =
+      solve<TrilinosWrappers::SolverCG>("pressure", t_new, pressure_matrix, rhs, p_new, amg,
+                                        parameters.pressure_tolerance,
+                                        parameters.solver_max_iterations);
+    pressure_iterations_sum += pressure_last_iterations;
 
     // Corrected fluxes, then the velocity.
     auto correct_inner = [&](const std::vector<FvFace<dim>> &faces, const std::vector<double> &phi,
@@ -994,6 +1021,12 @@ namespace gyre
           }
       }
     summary.max_rotation_ratio = max_rotation_ratio;
+    summary.amg_builds         = amg_builds;
+    pcout << "pressure: AMG hierarchy built " << amg_builds << " time(s) in " << step
+          << " steps (the mortar couplings changed " << space.connectivity_version()
+          << " times), " << std::setprecision(3)
+          << (step ? double(pressure_iterations_sum) / step : 0.) << std::setprecision(6)
+          << " CG iterations per step\n";
     summary.n_steps  = step;
     summary.time     = t;
     summary.profiles = profiles;

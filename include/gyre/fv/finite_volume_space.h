@@ -78,6 +78,15 @@ namespace gyre
       return theta;
     }
 
+    /// Changes whenever the cell pairs of the mortar faces change (the
+    /// matrices' sparsity): a sliding wall keeps it for the whole run, a
+    /// rotor changes it when a rotor face passes a stator vertex.
+    unsigned int
+    connectivity_version() const
+    {
+      return version;
+    }
+
     /// A vector over all cells (owned + ghost), to be used with
     /// update_ghost_values().
     void
@@ -184,7 +193,8 @@ namespace gyre
     void
     add_rim_segments(const typename Triangulation<dim>::face_iterator &face,
                      FvFace<dim>                                      &ff) const;
-    double                    theta = 0;
+    double                    theta   = 0;
+    unsigned int              version = 0;
   };
 } // namespace gyre
 

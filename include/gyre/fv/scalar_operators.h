@@ -11,10 +11,13 @@
 
 #include <deal.II/lac/la_parallel_vector.h>
 #include <deal.II/lac/trilinos_sparse_matrix.h>
+#include <deal.II/lac/trilinos_sparsity_pattern.h>
 
 #include <gyre/fv/finite_volume_space.h>
 
+#include <algorithm>
 #include <functional>
+#include <memory>
 
 namespace gyre
 {
@@ -144,8 +147,10 @@ namespace gyre
 
     /**
      * Matrix of the implicit operator: diag(V/Δt) + first-order upwind
-     * convection + two-point diffusion. Its sparsity follows the current
-     * mortar faces, so it is rebuilt after every rotation.
+     * convection + two-point diffusion. Its sparsity follows the mortar
+     * faces: it is built once per connectivity version of the space and
+     * kept; a matrix that already has it (assembled here since the last
+     * change) only has its values reset.
      */
     void
     assemble_implicit_matrix(const FaceFluxes                &fluxes,
@@ -172,6 +177,12 @@ namespace gyre
     std::vector<Tensor<1, dim>>          rhs;
     std::vector<double>                  u_min, u_max, limiter;
     mutable std::array<DistributedVector, dim> exchange;
+
+    /// The sparsity of the current connectivity, and the matrices that
+    /// have it.
+    mutable std::unique_ptr<TrilinosWrappers::SparsityPattern> pattern;
+    mutable unsigned int pattern_version = numbers::invalid_unsigned_int;
+    mutable std::vector<const TrilinosWrappers::SparseMatrix *> structured;
   };
 } // namespace gyre
 

@@ -83,6 +83,7 @@ namespace gyre
   private:
     double                               omega_constant = 0;
     std::unique_ptr<FunctionParser<1>>   function;
+    std::string                          expression;
     double                               t_current = 0;
     double                               theta     = 0;
   };

@@ -11,6 +11,8 @@
 
 #include <deal.II/base/conditional_ostream.h>
 #include <deal.II/base/parameter_handler.h>
+#include <deal.II/lac/trilinos_precondition.h>
+#include <deal.II/lac/trilinos_sparse_matrix.h>
 
 #include <gyre/fv/scalar_operators.h>
 #include <gyre/io/pvd_writer.h>
@@ -75,6 +77,8 @@ namespace gyre
     double exact_torque = 0;
     /// max |U^{n+1} − U^n| / (Δt ωR) at the end: how steady the run got.
     double steadiness = 0;
+    /// How often the pressure AMG hierarchy was built.
+    unsigned int amg_builds = 0;
     /// Largest ω R_j Δt / s_j of the run (rotor/stator).
     double max_rotation_ratio = 0;
     /// Angle-averaged u_θ in the profile rings at each profile time.
@@ -135,6 +139,17 @@ namespace gyre
     double                             projection_dt = 0; ///< Δt / a0
     double                             step_rotation = 0; ///< θ_{n+1} − θ_n
     FaceFluxes                         flux;     ///< absolute volume fluxes U·S
+    TrilinosWrappers::SparseMatrix     momentum_matrix;
+    /// Two-point Laplacian (pin or outlets included) of the current
+    /// connectivity, and its AMG hierarchy.
+    TrilinosWrappers::SparseMatrix     pressure_matrix;
+    TrilinosWrappers::PreconditionAMG  amg;
+    unsigned int pressure_matrix_version   = numbers::invalid_unsigned_int;
+    unsigned int amg_version               = numbers::invalid_unsigned_int;
+    unsigned int  pressure_last_iterations = 0;
+    double        pressure_matrix_scale    = 1; ///< pressure_matrix = scale × L
+    unsigned int amg_builds                = 0;
+    unsigned long pressure_iterations_sum  = 0;
     double                             last_max_divergence = 0;
     unsigned int                       output_count        = 0;
     std::vector<std::pair<double, std::vector<double>>> profiles;
