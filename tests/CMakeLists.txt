@@ -8,7 +8,8 @@ add_executable(unit_tests
   mesh_test.cc
   transport_test.cc
   couette_test.cc
-  closures_test.cc)
+  closures_test.cc
+  agitation_test.cc)
 target_link_libraries(unit_tests gyre_lib GTest::gtest)
 deal_ii_setup_target(unit_tests)
 target_compile_definitions(unit_tests PRIVATE GYRE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/prm")
@@ -19,7 +20,9 @@ set(MPI_ENV "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_
 add_test(NAME unit.geometry
   COMMAND unit_tests --gtest_filter=SlidingInterface*:ClipPolygon*:RotorMotion*:CompositeMesh*)
 # Granular closures against hand-computed values.
-add_test(NAME unit.closures COMMAND unit_tests --gtest_filter=Drag*:RadialDistribution*:Friction*:KineticTheory*)
+add_test(NAME unit.closures COMMAND unit_tests --gtest_filter=Drag*:RadialDistribution*:Friction*:KineticTheory*:ParticleParameters*)
+# Particle agitation q2p: Haff cooling, homogeneous shear balance.
+add_test(NAME unit.agitation COMMAND unit_tests --gtest_filter=Agitation*)
 # Transport through the spinning rotor: conservation, GCL, exactness, order.
 add_test(NAME unit.transport COMMAND unit_tests --gtest_filter=PassiveScalar*:ScalarOperators*:FiniteVolumeSpace*)
 # Incompressible flow: Couette by sliding wall and by rotor/stator.
@@ -27,9 +30,9 @@ add_test(NAME unit.couette COMMAND unit_tests --gtest_filter=Couette*:SpinUp*)
 # The same invariants with the mesh split over two ranks.
 add_test(NAME mpi2.unit
   COMMAND ${MPIEXEC_EXECUTABLE} -np 2 $<TARGET_FILE:unit_tests>
-  --gtest_filter=CompositeMesh*:ScalarOperators*:FiniteVolumeSpace*:PassiveScalar.mass*:PassiveScalar.uniform*:PassiveScalar.short*)
+  --gtest_filter=CompositeMesh*:ScalarOperators*:FiniteVolumeSpace*:PassiveScalar.mass*:PassiveScalar.uniform*:PassiveScalar.short*:Agitation*)
 
-set_tests_properties(unit.geometry unit.transport unit.couette mpi2.unit PROPERTIES ENVIRONMENT "${MPI_ENV}")
+set_tests_properties(unit.geometry unit.transport unit.couette unit.agitation mpi2.unit PROPERTIES ENVIRONMENT "${MPI_ENV}")
 
 # The gyre executable: the mass series of 2 ranks equals the serial one.
 add_test(NAME mpi2.rotating_scalar_matches_serial
@@ -44,7 +47,9 @@ set_tests_properties(mpi2.couette_rotor_stator_matches_serial PROPERTIES ENVIRON
 # Bad input: one clear message, a non-zero exit, nothing written.
 foreach(case unknown-key wrong-type out-of-range interface-outside zero-cells missing-mesh
         zero-rotation-limit diverging
-        missing-file gap nonfinite-omega)
+        missing-file gap nonfinite-omega
+        particles-initial-alpha particles-alpha-min particles-restitution particles-density
+        particles-diameter)
   add_test(NAME input.${case}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/expect_error.sh $<TARGET_FILE:gyre>
     ${CMAKE_CURRENT_SOURCE_DIR}/prm/bad-${case}.prm)

@@ -4,6 +4,7 @@
 #include <boost/property_tree/xml_parser.hpp>
 
 #include <gyre/io/application.h>
+#include <gyre/physics/particle_parameters.h>
 #include <gyre/solver/incompressible_flow.h>
 #include <gyre/solver/passive_scalar.h>
 
@@ -45,6 +46,11 @@ namespace gyre
     int
     run_case(ParameterHandler &prm, const MPI_Comm comm)
     {
+      // Subsection Particles belongs to the two-fluid solver, which is being
+      // built; its values are checked in every run already, so that a case
+      // file written for it fails at once on a bad value.
+      ParticleParameters particles;
+      particles.parse(prm);
       if (prm.get("Case") == "incompressible-flow")
         {
           MeshParameters mp;
@@ -262,6 +268,7 @@ namespace gyre
     RunParameters::declare(prm);
     PassiveScalarParameters::declare(prm);
     FlowParameters::declare(prm);
+    ParticleParameters::declare(prm);
   }
 
   void

@@ -6,6 +6,7 @@
 #include <deal.II/lac/trilinos_vector.h>
 #include <deal.II/numerics/data_out.h>
 
+#include <gyre/fv/linear_solve.h>
 #include <gyre/io/composite_output.h>
 #include <gyre/io/csv_monitor.h>
 #include <gyre/io/run_directory.h>
@@ -40,48 +41,6 @@ namespace gyre
                              "' in Flow/Boundary conditions: use wall, moving-wall, "
                              "symmetry or outlet"));
       return FlowBoundary::wall;
-    }
-
-    /// Solve with Trilinos, turning non-convergence into a message.
-    template <typename Solver, typename Preconditioner>
-    unsigned int
-    solve(const std::string                    &what,
-          const double                          t,
-          const TrilinosWrappers::SparseMatrix &matrix,
-          const DistributedVector              &rhs,
-          DistributedVector                    &solution,
-          const Preconditioner                 &preconditioner,
-          const double                          tolerance,
-          const unsigned int                    max_iterations)
-    {
-      const auto                   &part = *solution.get_partitioner();
-      TrilinosWrappers::MPI::Vector x(part.locally_owned_range(), part.get_mpi_communicator()),
-        b(part.locally_owned_range(), part.get_mpi_communicator());
-      for (unsigned int i = 0; i < part.locally_owned_size(); ++i)
-        {
-          x[part.local_to_global(i)] = solution.local_element(i);
-          b[part.local_to_global(i)] = rhs.local_element(i);
-        }
-      x.compress(VectorOperation::insert);
-      b.compress(VectorOperation::insert);
-      SolverControl control(max_iterations, std::max(tolerance * b.l2_norm(), 1e-300));
-      Solver        solver(control);
-      try
-        {
-          solver.solve(matrix, x, b, preconditioner);
-        }
-      catch (const SolverControl::NoConvergence &e)
-        {
-          AssertThrow(false,
-                      ExcMessage("the " + what + " solve did not converge at t = " +
-                                 std::to_string(t) + " s: residual " +
-                                 std::to_string(e.last_residual) + " after " +
-                                 std::to_string(e.last_step) + " iterations"));
-        }
-      for (unsigned int i = 0; i < part.locally_owned_size(); ++i)
-        solution.local_element(i) = x[part.local_to_global(i)];
-      solution.update_ghost_values();
-      return control.last_step();
     }
 
     /// Tangential velocity ω e_z × x.
@@ -507,7 +466,7 @@ namespace gyre
         predicted[d].reinit(space.get_partitioner());
         for (unsigned int i = 0; i < n_owned; ++i)
           predicted[d].local_element(i) = guess[i][d];
-        solve<TrilinosWrappers::SolverBicgstab>("momentum", t, matrix, rhs, predicted[d], ilu,
+        krylov_solve<TrilinosWrappers::SolverBicgstab>("momentum", t, matrix, rhs, predicted[d], ilu,
                                              parameters.solver_tolerance,
                                              parameters.solver_max_iterations);
       }
@@ -649,7 +608,7 @@ namespace gyre
         ++amg_builds;
       }
     pressure_last_iterations =
-      solve<TrilinosWrappers::SolverCG>("pressure", t_new, pressure_matrix, rhs, p_new, amg,
+      krylov_solve<TrilinosWrappers::SolverCG>("pressure", t_new, pressure_matrix, rhs, p_new, amg,
                                         parameters.pressure_tolerance,
                                         parameters.solver_max_iterations);
     pressure_iterations_sum += pressure_last_iterations;

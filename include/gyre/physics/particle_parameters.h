@@ -1,0 +1,58 @@
+/**
+ * @file
+ * The particle phase of a two-fluid case, read from `subsection Particles`:
+ * material, the closures chosen by name, and the initial state. Parsing
+ * checks every value against the others (α_p0 < α_max, α_min < α_max,
+ * 0 < e_c ≤ 1), so a bad file stops before any mesh is built.
+ */
+#ifndef gyre_physics_particle_parameters_h
+#define gyre_physics_particle_parameters_h
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <gyre/physics/drag.h>
+#include <gyre/physics/friction.h>
+#include <gyre/physics/radial_distribution.h>
+
+#include <memory>
+#include <string>
+
+namespace gyre
+{
+  using namespace dealii;
+
+  struct ParticleParameters
+  {
+    double density     = 2500;   ///< ρ_p [kg/m³]
+    double diameter    = 3e-3;   ///< d_p [m]
+    double restitution = 0.9;    ///< e_c
+    double alpha_max   = 0.64;   ///< packing limit
+    double alpha_min   = 0.5;    ///< onset of friction
+    double friction_F  = 0.05;   ///< Srivastava–Sundaresan F [Pa]
+    double friction_r  = 2;
+    double friction_s  = 5;
+    double friction_angle = 25;  ///< φ [degrees]
+    std::string drag                = "gobin";
+    std::string radial_distribution = "lun-savage";
+    std::string friction            = "srivastava-sundaresan";
+    double initial_alpha       = 0.44; ///< α_p at t = 0
+    double initial_temperature = 0;    ///< Θ0 = 2 q2p(0) / 3 [m²/s²]
+    /// Floor of q2p in the closures' square roots only (q2p itself is kept
+    /// positive by the scheme) [m²/s²].
+    double agitation_floor = 1e-12;
+
+    static void
+    declare(ParameterHandler &prm);
+    void
+    parse(ParameterHandler &prm);
+
+    std::unique_ptr<DragLaw>
+    make_drag() const;
+    std::unique_ptr<RadialDistribution>
+    make_radial_distribution() const;
+    std::unique_ptr<FrictionModel>
+    make_friction() const;
+  };
+} // namespace gyre
+
+#endif

@@ -1,0 +1,108 @@
+/**
+ * @file
+ * Transport of the particle agitation q2p (design §6, reference paper
+ * eq. A.30 with laminar gas, q_gp = 0):
+ *
+ *   α_p ρ_p (∂_t + (U_p − W)·∇) q2p = ∇·(α_p ρ_p (K_kin + K_col) ∇q2p)
+ *       − Σ_p:∇U_p − (α_p ρ_p/τ^F) 2 q2p − α_p ρ_p (1 − e_c²) q2p/(3 τ_c),
+ *
+ * with the kinetic-collisional stress in the production,
+ * −Σ_p:∇U_p = −P_p ∇·U_p + λ_p (∇·U_p)² + μ_p S_p:S_p / 2.
+ *
+ * Discretisation: BDF2 in time (backward Euler on the first step),
+ * first-order upwind convection in the non-conservative form
+ * Σ_f m_f (q_f − q_c) (a uniform q2p is not changed by any flux field, a
+ * spinning rotor's included), two-point diffusion with the harmonic mean
+ * of the cells' α_p ρ_p K, zero flux through every boundary. Every term
+ * that is not a positive source is implicit and proportional to q2p, the
+ * dissipation with the 1/τ_c of the latest iterate (Picard iterations
+ * until the change is below 1e-10 relative): the matrix is an M-matrix and
+ * q2p stays positive. BDF2's negative weight of q^{n−1} could break that;
+ * where it would, the step is taken with backward Euler instead.
+ */
+#ifndef gyre_solver_granular_temperature_h
+#define gyre_solver_granular_temperature_h
+
+#include <deal.II/lac/trilinos_sparse_matrix.h>
+
+#include <gyre/fv/scalar_operators.h>
+#include <gyre/physics/kinetic_theory.h>
+#include <gyre/physics/particle_parameters.h>
+
+#include <array>
+#include <memory>
+#include <vector>
+
+namespace gyre
+{
+  /// The particle state q2p is advanced in (ghost values up to date).
+  template <int dim>
+  struct ParticleState
+  {
+    const DistributedVector                  *alpha = nullptr; ///< α_p at t_{n+1}
+    const std::array<DistributedVector, dim> *velocity = nullptr; ///< U_p
+    /// Mesh-relative volume fluxes (U_p − W)·S on every face.
+    const FaceFluxes *flux = nullptr;
+    /// 1/τ^F_gp per local cell [1/s] (empty: no gas).
+    const std::vector<double> *inverse_tau_drag = nullptr;
+  };
+
+  /// What one step of q2p did.
+  struct AgitationStepReport
+  {
+    unsigned int picard_iterations = 0;
+    unsigned int linear_iterations = 0;
+    bool         backward_euler    = false; ///< BDF2 would have lost positivity
+  };
+
+  template <int dim>
+  class GranularTemperature
+  {
+  public:
+    GranularTemperature(const FiniteVolumeSpace<dim> &space, const ParticleParameters &particles);
+
+    /// Size the work arrays (after FiniteVolumeSpace::setup()).
+    void
+    reinit();
+
+    /// The closures of one cell at (α_p, q2p).
+    KineticTheoryOutputs
+    closures(const double alpha_p, const double q2p, const double inverse_tau_drag) const;
+
+    /**
+     * Advance q2p (ghosted) over dt; q2p_old holds q^{n−1} on entry and
+     * q^n on exit. previous_dt = 0 selects backward Euler.
+     */
+    AgitationStepReport
+    advance(const ParticleState<dim> &state,
+            const double              dt,
+            const double              previous_dt,
+            DistributedVector        &q2p,
+            DistributedVector        &q2p_old,
+            const double              tolerance = 1e-13);
+
+  private:
+    /// One linear solve of the step at fixed 1/τ_c from q_iterate.
+    unsigned int
+    solve_linearised(const ParticleState<dim> &state,
+                     const double              a0,
+                     const double              a1,
+                     const double              a2,
+                     const double              dt,
+                     const DistributedVector  &q_n,
+                     const DistributedVector  &q_nm1,
+                     const DistributedVector  &q_iterate,
+                     DistributedVector        &q_new,
+                     const double              tolerance,
+                     bool                     &positive_rhs);
+
+    const FiniteVolumeSpace<dim>       &space;
+    ParticleParameters                  particles;
+    std::unique_ptr<RadialDistribution> g0;
+    std::vector<ScalarOperators<dim>>   velocity_operators; ///< one per component of U_p
+    ScalarOperators<dim>                structure; ///< holds the sparsity pattern
+    TrilinosWrappers::SparseMatrix      matrix;
+  };
+} // namespace gyre
+
+#endif

@@ -1,0 +1,121 @@
+#include <gyre/physics/particle_parameters.h>
+
+#include <sstream>
+
+namespace gyre
+{
+  void
+  ParticleParameters::declare(ParameterHandler &prm)
+  {
+    prm.enter_subsection("Particles");
+    prm.declare_entry("Density", "2500", Patterns::Double(), "ρ_p [kg/m³], positive.");
+    prm.declare_entry("Diameter", "3e-3", Patterns::Double(), "d_p [m], positive.");
+    prm.declare_entry("Restitution coefficient",
+                      "0.9",
+                      Patterns::Double(),
+                      "e_c of particle–particle collisions, in (0, 1].");
+    prm.declare_entry("Maximum volume fraction",
+                      "0.64",
+                      Patterns::Double(),
+                      "α_max, the packing limit: g0 and the frictional pressure "
+                      "diverge there. In (0, 1).");
+    prm.declare_entry("Minimum frictional volume fraction",
+                      "0.5",
+                      Patterns::Double(),
+                      "α_min: friction acts above it; below α_max.");
+    prm.declare_entry("Drag", "gobin", Patterns::Selection(DragLaw::names()),
+                      "Drag law (design §6): gobin (Wen–Yu, or the smaller of "
+                      "Ergun and Wen–Yu above α_p = 0.3), wen-yu, ergun, gidaspow.");
+    prm.declare_entry("Radial distribution",
+                      "lun-savage",
+                      Patterns::Selection(RadialDistribution::names()),
+                      "g0 at contact: lun-savage (1 − α_p/α_max)^(−2.5 α_max), "
+                      "carnahan-starling.");
+    prm.declare_entry("Friction",
+                      "srivastava-sundaresan",
+                      Patterns::Selection(FrictionModel::names()),
+                      "Frictional stress of the packed regime.");
+    prm.declare_entry("Friction coefficient F", "0.05", Patterns::Double(0),
+                      "Srivastava–Sundaresan p_c = F (α_p − α_min)^r / (α_max − α_p)^s [Pa].");
+    prm.declare_entry("Friction exponent r", "2", Patterns::Double(0), "");
+    prm.declare_entry("Friction exponent s", "5", Patterns::Double(0), "");
+    prm.declare_entry("Angle of internal friction", "25", Patterns::Double(0, 90),
+                      "φ [degrees].");
+    prm.declare_entry("Initial volume fraction",
+                      "0.44",
+                      Patterns::Double(),
+                      "Uniform α_p at t = 0, in [0, α_max).");
+    prm.declare_entry("Initial granular temperature",
+                      "0",
+                      Patterns::Double(),
+                      "Uniform Θ0 = 2 q2p(0)/3 at t = 0 [m²/s²], not negative.");
+    prm.leave_subsection();
+  }
+
+  void
+  ParticleParameters::parse(ParameterHandler &prm)
+  {
+    prm.enter_subsection("Particles");
+    density             = prm.get_double("Density");
+    diameter            = prm.get_double("Diameter");
+    restitution         = prm.get_double("Restitution coefficient");
+    alpha_max           = prm.get_double("Maximum volume fraction");
+    alpha_min           = prm.get_double("Minimum frictional volume fraction");
+    drag                = prm.get("Drag");
+    radial_distribution = prm.get("Radial distribution");
+    friction            = prm.get("Friction");
+    friction_F          = prm.get_double("Friction coefficient F");
+    friction_r          = prm.get_double("Friction exponent r");
+    friction_s          = prm.get_double("Friction exponent s");
+    friction_angle      = prm.get_double("Angle of internal friction");
+    initial_alpha       = prm.get_double("Initial volume fraction");
+    initial_temperature = prm.get_double("Initial granular temperature");
+    prm.leave_subsection();
+
+    auto check = [](const bool ok, const std::string &what) {
+      AssertThrow(ok, ExcMessage("in subsection Particles: " + what));
+    };
+    auto str = [](const double x) {
+      std::ostringstream s;
+      s << x;
+      return s.str();
+    };
+    check(density > 0, "Density = " + str(density) + " must be positive");
+    check(diameter > 0, "Diameter = " + str(diameter) + " must be positive");
+    check(restitution > 0 && restitution <= 1,
+          "Restitution coefficient = " + str(restitution) + " must be in (0, 1]");
+    check(alpha_max > 0 && alpha_max < 1,
+          "Maximum volume fraction = " + str(alpha_max) + " must be in (0, 1)");
+    check(alpha_min >= 0 && alpha_min < alpha_max,
+          "Minimum frictional volume fraction = " + str(alpha_min) +
+            " must be below Maximum volume fraction = " + str(alpha_max));
+    check(initial_alpha >= 0 && initial_alpha < alpha_max,
+          "Initial volume fraction = " + str(initial_alpha) +
+            " must be in [0, Maximum volume fraction = " + str(alpha_max) + ")");
+    check(initial_temperature >= 0,
+          "Initial granular temperature = " + str(initial_temperature) + " must not be negative");
+  }
+
+  std::unique_ptr<DragLaw>
+  ParticleParameters::make_drag() const
+  {
+    return DragLaw::create(drag);
+  }
+
+  std::unique_ptr<RadialDistribution>
+  ParticleParameters::make_radial_distribution() const
+  {
+    return RadialDistribution::create(radial_distribution, alpha_max);
+  }
+
+  std::unique_ptr<FrictionModel>
+  ParticleParameters::make_friction() const
+  {
+    if (friction == "srivastava-sundaresan")
+      return std::make_unique<SrivastavaSundaresanFriction>(
+        friction_F, friction_r, friction_s, alpha_min, alpha_max, friction_angle);
+    if (friction == "schaeffer")
+      return std::make_unique<SchaefferFriction>(1e25, 10, alpha_min, friction_angle);
+    return std::make_unique<NoFriction>();
+  }
+} // namespace gyre

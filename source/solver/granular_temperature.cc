@@ -1,0 +1,224 @@
+#include <deal.II/lac/trilinos_precondition.h>
+#include <deal.II/lac/trilinos_solver.h>
+
+#include <gyre/fv/linear_solve.h>
+#include <gyre/solver/granular_temperature.h>
+
+#include <cmath>
+
+namespace gyre
+{
+  template <int dim>
+  GranularTemperature<dim>::GranularTemperature(const FiniteVolumeSpace<dim> &space,
+                                                const ParticleParameters     &particles)
+    : space(space)
+    , particles(particles)
+    , g0(particles.make_radial_distribution())
+    , structure(space)
+  {
+    velocity_operators.reserve(dim);
+    for (unsigned int d = 0; d < dim; ++d)
+      velocity_operators.emplace_back(space);
+  }
+
+  template <int dim>
+  void
+  GranularTemperature<dim>::reinit()
+  {
+    for (auto &ops : velocity_operators)
+      ops.reinit();
+    structure.reinit();
+  }
+
+  template <int dim>
+  KineticTheoryOutputs
+  GranularTemperature<dim>::closures(const double alpha_p,
+                                     const double q2p,
+                                     const double inverse_tau_drag) const
+  {
+    KineticTheoryInputs in;
+    in.alpha_p     = alpha_p;
+    in.rho_p       = particles.density;
+    in.d_p         = particles.diameter;
+    in.e_c         = particles.restitution;
+    in.q2p         = std::max(q2p, particles.agitation_floor);
+    in.g0          = g0->evaluate(alpha_p).g0;
+    in.inverse_tau = inverse_tau_drag;
+    return simonin_kinetic_theory(in);
+  }
+
+  template <int dim>
+  unsigned int
+  GranularTemperature<dim>::solve_linearised(const ParticleState<dim> &state,
+                                             const double              a0,
+                                             const double              a1,
+                                             const double              a2,
+                                             const double              dt,
+                                             const DistributedVector  &q_n,
+                                             const DistributedVector  &q_nm1,
+                                             const DistributedVector  &q_iterate,
+                                             DistributedVector        &q_new,
+                                             const double              tolerance,
+                                             bool                     &positive_rhs)
+  {
+    const auto        &part    = *space.get_partitioner();
+    const unsigned int n_owned = space.n_owned();
+    const unsigned int n_local = space.n_local();
+    const double       rho     = particles.density;
+    auto g = [&](const unsigned int l) { return part.local_to_global(l); };
+
+    // The structure of the FV space's matrices, values zero.
+    {
+      FaceFluxes none;
+      none.interior.assign(space.interior_faces.size(), 0.);
+      none.boundary.assign(space.boundary_faces.size(), 0.);
+      none.mortar.assign(space.mortar_faces.size(), 0.);
+      structure.assemble_implicit_matrix(none, std::numeric_limits<double>::infinity(), 0., matrix);
+    }
+
+    // Cell coefficients on every local cell (ghosts too, for the faces).
+    std::vector<double> diffusivity(n_local), mass(n_local);
+    for (unsigned int i = 0; i < n_local; ++i)
+      {
+        const double a   = (*state.alpha).local_element(i);
+        const double itf = state.inverse_tau_drag && !state.inverse_tau_drag->empty() ?
+                             (*state.inverse_tau_drag)[i] : 0.;
+        const KineticTheoryOutputs k = closures(a, q_iterate.local_element(i), itf);
+        mass[i]        = a * rho;
+        diffusivity[i] = a * rho * (k.K_kinetic + k.K_collisional);
+      }
+
+    DistributedVector rhs(space.get_partitioner());
+    positive_rhs = true;
+    for (unsigned int i = 0; i < n_owned; ++i)
+      {
+        const double a   = (*state.alpha).local_element(i);
+        const double itf = state.inverse_tau_drag && !state.inverse_tau_drag->empty() ?
+                             (*state.inverse_tau_drag)[i] : 0.;
+        const double q   = std::max(q_iterate.local_element(i), particles.agitation_floor);
+        const KineticTheoryOutputs k = closures(a, q, itf);
+        const double V = space.volume[i];
+
+        // Velocity gradient of the particles.
+        Tensor<2, dim> grad_u;
+        for (unsigned int d = 0; d < dim; ++d)
+          grad_u[d] = velocity_operators[d].gradients()[i];
+        const double   div = trace(grad_u);
+        Tensor<2, dim> S   = grad_u + transpose(grad_u);
+        for (unsigned int d = 0; d < dim; ++d)
+          S[d][d] -= 2. / 3. * div;
+        const double SS = scalar_product(S, S);
+
+        // Positive sources on the right; every sink proportional to q2p
+        // on the diagonal (P_p is linear in q2p).
+        const double production = k.bulk_viscosity * div * div + 0.5 * k.viscosity * SS +
+                                  std::max(-k.pressure * div, 0.);
+        const double sink = (k.pressure / q) * std::max(div, 0.) + 2 * a * rho * itf +
+                            a * rho * (1 - std::pow(particles.restitution, 2)) / 3. *
+                              k.inverse_tau_c;
+        const double history = -mass[i] * V / dt *
+                               (a1 * q_n.local_element(i) + a2 * q_nm1.local_element(i));
+        positive_rhs &= history >= 0;
+        rhs.local_element(i) = history + V * production;
+        matrix.add(g(i), g(i), mass[i] * V * a0 / dt + V * sink);
+      }
+
+    // Convection Σ_f m_f (q_f − q_c), upwind: only inflow faces count,
+    // m = α_p,upwind ρ_p φ; diffusion with the harmonic mean of α_p ρ_p K.
+    auto inner = [&](const std::vector<FvFace<dim>> &faces, const std::vector<double> &phi) {
+      for (unsigned int f = 0; f < faces.size(); ++f)
+        {
+          const FvFace<dim> &face = faces[f];
+          const unsigned int l = face.cell[0], r = face.cell[1];
+          const double       F = phi[f];
+          const double       m = F * (F >= 0 ? mass[l] : mass[r]);
+          const Tensor<1, dim> d = space.centroid[r] - space.centroid[l];
+          const double alpha = face.area_vector.norm_square() / (face.area_vector * d);
+          const double kl = diffusivity[l], kr = diffusivity[r];
+          const double D  = (kl + kr > 0 ? 2 * kl * kr / (kl + kr) : 0.) * alpha;
+          // Cell l: inflow when m < 0, from r. Cell r: inflow when m > 0.
+          const double cl = std::max(-m, 0.) + D, cr = std::max(m, 0.) + D;
+          if (l < n_owned)
+            {
+              matrix.add(g(l), g(l), cl);
+              matrix.add(g(l), g(r), -cl);
+            }
+          if (r < n_owned)
+            {
+              matrix.add(g(r), g(r), cr);
+              matrix.add(g(r), g(l), -cr);
+            }
+        }
+    };
+    inner(space.interior_faces, state.flux->interior);
+    inner(space.mortar_faces, state.flux->mortar);
+    // Boundaries: zero diffusive flux; inflow would carry q2p from outside,
+    // of which there is none yet (walls and symmetry carry no mass).
+    matrix.compress(VectorOperation::add);
+
+    TrilinosWrappers::PreconditionILU ilu;
+    ilu.initialize(matrix);
+    q_new = q_iterate;
+    return krylov_solve<TrilinosWrappers::SolverBicgstab>("agitation (q2p)", 0., matrix, rhs, q_new,
+                                                          ilu, tolerance, 1000);
+  }
+
+  template <int dim>
+  AgitationStepReport
+  GranularTemperature<dim>::advance(const ParticleState<dim> &state,
+                                    const double              dt,
+                                    const double              previous_dt,
+                                    DistributedVector        &q2p,
+                                    DistributedVector        &q2p_old,
+                                    const double              tolerance)
+  {
+    AgitationStepReport report;
+    for (unsigned int d = 0; d < dim; ++d)
+      velocity_operators[d].compute_gradients((*state.velocity)[d], false);
+
+    auto run = [&](const bool bdf2) {
+      const double r  = bdf2 ? dt / previous_dt : 0.;
+      const double a0 = (1 + 2 * r) / (1 + r), a1 = -(1 + r), a2 = r * r / (1 + r);
+      DistributedVector iterate(q2p), next(space.get_partitioner());
+      bool              positive = true;
+      report.picard_iterations = 0;
+      report.linear_iterations = 0;
+      for (unsigned int k = 0; k < 50; ++k)
+        {
+          report.linear_iterations += solve_linearised(state, a0, a1, a2, dt, q2p, q2p_old, iterate,
+                                                       next, tolerance, positive);
+          ++report.picard_iterations;
+          double change = 0, size = 0;
+          for (unsigned int i = 0; i < space.n_owned(); ++i)
+            {
+              change = std::max(change, std::abs(next.local_element(i) - iterate.local_element(i)));
+              size   = std::max(size, std::abs(next.local_element(i)));
+            }
+          change = Utilities::MPI::max(change, space.get_communicator());
+          size   = Utilities::MPI::max(size, space.get_communicator());
+          iterate = next;
+          if (change <= 1e-10 * size)
+            break;
+        }
+      double smallest = std::numeric_limits<double>::max();
+      for (unsigned int i = 0; i < space.n_owned(); ++i)
+        smallest = std::min(smallest, iterate.local_element(i));
+      smallest = Utilities::MPI::min(smallest, space.get_communicator());
+      return std::make_pair(iterate, smallest > 0 || (smallest >= 0 && positive));
+    };
+    auto [result, ok] = run(previous_dt > 0);
+    if (!ok && previous_dt > 0)
+      {
+        report.backward_euler = true;
+        result                = run(false).first;
+      }
+    q2p_old = q2p;
+    q2p     = result;
+    q2p.update_ghost_values();
+    q2p_old.update_ghost_values();
+    return report;
+  }
+
+  template class GranularTemperature<2>;
+  template class GranularTemperature<3>;
+} // namespace gyre
