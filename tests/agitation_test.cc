@@ -7,6 +7,7 @@
 #include <gyre/solver/granular_temperature.h>
 
 #include <cmath>
+#include <fstream>
 #include <iomanip>
 #include <iostream>
 
@@ -89,6 +90,13 @@ TEST(Agitation, haff_cooling_within_one_percent_on_a_spinning_rotor)
       space.set_rotor_angle(0);
       double       t = 0, previous_dt = 0, worst = 0, spread = 0;
       unsigned int backward_euler_steps = 0;
+      // The history, for scripts/plot-haff.py.
+      std::ofstream csv;
+      if (root())
+        {
+          csv.open("haff-cooling-dt" + std::to_string(per_tau) + ".csv");
+          csv << "t_over_tau_H,theta,theta_exact\n0," << theta0 << ',' << theta0 << '\n';
+        }
       for (unsigned int step = 0; step < 10 * per_tau; ++step)
         {
           t += dt;
@@ -117,13 +125,17 @@ TEST(Agitation, haff_cooling_within_one_percent_on_a_spinning_rotor)
           worst  = std::max({worst, std::abs(2. / 3. * hi / exact - 1),
                              std::abs(2. / 3. * lo / exact - 1)});
           spread = std::max(spread, (hi - lo) / hi);
+          if (root())
+            csv << std::setprecision(10) << t / tau_h << ',' << 2. / 3. * hi << ',' << exact
+                << '\n';
           if (root() && per_tau == 40 && (step + 1) % 80 == 0)
             std::cout << "t/tau_H = " << std::setw(5) << t / tau_h << "  Theta = " << std::setw(12)
                       << 2. / 3. * hi << "  exact " << std::setw(12) << exact << "  error "
                       << std::setw(10) << 2. / 3. * hi / exact - 1 << std::endl;
         }
       if (root())
-        std::cout << "Haff, dt = tau_H/" << per_tau << ", 10 tau_H: largest relative error "
+        std::cout << "Haff, " << space.n_global() << " cells, dt = tau_H/" << per_tau
+                  << ", 10 tau_H: largest relative error "
                   << worst << ", spread over the cells " << spread << ", backward-Euler steps "
                   << backward_euler_steps << std::endl;
       EXPECT_LE(worst, 0.01);
