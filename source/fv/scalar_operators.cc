@@ -207,6 +207,33 @@ namespace gyre
                         space.get_communicator());
         pattern_version = space.connectivity_version();
         structured.clear();
+        // The owned rows as a flat CSR image, and where each face's four
+        // entries sit in it: values are summed there and written a row at
+        // a time (Trilinos' one-entry add is a search per call).
+        row_start.assign(n_owned + 1, 0);
+        columns.clear();
+        for (unsigned int i = 0; i < n_owned; ++i)
+          {
+            for (auto it = dsp.begin(g(i)); it != dsp.end(g(i)); ++it)
+              columns.push_back(it->column());
+            std::sort(columns.begin() + row_start[i], columns.end());
+            row_start[i + 1] = columns.size();
+          }
+        auto position = [&](const unsigned int row, const unsigned int col) {
+          if (row >= n_owned)
+            return numbers::invalid_unsigned_int;
+          const auto begin = columns.begin() + row_start[row];
+          const auto end   = columns.begin() + row_start[row + 1];
+          return static_cast<unsigned int>(std::lower_bound(begin, end, g(col)) - columns.begin());
+        };
+        diagonal_position.resize(n_owned);
+        for (unsigned int i = 0; i < n_owned; ++i)
+          diagonal_position[i] = position(i, i);
+        face_position.clear();
+        for_each_inner_face([&](const FvFace<dim> &face, int, unsigned int) {
+          const unsigned int l = face.cell[0], r = face.cell[1];
+          face_position.push_back({{position(l, l), position(l, r), position(r, l), position(r, r)}});
+        });
       }
     // (The address alone could be a new matrix in the place of an old one.)
     if (std::find(structured.begin(), structured.end(), &matrix) != structured.end() &&
@@ -219,9 +246,12 @@ namespace gyre
         structured.push_back(&matrix);
       }
 
-    // Entries are summed per row locally, then written once (owned rows only).
+    // Entries are summed in the CSR image, then written a row at a time
+    // (owned rows only).
+    entries.assign(columns.size(), 0.);
     for (unsigned int i = 0; i < n_owned; ++i)
-      matrix.add(g(i), g(i), space.volume[i] / dt);
+      entries[diagonal_position[i]] += space.volume[i] / dt;
+    unsigned int face_index = 0;
     for_each_inner_face([&](const FvFace<dim> &face, const int kind, const unsigned int f) {
       const double       F = kind == 0 ? fluxes.interior[f] : fluxes.mortar[f];
       const unsigned int l = face.cell[0], r = face.cell[1];
@@ -233,23 +263,27 @@ namespace gyre
           alpha = kappa * face.area_vector.norm_square() / (face.area_vector * d);
         }
       const double cl = std::max(F, 0.) + alpha, cr = std::min(F, 0.) - alpha;
+      const auto  &at = face_position[face_index++];
       if (l < n_owned)
         {
-          matrix.add(g(l), g(l), cl);
-          matrix.add(g(l), g(r), cr);
+          entries[at[0]] += cl;
+          entries[at[1]] += cr;
         }
       if (r < n_owned)
         {
-          matrix.add(g(r), g(l), -cl);
-          matrix.add(g(r), g(r), -cr);
+          entries[at[2]] -= cl;
+          entries[at[3]] -= cr;
         }
     });
     for (unsigned int f = 0; f < space.boundary_faces.size(); ++f)
       {
         // Outflow is implicit; inflow enters the right-hand side.
         const unsigned int c = space.boundary_faces[f].cell[0];
-        matrix.add(g(c), g(c), std::max(fluxes.boundary[f], 0.));
+        entries[diagonal_position[c]] += std::max(fluxes.boundary[f], 0.);
       }
+    for (unsigned int i = 0; i < n_owned; ++i)
+      matrix.add(g(i), row_start[i + 1] - row_start[i], columns.data() + row_start[i],
+                 entries.data() + row_start[i], false, true);
     matrix.compress(VectorOperation::add);
   }
 

@@ -183,6 +183,13 @@ namespace gyre
     mutable std::unique_ptr<TrilinosWrappers::SparsityPattern> pattern;
     mutable unsigned int pattern_version = numbers::invalid_unsigned_int;
     mutable std::vector<const TrilinosWrappers::SparseMatrix *> structured;
+    /// CSR image of the owned rows of the pattern and the places of each
+    /// cell's diagonal and each inner face's four entries in it.
+    mutable std::vector<unsigned int>                        row_start;
+    mutable std::vector<types::global_dof_index>             columns;
+    mutable std::vector<unsigned int>                        diagonal_position;
+    mutable std::vector<std::array<unsigned int, 4>>         face_position;
+    mutable std::vector<double>                              entries;
   };
 } // namespace gyre
 
