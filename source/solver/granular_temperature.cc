@@ -77,26 +77,32 @@ namespace gyre
     }
 
     // Cell coefficients on every local cell (ghosts too, for the faces).
-    std::vector<double> diffusivity(n_local), mass(n_local);
+    // (The closures floor q2p themselves; the owned cells keep theirs for
+    // the sources below.)
+    std::vector<double>               diffusivity(n_local), mass(n_local);
+    std::vector<KineticTheoryOutputs> owned_closures(n_owned);
+    auto inverse_tau = [&](const unsigned int i) {
+      return state.inverse_tau_drag && !state.inverse_tau_drag->empty() ?
+               (*state.inverse_tau_drag)[i] : 0.;
+    };
     for (unsigned int i = 0; i < n_local; ++i)
       {
-        const double a   = (*state.alpha).local_element(i);
-        const double itf = state.inverse_tau_drag && !state.inverse_tau_drag->empty() ?
-                             (*state.inverse_tau_drag)[i] : 0.;
-        const KineticTheoryOutputs k = closures(a, q_iterate.local_element(i), itf);
+        const double               a = (*state.alpha).local_element(i);
+        const KineticTheoryOutputs k = closures(a, q_iterate.local_element(i), inverse_tau(i));
         mass[i]        = a * rho;
         diffusivity[i] = a * rho * (k.K_kinetic + k.K_collisional);
+        if (i < n_owned)
+          owned_closures[i] = k;
       }
 
     DistributedVector rhs(space.get_partitioner());
     positive_rhs = true;
     for (unsigned int i = 0; i < n_owned; ++i)
       {
-        const double a   = (*state.alpha).local_element(i);
-        const double itf = state.inverse_tau_drag && !state.inverse_tau_drag->empty() ?
-                             (*state.inverse_tau_drag)[i] : 0.;
-        const double q   = std::max(q_iterate.local_element(i), particles.agitation_floor);
-        const KineticTheoryOutputs k = closures(a, q, itf);
+        const double                a   = (*state.alpha).local_element(i);
+        const double                itf = inverse_tau(i);
+        const double                q = std::max(q_iterate.local_element(i), particles.agitation_floor);
+        const KineticTheoryOutputs &k = owned_closures[i];
         const double V = space.volume[i];
 
         // Velocity gradient of the particles.
