@@ -9,10 +9,11 @@ add_executable(unit_tests
   transport_test.cc
   couette_test.cc
   closures_test.cc
-  agitation_test.cc)
+  agitation_test.cc
+  two_fluid_test.cc)
 target_link_libraries(unit_tests gyre_lib GTest::gtest)
 deal_ii_setup_target(unit_tests)
-target_compile_definitions(unit_tests PRIVATE GYRE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/prm")
+target_compile_definitions(unit_tests PRIVATE GYRE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/prm" GYRE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 set(MPI_ENV "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
 
@@ -23,6 +24,8 @@ add_test(NAME unit.geometry
 add_test(NAME unit.closures COMMAND unit_tests --gtest_filter=Drag*:RadialDistribution*:Friction*:KineticTheory*:ParticleParameters*)
 # Particle agitation q2p: Haff cooling, homogeneous shear balance.
 add_test(NAME unit.agitation COMMAND unit_tests --gtest_filter=Agitation*)
+# Two-fluid: at rest, Haff through the whole step, settling.
+add_test(NAME unit.two_fluid COMMAND unit_tests --gtest_filter=TwoFluid*)
 # Transport through the spinning rotor: conservation, GCL, exactness, order.
 add_test(NAME unit.transport COMMAND unit_tests --gtest_filter=PassiveScalar*:ScalarOperators*:FiniteVolumeSpace*)
 # Incompressible flow: Couette by sliding wall and by rotor/stator.
@@ -32,7 +35,7 @@ add_test(NAME mpi2.unit
   COMMAND ${MPIEXEC_EXECUTABLE} -np 2 $<TARGET_FILE:unit_tests>
   --gtest_filter=CompositeMesh*:ScalarOperators*:FiniteVolumeSpace*:PassiveScalar.mass*:PassiveScalar.uniform*:PassiveScalar.short*:Agitation*)
 
-set_tests_properties(unit.geometry unit.transport unit.couette unit.agitation mpi2.unit PROPERTIES ENVIRONMENT "${MPI_ENV}")
+set_tests_properties(unit.geometry unit.transport unit.couette unit.agitation unit.two_fluid mpi2.unit PROPERTIES ENVIRONMENT "${MPI_ENV}")
 
 # The gyre executable: the mass series of 2 ranks equals the serial one.
 add_test(NAME mpi2.rotating_scalar_matches_serial
@@ -43,6 +46,10 @@ add_test(NAME mpi2.couette_rotor_stator_matches_serial
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compare_serial_parallel.sh
   $<TARGET_FILE:gyre> ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/prm/mpi-couette.prm 1e-8 1e-13)
 set_tests_properties(mpi2.couette_rotor_stator_matches_serial PROPERTIES ENVIRONMENT "${MPI_ENV}")
+add_test(NAME mpi2.two_fluid_settling_matches_serial
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compare_serial_parallel.sh
+  $<TARGET_FILE:gyre> ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/prm/mpi-two-fluid.prm 1e-8 1e-12)
+set_tests_properties(mpi2.two_fluid_settling_matches_serial PROPERTIES ENVIRONMENT "${MPI_ENV}")
 
 # Bad input: one clear message, a non-zero exit, nothing written.
 foreach(case unknown-key wrong-type out-of-range interface-outside zero-cells missing-mesh
@@ -66,7 +73,7 @@ add_test(NAME prm.rotating_scalar_cylinder
 # The parameter reference is itself a valid parameter file with every key.
 add_test(NAME prm.print_parameters
   COMMAND bash -c "$<TARGET_FILE:gyre> --print-parameters > all.prm && grep -q 'set Angular velocity = 0' all.prm && grep -q 'subsection Scalar transport' all.prm && grep -q 'pattern: \\[Selection drum|annulus|cylinder|gmsh' all.prm")
-foreach(case couette/rotor-stator couette/sliding-wall spin-up/rotor-stator)
+foreach(case couette/rotor-stator couette/sliding-wall spin-up/rotor-stator two-fluid/settling-drum)
   string(REPLACE "/" "." name ${case})
   add_test(NAME prm.${name}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_short.sh $<TARGET_FILE:gyre>

@@ -7,6 +7,7 @@
 #include <gyre/physics/particle_parameters.h>
 #include <gyre/solver/incompressible_flow.h>
 #include <gyre/solver/passive_scalar.h>
+#include <gyre/solver/two_fluid.h>
 
 #include <cctype>
 #include <cmath>
@@ -51,6 +52,16 @@ namespace gyre
       // file written for it fails at once on a bad value.
       ParticleParameters particles;
       particles.parse(prm);
+      if (prm.get("Case") == "two-fluid")
+        {
+          MeshParameters     mp;
+          TwoFluidParameters tp;
+          mp.parse(prm);
+          tp.parse(prm);
+          TwoFluidProblem<dim> problem(mp, tp, comm);
+          problem.run(&prm);
+          return 0;
+        }
       if (prm.get("Case") == "incompressible-flow")
         {
           MeshParameters mp;
@@ -259,16 +270,18 @@ namespace gyre
                       "Space dimension of the case (2 or 3).");
     prm.declare_entry("Case",
                       "rotating-scalar",
-                      Patterns::Selection("rotating-scalar|incompressible-flow"),
+                      Patterns::Selection("rotating-scalar|incompressible-flow|two-fluid"),
                       "rotating-scalar: a passive scalar carried by a prescribed "
                       "solid-body rotation through the spinning rotor (V1). "
                       "incompressible-flow: one incompressible phase, pressure-based "
-                      "fractional step (subsection Flow).");
+                      "fractional step (subsection Flow). two-fluid: gas (subsection "
+                      "Flow) and particles (subsection Particles), subsection Two-fluid.");
     MeshParameters::declare(prm);
     RunParameters::declare(prm);
     PassiveScalarParameters::declare(prm);
     FlowParameters::declare(prm);
     ParticleParameters::declare(prm);
+    TwoFluidParameters::declare(prm);
   }
 
   void

@@ -1,0 +1,176 @@
+/**
+ * @file
+ * Gas–particle two-fluid flow on the composite mesh (design §3, §6):
+ * α_g + α_p = 1, one shared gas pressure, a momentum equation per phase
+ * with drag, gravity and the particle stress, the particle pressure
+ * implicit in the α_p equation, and the particle agitation q2p.
+ *
+ * One step:
+ *  1. Δt from the CFL limit on both phases and the rotation limit; the
+ *     rotor is turned and the fluxes through the faces that moved are
+ *     re-evaluated there.
+ *  2. Closures at t_n: drag K = α_p ρ_p/τ^F, μ_p, the particle pressure
+ *     Π = P_p + p_c and its stiffness ∂Π/∂α_p, the friction viscosity.
+ *  3. Prediction of each phase's velocity Ũ_k without pressure, gravity or
+ *     particle pressure (implicit convection of the mesh-relative mass
+ *     flux, viscous stress, drag on the own velocity; the other phase's
+ *     velocity of t_n in the drag).
+ *  4. Face fluxes φ_k = Ũ_k,f·S + r_k,f (ρ_k α_k g·S − α_k ∇p·S
+ *     [− ∂Π/∂α ∇α_p·S for the particles]), r_k = V/A_k with A_k the
+ *     diagonal of phase k's matrix; the pressure equation is volumetric
+ *     continuity Σ_k α_k,f φ_k = 0 (CG + AMG).
+ *  5. α_p transport with the corrected particle flux, the particle-pressure
+ *     part of that flux made implicit: as α_p → α_max its stiffness grows
+ *     without bound, and so does the implicit diffusion that holds the bed
+ *     below α_max. The particle mass fluxes are antisymmetric per face:
+ *     particle mass is conserved to solver tolerance, and α_g = 1 − α_p
+ *     conserves the gas in a closed domain.
+ *  6. Cell velocities U_k = Ũ_k + r_k (ρ_k α_k g − α_k ∇p − ∇Π), then q2p
+ *     (GranularTemperature).
+ */
+#ifndef gyre_solver_two_fluid_h
+#define gyre_solver_two_fluid_h
+
+#include <deal.II/base/conditional_ostream.h>
+#include <deal.II/base/parameter_handler.h>
+#include <deal.II/lac/trilinos_sparse_matrix.h>
+
+#include <gyre/fv/scalar_operators.h>
+#include <gyre/io/pvd_writer.h>
+#include <gyre/mesh/composite_mesh.h>
+#include <gyre/mesh/rotor_motion.h>
+#include <gyre/physics/particle_parameters.h>
+#include <gyre/solver/granular_temperature.h>
+#include <gyre/solver/incompressible_flow.h>
+
+#include <array>
+#include <memory>
+
+namespace gyre
+{
+  /// The gas (subsection Flow: density, viscosity, boundaries, rotation
+  /// method), the particles (subsection Particles) and gravity.
+  struct TwoFluidParameters
+  {
+    FlowParameters     gas;
+    ParticleParameters particles;
+    Tensor<1, 3>       gravity;
+
+    /// Declares subsection Two-fluid only.
+    static void
+    declare(ParameterHandler &prm);
+    void
+    parse(ParameterHandler &prm);
+  };
+
+  /// What a two-fluid run measured.
+  struct TwoFluidSummary
+  {
+    unsigned int n_steps = 0;
+    double       time    = 0;
+    /// Largest |M(t) − M(0)| / M(0) of each phase over the run.
+    double particle_mass_change = 0, gas_mass_change = 0;
+    double min_alpha = 1, max_alpha = 0; ///< over all cells and steps
+    double max_speed = 0;                ///< largest |U_k| at the end [m/s]
+    /// Largest |U_p| at the end where α_p ≥ α_min (the packed bed) [m/s].
+    double max_packed_speed = 0;
+    double max_q2p   = 0;                ///< at the end
+    double min_q2p   = 0;                ///< at the end
+    /// (t, Δt, binding limit) of every step.
+    std::vector<std::array<double, 3>> dt_history;
+  };
+
+  template <int dim>
+  class TwoFluidProblem
+  {
+  public:
+    TwoFluidProblem(const MeshParameters     &mesh_parameters,
+                    const TwoFluidParameters &parameters,
+                    const MPI_Comm            comm);
+
+    TwoFluidSummary
+    run(const ParameterHandler *echo = nullptr);
+
+    /// The fields, for tests (valid after run()).
+    const DistributedVector &
+    alpha() const
+    {
+      return alpha_p;
+    }
+    const FiniteVolumeSpace<dim> &
+    fv_space() const
+    {
+      return space;
+    }
+    const DistributedVector &
+    agitation() const
+    {
+      return q2p;
+    }
+
+  private:
+    static constexpr unsigned int gas = 0, solid = 1;
+
+    FlowBoundary
+    boundary_type(const types::boundary_id id) const;
+    double
+    mesh_omega(const double t) const;
+    double
+    wall_omega(const FvFace<dim> &face, const double t) const;
+    double
+    choose_time_step(const double t, int &binding) const;
+    void
+    evaluate_closures();
+    void
+    predict(const unsigned int k, const double t, const double dt);
+    void
+    eliminate_drag();
+    void
+    solve_pressure(const double t, const double dt);
+    void
+    transport_alpha(const double t, const double dt);
+    void
+    correct_velocities();
+    void
+    write_output(const double t);
+    /// Relative (U − W)·S of phase k on every face.
+    void
+    relative_fluxes(const unsigned int k, const double t, FaceFluxes &out) const;
+
+    MeshParameters     mesh_parameters;
+    TwoFluidParameters parameters;
+    MPI_Comm           comm;
+    ConditionalOStream pcout;
+
+    CompositeMesh<dim>                  mesh;
+    FiniteVolumeSpace<dim>              space;
+    ScalarOperators<dim>                operators; ///< gradients, matrix structure
+    RotorMotion                         motion;
+    std::unique_ptr<DragLaw>            drag;
+    std::unique_ptr<RadialDistribution> g0;
+    std::unique_ptr<FrictionModel>      friction;
+    GranularTemperature<dim>            temperature;
+    Tensor<1, dim>                      gravity;
+    std::array<double, 2>               density;
+
+    DistributedVector alpha_p, alpha_p_old, pressure, q2p, q2p_old;
+    std::array<std::array<DistributedVector, dim>, 2> velocity; ///< U_k
+    std::array<std::array<DistributedVector, dim>, 2> predicted; ///< Ũ_k
+    std::array<FaceFluxes, 2>                         flux;      ///< absolute U_k·S
+    /// Per local cell: a_k, the diagonal of phase k's matrix per volume;
+    /// the coefficients of the partially eliminated velocities (see
+    /// eliminate_drag()) and those velocities Ū_k; drag K, particle
+    /// viscosity, Π, ∂Π/∂α_p.
+    std::array<std::vector<double>, 2> diagonal_per_volume, pressure_coefficient,
+      gravity_coefficient, particle_pressure_coefficient;
+    std::array<std::array<std::vector<double>, dim>, 2> eliminated;
+    std::vector<double> drag_coefficient, inverse_tau, particle_viscosity, particle_pressure,
+      particle_stiffness;
+    TrilinosWrappers::SparseMatrix matrix;
+    double                         step_rotation = 0;
+    unsigned int                   output_count  = 0;
+    PvdWriter                      pvd;
+  };
+} // namespace gyre
+
+#endif

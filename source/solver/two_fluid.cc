@@ -1,0 +1,953 @@
+#include <deal.II/base/timer.h>
+#include <deal.II/base/utilities.h>
+#include <deal.II/lac/trilinos_precondition.h>
+#include <deal.II/lac/trilinos_solver.h>
+
+#include <gyre/fv/linear_solve.h>
+#include <gyre/io/composite_output.h>
+#include <gyre/io/csv_monitor.h>
+#include <gyre/io/run_directory.h>
+#include <gyre/solver/run_schedule.h>
+#include <gyre/solver/two_fluid.h>
+
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+
+namespace gyre
+{
+  namespace
+  {
+    /// Below this volume fraction a phase's momentum keeps this much mass
+    /// and drag, so that its equation stays regular where it is absent.
+    constexpr double alpha_floor = 1e-8;
+
+    template <int dim>
+    Tensor<1, dim>
+    rotation_velocity(const double omega, const Point<dim> &x)
+    {
+      Tensor<1, dim> w;
+      w[0] = -omega * x[1];
+      w[1] = omega * x[0];
+      return w;
+    }
+
+    /// |S|²/(S·d): the two-point coefficient of a face between x_l and x_r.
+    template <int dim>
+    double
+    two_point(const FvFace<dim> &face, const Point<dim> &xl, const Point<dim> &xr)
+    {
+      return face.area_vector.norm_square() / (face.area_vector * (xr - xl));
+    }
+  } // namespace
+
+  void
+  TwoFluidParameters::declare(ParameterHandler &prm)
+  {
+    prm.enter_subsection("Two-fluid");
+    prm.declare_entry("Gravity",
+                      "0, 0, 0",
+                      Patterns::List(Patterns::Double(), 3, 3),
+                      "g [m/s²] as x, y, z (in 2D the z component is ignored). The gas "
+                      "is described by subsection Flow (density, viscosity, boundary "
+                      "types, rotation method), the particles by subsection Particles.");
+    prm.leave_subsection();
+  }
+
+  void
+  TwoFluidParameters::parse(ParameterHandler &prm)
+  {
+    gas.parse(prm);
+    particles.parse(prm);
+    prm.enter_subsection("Two-fluid");
+    const auto g = Utilities::string_to_double(Utilities::split_string_list(prm.get("Gravity")));
+    for (unsigned int d = 0; d < 3; ++d)
+      gravity[d] = g[d];
+    prm.leave_subsection();
+    for (const auto &[id, type] : gas.boundaries)
+      AssertThrow(type != FlowBoundary::outlet,
+                  ExcMessage("boundary id " + std::to_string(id) +
+                             ": the two-fluid solver has no outlet yet (walls, moving walls "
+                             "and symmetry only)"));
+  }
+
+  template <int dim>
+  TwoFluidProblem<dim>::TwoFluidProblem(const MeshParameters     &mp,
+                                        const TwoFluidParameters &p,
+                                        const MPI_Comm            comm)
+    : mesh_parameters(mp)
+    , parameters(p)
+    , comm(comm)
+    , pcout(std::cout, Utilities::MPI::this_mpi_process(comm) == 0)
+    , mesh(comm)
+    , space(mesh, comm)
+    , operators(space)
+    , motion(p.gas.rotor_omega)
+    , drag(p.particles.make_drag())
+    , g0(p.particles.make_radial_distribution())
+    , friction(p.particles.make_friction())
+    , temperature(space, p.particles)
+  {
+    for (unsigned int d = 0; d < dim; ++d)
+      gravity[d] = p.gravity[d];
+    density = {{p.gas.density, p.particles.density}};
+  }
+
+  template <int dim>
+  FlowBoundary
+  TwoFluidProblem<dim>::boundary_type(const types::boundary_id id) const
+  {
+    const auto it = parameters.gas.boundaries.find(id);
+    AssertThrow(it != parameters.gas.boundaries.end(),
+                ExcMessage("boundary id " + std::to_string(id) +
+                           " of the mesh has no type in Flow/Boundary conditions"));
+    return it->second;
+  }
+
+  template <int dim>
+  double
+  TwoFluidProblem<dim>::mesh_omega(const double t) const
+  {
+    return parameters.gas.method == "rotor-stator" ? motion.omega(t) : 0.;
+  }
+
+  template <int dim>
+  double
+  TwoFluidProblem<dim>::wall_omega(const FvFace<dim> &face, const double t) const
+  {
+    switch (boundary_type(face.boundary_id))
+      {
+        case FlowBoundary::wall:
+          return face.on_rotor ? mesh_omega(t) : 0.;
+        case FlowBoundary::moving_wall:
+          return motion.omega(t);
+        default:
+          return 0.;
+      }
+  }
+
+  template <int dim>
+  void
+  TwoFluidProblem<dim>::relative_fluxes(const unsigned int k, const double t, FaceFluxes &out) const
+  {
+    const double w = mesh_omega(t);
+    out            = flux[k];
+    for (unsigned int f = 0; f < space.interior_faces.size(); ++f)
+      if (space.interior_faces[f].on_rotor)
+        out.interior[f] -= w * space.interior_faces[f].axial_moment;
+    for (unsigned int f = 0; f < space.boundary_faces.size(); ++f)
+      if (space.boundary_faces[f].on_rotor)
+        out.boundary[f] -= w * space.boundary_faces[f].axial_moment;
+  }
+
+  template <int dim>
+  double
+  TwoFluidProblem<dim>::choose_time_step(const double t, int &binding) const
+  {
+    double rate = 0;
+    for (unsigned int k = 0; k < 2; ++k)
+      {
+        FaceFluxes rel;
+        relative_fluxes(k, t, rel);
+        std::vector<double> out;
+        cell_flux_sums(space, rel, nullptr, nullptr, &out);
+        for (const FvFace<dim> &face : space.boundary_faces)
+          {
+            const double w = wall_omega(face, t) - (face.on_rotor ? mesh_omega(t) : 0.);
+            if (w != 0)
+              out[face.cell[0]] =
+                std::max(out[face.cell[0]], std::abs(w) * std::hypot(face.centroid[0], face.centroid[1]) *
+                                              face.area_vector.norm());
+          }
+        for (unsigned int i = 0; i < space.n_owned(); ++i)
+          rate = std::max(rate, out[i] / space.volume[i]);
+      }
+    rate      = Utilities::MPI::max(rate, comm);
+    double dt = parameters.gas.max_dt;
+    binding   = 0;
+    if (rate > 0 && parameters.gas.cfl / rate < dt)
+      {
+        dt      = parameters.gas.cfl / rate;
+        binding = 1;
+      }
+    if (parameters.gas.method == "rotor-stator")
+      {
+        const double w = motion.max_abs_omega(t, t + std::min(dt, parameters.gas.end_time));
+        if (w > 0)
+          {
+            const double dt_rot = parameters.gas.rotation_limit *
+                                  space.min_interface_tangential_size() /
+                                  (w * space.interface_radius());
+            if (dt_rot < dt)
+              {
+                dt      = dt_rot;
+                binding = 2;
+              }
+          }
+      }
+    if (t + dt > parameters.gas.end_time * (1 - 1e-12))
+      {
+        dt      = parameters.gas.end_time - t;
+        binding = 4;
+      }
+    return dt;
+  }
+
+  template <int dim>
+  void
+  TwoFluidProblem<dim>::evaluate_closures()
+  {
+    const auto  &pp = parameters.particles;
+    const double cap = pp.alpha_max * (1 - 1e-10);
+    // The friction viscosity is evaluated with S_p:S_p = 0, i.e. with the
+    // agitation term 8 q2p/(3 d_p²) of its denominator alone (an upper
+    // bound of μ_f); the strain rate enters when the particle stress does.
+    for (unsigned int i = 0; i < space.n_local(); ++i)
+      {
+        const double a = std::clamp(alpha_p.local_element(i), 0., cap);
+        const double q = std::max(q2p.local_element(i), pp.agitation_floor);
+        Tensor<1, dim> vr;
+        for (unsigned int d = 0; d < dim; ++d)
+          vr[d] = velocity[solid][d].local_element(i) - velocity[gas][d].local_element(i);
+        DragInputs din;
+        din.alpha_p        = std::max(a, alpha_floor);
+        din.rho_g          = density[gas];
+        din.rho_p          = density[solid];
+        din.d_p            = pp.diameter;
+        din.mu_g           = parameters.gas.viscosity;
+        din.relative_speed = std::max(std::sqrt(vr.norm_square() + 2 * q), 1e-10);
+        inverse_tau[i]      = drag->evaluate(din).inverse_tau;
+        drag_coefficient[i] = std::max(a, alpha_floor) * density[solid] * inverse_tau[i];
+
+        const auto   rd = g0->evaluate(std::max(a, 1e-12));
+        KineticTheoryInputs kin;
+        kin.alpha_p     = std::max(a, alpha_floor);
+        kin.rho_p       = density[solid];
+        kin.d_p         = pp.diameter;
+        kin.e_c         = pp.restitution;
+        kin.q2p         = q;
+        kin.g0          = rd.g0;
+        kin.inverse_tau = inverse_tau[i];
+        const auto kt   = simonin_kinetic_theory(kin);
+        FrictionInputs fin;
+        fin.alpha_p     = a;
+        fin.strain_norm = 0;
+        fin.q2p         = q;
+        fin.d_p         = pp.diameter;
+        const auto fr   = friction->evaluate(fin);
+        particle_viscosity[i] = kt.viscosity + fr.viscosity;
+        particle_pressure[i]  = kt.pressure + fr.pressure;
+        // ∂P_p/∂α_p at fixed q2p, P_p = (2/3) α ρ q (1 + 2 α g0 (1 + e)).
+        const double e = pp.restitution;
+        const double dP_kin =
+          2. / 3. * density[solid] * q *
+          (1 + 4 * a * rd.g0 * (1 + e) + 2 * a * a * rd.dg0_dalpha * (1 + e));
+        particle_stiffness[i] = dP_kin + fr.dpressure_dalpha;
+      }
+  }
+
+  template <int dim>
+  void
+  TwoFluidProblem<dim>::predict(const unsigned int k, const double t, const double dt)
+  {
+    // ρ_k α_k (Ũ − U^n)/Δt + Σ_f M_f (Ũ_f − Ũ_c) − ∇·(μ_k ∇Ũ) + K Ũ = K U^n_other:
+    // M_f = ρ_k α_k,upwind (U_k − W)·S, first-order upwind, two-point
+    // viscous flux with the mean of the cells' viscosities.
+    const unsigned int n_owned = space.n_owned(), n_local = space.n_local();
+    const auto        &part    = *space.get_partitioner();
+    auto               g       = [&](const unsigned int l) { return part.local_to_global(l); };
+    const unsigned int other   = 1 - k;
+    std::vector<double> alpha(n_local), mu(n_local);
+    for (unsigned int i = 0; i < n_local; ++i)
+      {
+        const double a = k == solid ? alpha_p.local_element(i) : 1 - alpha_p.local_element(i);
+        alpha[i]       = std::max(a, alpha_floor);
+        mu[i] = k == solid ? particle_viscosity[i] : alpha[i] * parameters.gas.viscosity;
+      }
+    FaceFluxes rel;
+    relative_fluxes(k, t, rel);
+    {
+      FaceFluxes none;
+      none.interior.assign(space.interior_faces.size(), 0.);
+      none.boundary.assign(space.boundary_faces.size(), 0.);
+      none.mortar.assign(space.mortar_faces.size(), 0.);
+      operators.assemble_implicit_matrix(none, std::numeric_limits<double>::infinity(), 0., matrix);
+    }
+    std::vector<double> diagonal(n_owned, 0.);
+    auto add = [&](const unsigned int row, const unsigned int col, const double v) {
+      if (row >= n_owned)
+        return;
+      matrix.add(g(row), g(col), v);
+      if (row == col)
+        diagonal[row] += v;
+    };
+    for (unsigned int i = 0; i < n_owned; ++i)
+      add(i, i, density[k] * alpha[i] * space.volume[i] / dt + drag_coefficient[i] * space.volume[i]);
+    auto inner = [&](const std::vector<FvFace<dim>> &faces, const std::vector<double> &phi) {
+      for (unsigned int f = 0; f < faces.size(); ++f)
+        {
+          const FvFace<dim> &face = faces[f];
+          const unsigned int l = face.cell[0], r = face.cell[1];
+          const double       M = density[k] * phi[f] * (phi[f] >= 0 ? alpha[l] : alpha[r]);
+          const double       D = 0.5 * (mu[l] + mu[r]) *
+                           two_point(face, space.centroid[l], space.centroid[r]);
+          add(l, l, std::max(-M, 0.) + D);
+          add(l, r, -std::max(-M, 0.) - D);
+          add(r, r, std::max(M, 0.) + D);
+          add(r, l, -std::max(M, 0.) - D);
+        }
+    };
+    inner(space.interior_faces, rel.interior);
+    inner(space.mortar_faces, rel.mortar);
+    std::vector<double> wall(space.boundary_faces.size(), 0.);
+    for (unsigned int f = 0; f < space.boundary_faces.size(); ++f)
+      {
+        const FvFace<dim> &face = space.boundary_faces[f];
+        const FlowBoundary type = boundary_type(face.boundary_id);
+        const unsigned int i    = face.cell[0];
+        const double D = mu[i] * two_point(face, space.centroid[i], face.centroid);
+        if (type == FlowBoundary::wall || type == FlowBoundary::moving_wall)
+          {
+            wall[f] = D;
+            add(i, i, D);
+          }
+      }
+    matrix.compress(VectorOperation::add);
+    diagonal_per_volume[k].resize(n_local);
+    {
+      DistributedVector r(space.get_partitioner());
+      for (unsigned int i = 0; i < n_owned; ++i)
+        r.local_element(i) = diagonal[i] / space.volume[i];
+      r.update_ghost_values();
+      for (unsigned int i = 0; i < n_local; ++i)
+        diagonal_per_volume[k][i] = r.local_element(i);
+    }
+    TrilinosWrappers::PreconditionILU ilu;
+    ilu.initialize(matrix);
+    for (unsigned int d = 0; d < dim; ++d)
+      {
+        DistributedVector rhs(space.get_partitioner());
+        for (unsigned int i = 0; i < n_owned; ++i)
+          rhs.local_element(i) =
+            space.volume[i] * (density[k] * alpha[i] / dt * velocity[k][d].local_element(i) +
+                               drag_coefficient[i] * velocity[other][d].local_element(i));
+        for (unsigned int f = 0; f < space.boundary_faces.size(); ++f)
+          {
+            const FvFace<dim> &face = space.boundary_faces[f];
+            const unsigned int i    = face.cell[0];
+            if (wall[f] > 0)
+              rhs.local_element(i) +=
+                wall[f] * rotation_velocity(wall_omega(face, t), face.centroid)[d];
+            else if (boundary_type(face.boundary_id) == FlowBoundary::symmetry)
+              {
+                const Tensor<1, dim> n = face.area_vector / face.area_vector.norm();
+                Tensor<1, dim>       u;
+                for (unsigned int e = 0; e < dim; ++e)
+                  u[e] = velocity[k][e].local_element(i);
+                rhs.local_element(i) -=
+                  mu[i] * two_point(face, space.centroid[i], face.centroid) * (u * n) * n[d];
+              }
+          }
+        predicted[k][d].reinit(space.get_partitioner());
+        for (unsigned int i = 0; i < n_owned; ++i)
+          predicted[k][d].local_element(i) = velocity[k][d].local_element(i);
+        krylov_solve<TrilinosWrappers::SolverBicgstab>(k == gas ? "gas momentum" :
+                                                                  "particle momentum",
+                                                       t, matrix, rhs, predicted[k][d], ilu,
+                                                       parameters.gas.solver_tolerance,
+                                                       parameters.gas.solver_max_iterations);
+      }
+  }
+
+  template <int dim>
+  void
+  TwoFluidProblem<dim>::eliminate_drag()
+  {
+    // Partial elimination, per cell and component: with a_k the diagonal
+    // of phase k's matrix per volume (drag K included), the corrected
+    // velocities satisfy
+    //   a_g U_g − K U_p = a_g Ũ_g − K U_p^n + f_g,
+    //   a_p U_p − K U_g = a_p Ũ_p − K U_g^n + f_p,
+    // so that the drag acts on the new velocities of both phases. Solved
+    // for the forces f_k = ρ_k α_k g − α_k ∇p (− ∇Π for the particles):
+    //   U_k = Ū_k + G_k g − c_k ∇p − π_k ∇Π,
+    // with Ū_k the solution for f = 0.
+    const unsigned int n_local = space.n_local();
+    for (auto *v : {&pressure_coefficient[gas], &pressure_coefficient[solid],
+                    &gravity_coefficient[gas], &gravity_coefficient[solid],
+                    &particle_pressure_coefficient[gas], &particle_pressure_coefficient[solid]})
+      v->resize(n_local);
+    for (unsigned int i = 0; i < n_local; ++i)
+      {
+        const double ag = diagonal_per_volume[gas][i], ap = diagonal_per_volume[solid][i];
+        const double K   = drag_coefficient[i];
+        const double det = ag * ap - K * K;
+        const double alpha_s = alpha_p.local_element(i), alpha_g = 1 - alpha_s;
+        pressure_coefficient[gas][i]   = (ap * alpha_g + K * alpha_s) / det;
+        pressure_coefficient[solid][i] = (K * alpha_g + ag * alpha_s) / det;
+        gravity_coefficient[gas][i] =
+          (ap * density[gas] * alpha_g + K * density[solid] * alpha_s) / det;
+        gravity_coefficient[solid][i] =
+          (K * density[gas] * alpha_g + ag * density[solid] * alpha_s) / det;
+        particle_pressure_coefficient[gas][i]   = K / det;
+        particle_pressure_coefficient[solid][i] = ag / det;
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            const double bg = ag * predicted[gas][d].local_element(i) -
+                              K * velocity[solid][d].local_element(i);
+            const double bp = ap * predicted[solid][d].local_element(i) -
+                              K * velocity[gas][d].local_element(i);
+            eliminated[gas][d][i]   = (ap * bg + K * bp) / det;
+            eliminated[solid][d][i] = (K * bg + ag * bp) / det;
+          }
+      }
+  }
+
+  template <int dim>
+  void
+  TwoFluidProblem<dim>::solve_pressure(const double t, const double dt)
+  {
+    (void)dt;
+    // φ̂_k = Ũ_k,f·S + r_k,f (ρ_k α_k,f g·S − α_k,f ∇p^n_f·k) [− r_p,f ∂Π/∂α (α_r − α_l) a_f],
+    // φ_k = φ̂_k − r_k,f α_k,f a_f (p_r − p_l), Σ_k α_k,f φ_k = 0.
+    const unsigned int n_owned = space.n_owned();
+    const auto        &part    = *space.get_partitioner();
+    auto               g       = [&](const unsigned int l) { return part.local_to_global(l); };
+    operators.compute_gradients(pressure, false);
+    const std::vector<Tensor<1, dim>> grad_p = operators.gradients();
+    auto alpha_of = [&](const unsigned int k, const unsigned int i) {
+      const double a = alpha_p.local_element(i);
+      return k == solid ? a : 1 - a;
+    };
+    std::array<FaceFluxes, 2> hat;
+    std::vector<double>       coefficient_interior(space.interior_faces.size()),
+      coefficient_mortar(space.mortar_faces.size());
+    std::vector<double> divergence(n_owned, 0.);
+    auto inner = [&](const std::vector<FvFace<dim>> &faces, const int kind) {
+      auto &c = kind == 0 ? coefficient_interior : coefficient_mortar;
+      for (unsigned int k = 0; k < 2; ++k)
+        (kind == 0 ? hat[k].interior : hat[k].mortar).assign(faces.size(), 0.);
+      for (unsigned int f = 0; f < faces.size(); ++f)
+        {
+          const FvFace<dim> &face = faces[f];
+          const unsigned int l = face.cell[0], r = face.cell[1];
+          const double dl = (face.centroid - space.centroid[l]).norm();
+          const double dr = (face.centroid - space.centroid[r]).norm();
+          const double wl = dr / (dl + dr);
+          const double a  = two_point(face, space.centroid[l], space.centroid[r]);
+          const Tensor<1, dim> kvec =
+            face.area_vector - a * (space.centroid[r] - space.centroid[l]);
+          c[f]          = 0;
+          double volume = 0;
+          for (unsigned int k = 0; k < 2; ++k)
+            {
+              const double alpha_f = 0.5 * (alpha_of(k, l) + alpha_of(k, r));
+              const double c_f = 0.5 * (pressure_coefficient[k][l] + pressure_coefficient[k][r]);
+              const double G_f = 0.5 * (gravity_coefficient[k][l] + gravity_coefficient[k][r]);
+              const double P_f = 0.5 * (particle_pressure_coefficient[k][l] +
+                                        particle_pressure_coefficient[k][r]);
+              Tensor<1, dim> u;
+              for (unsigned int d = 0; d < dim; ++d)
+                u[d] = wl * eliminated[k][d][l] + (1 - wl) * eliminated[k][d][r];
+              double phi = u * face.area_vector + G_f * (gravity * face.area_vector) -
+                           c_f * (0.5 * (grad_p[l] + grad_p[r]) * kvec);
+              // The particle pressure: explicit here; the particles' own part
+              // is made implicit in the α_p equation.
+              phi -= P_f * 0.5 * (particle_stiffness[l] + particle_stiffness[r]) * a *
+                     (alpha_p.local_element(r) - alpha_p.local_element(l));
+              (kind == 0 ? hat[k].interior : hat[k].mortar)[f] = phi;
+              volume += alpha_f * phi;
+              c[f] += alpha_f * c_f * a;
+            }
+          if (l < n_owned)
+            divergence[l] += volume;
+          if (r < n_owned)
+            divergence[r] -= volume;
+        }
+    };
+    inner(space.interior_faces, 0);
+    inner(space.mortar_faces, 1);
+    for (unsigned int k = 0; k < 2; ++k)
+      hat[k].boundary.assign(space.boundary_faces.size(), 0.);
+    for (unsigned int f = 0; f < space.boundary_faces.size(); ++f)
+      {
+        const FvFace<dim> &face = space.boundary_faces[f];
+        const double       w    = wall_omega(face, t) * face.axial_moment;
+        for (unsigned int k = 0; k < 2; ++k)
+          hat[k].boundary[f] = boundary_type(face.boundary_id) == FlowBoundary::symmetry ? 0. : w;
+        divergence[face.cell[0]] += hat[gas].boundary[f];
+      }
+
+    // The Laplacian of the face coefficients (symmetric), one cell pinned.
+    {
+      FaceFluxes none;
+      none.interior.assign(space.interior_faces.size(), 0.);
+      none.boundary.assign(space.boundary_faces.size(), 0.);
+      none.mortar.assign(space.mortar_faces.size(), 0.);
+      operators.assemble_implicit_matrix(none, std::numeric_limits<double>::infinity(), 0., matrix);
+    }
+    auto laplacian = [&](const std::vector<FvFace<dim>> &faces, const std::vector<double> &c) {
+      for (unsigned int f = 0; f < faces.size(); ++f)
+        {
+          const unsigned int l = faces[f].cell[0], r = faces[f].cell[1];
+          if (l < n_owned)
+            {
+              matrix.add(g(l), g(l), c[f]);
+              matrix.add(g(l), g(r), -c[f]);
+            }
+          if (r < n_owned)
+            {
+              matrix.add(g(r), g(r), c[f]);
+              matrix.add(g(r), g(l), -c[f]);
+            }
+        }
+    };
+    laplacian(space.interior_faces, coefficient_interior);
+    laplacian(space.mortar_faces, coefficient_mortar);
+    matrix.compress(VectorOperation::add);
+    if (part.in_local_range(0))
+      matrix.add(0, 0, matrix.diag_element(0));
+    matrix.compress(VectorOperation::add);
+
+    DistributedVector rhs(space.get_partitioner()), p_new(space.get_partitioner());
+    for (unsigned int i = 0; i < n_owned; ++i)
+      {
+        rhs.local_element(i)   = -divergence[i];
+        p_new.local_element(i) = pressure.local_element(i);
+      }
+    TrilinosWrappers::PreconditionAMG                 amg;
+    TrilinosWrappers::PreconditionAMG::AdditionalData data;
+    data.elliptic = true;
+    amg.initialize(matrix, data);
+    krylov_solve<TrilinosWrappers::SolverCG>("pressure", t, matrix, rhs, p_new, amg,
+                                             parameters.gas.pressure_tolerance,
+                                             parameters.gas.solver_max_iterations);
+    // Corrected fluxes.
+    auto correct = [&](const std::vector<FvFace<dim>> &faces, const int kind) {
+      for (unsigned int k = 0; k < 2; ++k)
+        {
+          auto &out = kind == 0 ? flux[k].interior : flux[k].mortar;
+          const auto &in = kind == 0 ? hat[k].interior : hat[k].mortar;
+          out.resize(faces.size());
+          for (unsigned int f = 0; f < faces.size(); ++f)
+            {
+              const FvFace<dim> &face = faces[f];
+              const unsigned int l = face.cell[0], r = face.cell[1];
+              const double c_f = 0.5 * (pressure_coefficient[k][l] + pressure_coefficient[k][r]);
+              out[f] = in[f] - c_f * two_point(face, space.centroid[l], space.centroid[r]) *
+                                 (p_new.local_element(r) - p_new.local_element(l));
+            }
+        }
+    };
+    correct(space.interior_faces, 0);
+    correct(space.mortar_faces, 1);
+    for (unsigned int k = 0; k < 2; ++k)
+      flux[k].boundary = hat[k].boundary;
+    pressure = p_new;
+    pressure.update_ghost_values();
+  }
+
+  template <int dim>
+  void
+  TwoFluidProblem<dim>::transport_alpha(const double t, const double dt)
+  {
+    // V (α^{n+1} − α^n)/Δt + Σ_f α_upwind^{n+1} φ_p,rel
+    //   − Σ_f α_f^n D_f [(α_r − α_l)^{n+1} − (α_r − α_l)^n] = 0,
+    // D_f = r_p,f ∂Π/∂α|_f a_f: the particle-pressure part of φ_p made
+    // implicit; the flux of each face is antisymmetric, so Σ α V is
+    // conserved to the solver tolerance.
+    const unsigned int n_owned = space.n_owned();
+    const auto        &part    = *space.get_partitioner();
+    auto               g       = [&](const unsigned int l) { return part.local_to_global(l); };
+    FaceFluxes         rel;
+    relative_fluxes(solid, t, rel);
+    {
+      FaceFluxes none;
+      none.interior.assign(space.interior_faces.size(), 0.);
+      none.boundary.assign(space.boundary_faces.size(), 0.);
+      none.mortar.assign(space.mortar_faces.size(), 0.);
+      operators.assemble_implicit_matrix(none, std::numeric_limits<double>::infinity(), 0., matrix);
+    }
+    DistributedVector rhs(space.get_partitioner());
+    for (unsigned int i = 0; i < n_owned; ++i)
+      {
+        rhs.local_element(i) = space.volume[i] / dt * alpha_p.local_element(i);
+        matrix.add(g(i), g(i), space.volume[i] / dt);
+      }
+    std::array<std::vector<double>, 2> implicit_D;
+    auto inner = [&](const std::vector<FvFace<dim>> &faces, const std::vector<double> &phi,
+                     std::vector<double> &D_out) {
+      D_out.resize(faces.size());
+      for (unsigned int f = 0; f < faces.size(); ++f)
+        {
+          const FvFace<dim> &face = faces[f];
+          const unsigned int l = face.cell[0], r = face.cell[1];
+          const double a   = two_point(face, space.centroid[l], space.centroid[r]);
+          const double P_f = 0.5 * (particle_pressure_coefficient[solid][l] +
+                                    particle_pressure_coefficient[solid][r]);
+          const double D   = P_f * 0.5 * (particle_stiffness[l] + particle_stiffness[r]) * a;
+          const double af  = 0.5 * (alpha_p.local_element(l) + alpha_p.local_element(r));
+          const double c   = af * D;
+          D_out[f]         = D;
+          // The flux without its (explicit) particle-pressure part, which
+          // comes back implicit: out of l, F⁺ α_l + F⁻ α_r − c (α_r − α_l).
+          // The matrix is then an M-matrix (its columns are diagonally
+          // dominant by V/Δt), so α_p stays non-negative.
+          const double F = phi[f] + D * (alpha_p.local_element(r) - alpha_p.local_element(l));
+          if (l < n_owned)
+            {
+              matrix.add(g(l), g(l), std::max(F, 0.) + c);
+              matrix.add(g(l), g(r), std::min(F, 0.) - c);
+            }
+          if (r < n_owned)
+            {
+              matrix.add(g(r), g(r), -std::min(F, 0.) + c);
+              matrix.add(g(r), g(l), -std::max(F, 0.) - c);
+            }
+        }
+    };
+    inner(space.interior_faces, rel.interior, implicit_D[0]);
+    inner(space.mortar_faces, rel.mortar, implicit_D[1]);
+    matrix.compress(VectorOperation::add);
+    TrilinosWrappers::PreconditionILU ilu;
+    ilu.initialize(matrix);
+    alpha_p_old = alpha_p;
+    DistributedVector a_new(alpha_p);
+    krylov_solve<TrilinosWrappers::SolverBicgstab>("volume fraction", t, matrix, rhs, a_new, ilu,
+                                                   parameters.gas.solver_tolerance,
+                                                   parameters.gas.solver_max_iterations);
+    // The particle flux with its particle-pressure part at the new α_p.
+    auto update = [&](const std::vector<FvFace<dim>> &faces, std::vector<double> &phi,
+                      const std::vector<double> &D) {
+      for (unsigned int f = 0; f < faces.size(); ++f)
+        {
+          const unsigned int l = faces[f].cell[0], r = faces[f].cell[1];
+          phi[f] -= D[f] * ((a_new.local_element(r) - a_new.local_element(l)) -
+                            (alpha_p.local_element(r) - alpha_p.local_element(l)));
+        }
+    };
+    update(space.interior_faces, flux[solid].interior, implicit_D[0]);
+    update(space.mortar_faces, flux[solid].mortar, implicit_D[1]);
+    alpha_p = a_new;
+    alpha_p.update_ghost_values();
+  }
+
+  template <int dim>
+  void
+  TwoFluidProblem<dim>::correct_velocities()
+  {
+    // U_k = Ū_k + v_k, with v_k reconstructed from the faces' force fluxes
+    // ψ_f = φ_k,f − Ū_k,f·S (gravity, pressure, particle pressure as the
+    // face fluxes carry them): v minimises Σ_f (v·S_f − ψ_f)²/|S_f|, exact
+    // for a uniform field. Where the face fluxes balance (a bed at rest
+    // under gravity), the cells see no force either; a cell gradient of p
+    // and Π instead leaves a spurious circulation of 0.1 m/s in a settled
+    // bed of the drum.
+    const unsigned int n_owned = space.n_owned();
+    for (unsigned int k = 0; k < 2; ++k)
+      {
+        std::vector<SymmetricTensor<2, dim>> M(n_owned);
+        std::vector<Tensor<1, dim>>          b(n_owned);
+        auto add = [&](const unsigned int c, const Tensor<1, dim> &S, const double psi) {
+          if (c >= n_owned)
+            return;
+          const double area = S.norm();
+          M[c] += symmetrize(outer_product(S, S)) / area;
+          b[c] += S * (psi / area);
+        };
+        auto face_velocity = [&](const FvFace<dim> &face) {
+          const unsigned int l = face.cell[0], r = face.cell[1];
+          const double dl = (face.centroid - space.centroid[l]).norm();
+          const double dr = (face.centroid - space.centroid[r]).norm();
+          const double wl = dr / (dl + dr);
+          Tensor<1, dim> u;
+          for (unsigned int d = 0; d < dim; ++d)
+            u[d] = wl * eliminated[k][d][l] + (1 - wl) * eliminated[k][d][r];
+          return u;
+        };
+        for (const auto &[faces, phi] : {std::make_pair(&space.interior_faces, &flux[k].interior),
+                                         std::make_pair(&space.mortar_faces, &flux[k].mortar)})
+          for (unsigned int f = 0; f < faces->size(); ++f)
+            {
+              const FvFace<dim> &face = (*faces)[f];
+              const double psi = (*phi)[f] - face_velocity(face) * face.area_vector;
+              add(face.cell[0], face.area_vector, psi);
+              add(face.cell[1], face.area_vector, psi);
+            }
+        for (unsigned int f = 0; f < space.boundary_faces.size(); ++f)
+          {
+            const FvFace<dim> &face = space.boundary_faces[f];
+            const unsigned int i    = face.cell[0];
+            Tensor<1, dim>     u;
+            for (unsigned int d = 0; d < dim; ++d)
+              u[d] = eliminated[k][d][i];
+            add(i, face.area_vector, flux[k].boundary[f] - u * face.area_vector);
+          }
+        for (unsigned int i = 0; i < n_owned; ++i)
+          {
+            const Tensor<1, dim> v = invert(M[i]) * b[i];
+            for (unsigned int d = 0; d < dim; ++d)
+              velocity[k][d].local_element(i) = eliminated[k][d][i] + v[d];
+          }
+        for (unsigned int d = 0; d < dim; ++d)
+          velocity[k][d].update_ghost_values();
+      }
+  }
+
+  template <int dim>
+  void
+  TwoFluidProblem<dim>::write_output(const double t)
+  {
+    std::vector<CellField> fields;
+    fields.emplace_back("alpha_p", [this](const unsigned int i) { return alpha_p.local_element(i); });
+    fields.emplace_back("pressure", [this](const unsigned int i) { return pressure.local_element(i); });
+    fields.emplace_back("q2p", [this](const unsigned int i) { return q2p.local_element(i); });
+    fields.emplace_back("theta", [this](const unsigned int i) {
+      return 2. / 3. * q2p.local_element(i);
+    });
+    const char *names[2][3] = {{"u_g_x", "u_g_y", "u_g_z"}, {"u_p_x", "u_p_y", "u_p_z"}};
+    for (unsigned int k = 0; k < 2; ++k)
+      for (unsigned int d = 0; d < dim; ++d)
+        fields.emplace_back(names[k][d], [this, k, d](const unsigned int i) {
+          return velocity[k][d].local_element(i);
+        });
+    const std::string dir   = parameters.gas.output_directory + "/";
+    const auto        files = write_composite_vtu(space, fields, dir, output_count, t);
+    on_root_collectively(comm, [&]() { pvd.add(t, files, dir + "solution.pvd"); });
+    ++output_count;
+  }
+
+  template <int dim>
+  TwoFluidSummary
+  TwoFluidProblem<dim>::run(const ParameterHandler *echo)
+  {
+    TimerOutput timer(comm, pcout, TimerOutput::summary, TimerOutput::wall_times);
+    {
+      TimerOutput::Scope scope(timer, "setup");
+      build_composite_mesh(mesh_parameters, mesh);
+      space.setup();
+      operators.reinit();
+      temperature.reinit();
+    }
+    for (const auto &face : space.boundary_faces)
+      boundary_type(face.boundary_id);
+    for (auto *v : {&alpha_p, &alpha_p_old, &pressure, &q2p, &q2p_old})
+      space.initialize_vector(*v);
+    for (auto &phase : velocity)
+      for (auto &v : phase)
+        space.initialize_vector(v);
+    for (auto &phase : predicted)
+      for (auto &v : phase)
+        space.initialize_vector(v);
+    for (auto &phase : eliminated)
+      for (auto &v : phase)
+        v.assign(space.n_local(), 0.);
+    for (unsigned int i = 0; i < space.n_local(); ++i)
+      {
+        alpha_p.local_element(i) = parameters.particles.initial_alpha;
+        q2p.local_element(i)     = 1.5 * parameters.particles.initial_temperature;
+      }
+    alpha_p_old = alpha_p;
+    q2p_old     = q2p;
+    for (auto &f : flux)
+      {
+        f.interior.assign(space.interior_faces.size(), 0.);
+        f.boundary.assign(space.boundary_faces.size(), 0.);
+        f.mortar.assign(space.mortar_faces.size(), 0.);
+      }
+    const unsigned int n_local = space.n_local();
+    for (auto *v : {&drag_coefficient, &inverse_tau, &particle_viscosity, &particle_pressure,
+                    &particle_stiffness})
+      v->assign(n_local, 0.);
+
+    CsvMonitor monitor;
+    open_run_directory(comm, parameters.gas.output_directory, echo,
+                       {"step", "time", "dt", "binding", "particle_mass", "gas_mass",
+                        "min_alpha_p", "max_alpha_p", "max_q2p", "max_u_g", "max_u_p",
+                        "max_u_p_packed"},
+                       monitor);
+    pcout << "Gyre two-fluid (" << parameters.gas.method << "), " << dim
+          << "D: " << space.n_global() << " cells, " << Utilities::MPI::n_mpi_processes(comm)
+          << " rank(s)\n";
+    if (parameters.gas.write_vtu)
+      write_output(0.);
+
+    auto masses = [&]() {
+      double mp = 0, mg = 0;
+      for (unsigned int i = 0; i < space.n_owned(); ++i)
+        {
+          mp += space.volume[i] * alpha_p.local_element(i);
+          mg += space.volume[i] * (1 - alpha_p.local_element(i));
+        }
+      return std::make_pair(Utilities::MPI::sum(mp, comm) * density[solid],
+                            Utilities::MPI::sum(mg, comm) * density[gas]);
+    };
+    const auto [mp0, mg0] = masses();
+    TwoFluidSummary summary;
+    RunSchedule     schedule(parameters.gas);
+    double          t = 0, previous_dt = 0;
+    unsigned int    step = 0;
+    while (!schedule.finished(t, step))
+      {
+        int          binding = 0;
+        const double dt      = choose_time_step(t, binding);
+        AssertThrow(dt > 0 && std::isfinite(dt),
+                    ExcMessage("no positive time step at t = " + std::to_string(t) + " s"));
+        {
+          TimerOutput::Scope scope(timer, "rotation + interface rebuild");
+          const double theta_old = motion.angle();
+          const double theta     = motion.advance_to(t + dt);
+          if (parameters.gas.method == "rotor-stator")
+            {
+              space.set_rotor_angle(theta);
+              step_rotation = theta - theta_old;
+              // Fluxes of the faces that moved, from the cells' velocities
+              // turned with the rotor.
+              for (unsigned int k = 0; k < 2; ++k)
+                {
+                  auto face_flux = [&](const FvFace<dim> &face) {
+                    const unsigned int l = face.cell[0], r = face.cell[1];
+                    const double dl = (face.centroid - space.centroid[l]).norm();
+                    const double dr = (face.centroid - space.centroid[r]).norm();
+                    Tensor<1, dim> u;
+                    for (const unsigned int c : {l, r})
+                      {
+                        Tensor<1, dim> uc;
+                        for (unsigned int d = 0; d < dim; ++d)
+                          uc[d] = velocity[k][d].local_element(c);
+                        if (space.on_rotor[c])
+                          uc = RotorMotion::rotate<dim>(uc, step_rotation);
+                        u += (c == l ? dr : dl) / (dl + dr) * uc;
+                      }
+                    return u * face.area_vector;
+                  };
+                  for (unsigned int f = 0; f < space.interior_faces.size(); ++f)
+                    if (space.interior_faces[f].on_rotor)
+                      flux[k].interior[f] = face_flux(space.interior_faces[f]);
+                  flux[k].mortar.resize(space.mortar_faces.size());
+                  for (unsigned int f = 0; f < space.mortar_faces.size(); ++f)
+                    flux[k].mortar[f] = face_flux(space.mortar_faces[f]);
+                }
+            }
+        }
+        {
+          TimerOutput::Scope scope(timer, "closures");
+          evaluate_closures();
+        }
+        {
+          TimerOutput::Scope scope(timer, "momentum prediction");
+          predict(gas, t + dt, dt);
+          predict(solid, t + dt, dt);
+          eliminate_drag();
+        }
+        {
+          TimerOutput::Scope scope(timer, "pressure");
+          solve_pressure(t + dt, dt);
+        }
+        {
+          TimerOutput::Scope scope(timer, "volume fraction");
+          transport_alpha(t + dt, dt);
+        }
+        correct_velocities();
+        {
+          TimerOutput::Scope scope(timer, "agitation q2p");
+          FaceFluxes rel;
+          relative_fluxes(solid, t + dt, rel);
+          ParticleState<dim> state;
+          state.alpha            = &alpha_p;
+          state.velocity         = &velocity[solid];
+          state.flux             = &rel;
+          state.inverse_tau_drag = &inverse_tau;
+          temperature.advance(state, dt, previous_dt, q2p, q2p_old,
+                              parameters.gas.solver_tolerance);
+        }
+        t = motion.time();
+        previous_dt = dt;
+        ++step;
+
+        // Monitor; stop on a field that is not finite or an α_p out of
+        // [0, α_max).
+        const auto [mp, mg] = masses();
+        double lo = 1e300, hi = -1e300, qmax = 0, qmin = 1e300, umax[2] = {0, 0}, upacked = 0;
+        unsigned int where = 0;
+        bool         finite = true;
+        for (unsigned int i = 0; i < space.n_owned(); ++i)
+          {
+            const double a = alpha_p.local_element(i);
+            if (a > hi)
+              where = i;
+            lo   = std::min(lo, a);
+            hi   = std::max(hi, a);
+            qmax = std::max(qmax, q2p.local_element(i));
+            qmin = std::min(qmin, q2p.local_element(i));
+            for (unsigned int k = 0; k < 2; ++k)
+              {
+                double u2 = 0;
+                for (unsigned int d = 0; d < dim; ++d)
+                  u2 += std::pow(velocity[k][d].local_element(i), 2);
+                finite &= std::isfinite(u2);
+                umax[k] = std::max(umax[k], std::sqrt(u2));
+                if (k == solid && a >= parameters.particles.alpha_min)
+                  upacked = std::max(upacked, std::sqrt(u2));
+              }
+            finite &= std::isfinite(a) && std::isfinite(q2p.local_element(i)) &&
+                      std::isfinite(pressure.local_element(i));
+          }
+        const double global_hi = Utilities::MPI::max(hi, comm);
+        lo      = Utilities::MPI::min(lo, comm);
+        qmax    = Utilities::MPI::max(qmax, comm);
+        qmin    = Utilities::MPI::min(qmin, comm);
+        umax[0] = Utilities::MPI::max(umax[0], comm);
+        umax[1] = Utilities::MPI::max(umax[1], comm);
+        upacked = Utilities::MPI::max(upacked, comm);
+        finite  = !Utilities::MPI::logical_or(!finite, comm);
+        summary.particle_mass_change =
+          std::max(summary.particle_mass_change, std::abs(mp - mp0) / mp0);
+        summary.gas_mass_change = std::max(summary.gas_mass_change, std::abs(mg - mg0) / mg0);
+        summary.min_alpha = std::min(summary.min_alpha, lo);
+        summary.max_alpha = std::max(summary.max_alpha, global_hi);
+        summary.dt_history.push_back({{t, dt, double(binding)}});
+        monitor.row({double(step), t, dt, double(binding), mp, mg, lo, global_hi, qmax, umax[0],
+                     umax[1], upacked});
+        if (!finite || global_hi >= parameters.particles.alpha_max || lo < -1e-10)
+          {
+            std::ostringstream what;
+            what << (finite ? "the particle volume fraction left [0, α_max)" :
+                              "a field is not finite")
+                 << " at step " << step << ", t = " << t << " s (α_p in [" << lo << ", "
+                 << global_hi << "]";
+            if (hi == global_hi)
+              what << ", largest in the cell at (" << space.centroid[where] << ") m";
+            what << "); the last good output is in " << parameters.gas.output_directory;
+            const unsigned int owner = Utilities::MPI::max(
+              hi == global_hi ? Utilities::MPI::this_mpi_process(comm) : 0u, comm);
+            AssertThrow(false, ExcMessage(Utilities::MPI::broadcast(comm, what.str(), owner)));
+          }
+        summary.max_speed        = std::max(umax[0], umax[1]);
+        summary.max_packed_speed = upacked;
+        summary.max_q2p   = qmax;
+        summary.min_q2p   = qmin;
+        if (schedule.output_due(t, step))
+          {
+            TimerOutput::Scope scope(timer, "output");
+            write_output(t);
+          }
+        if (schedule.progress_due(t, step))
+          pcout << schedule.progress_line(step, t, dt,
+                                          binding == 0 ? "maximum" :
+                                          binding == 1 ? "cfl" :
+                                          binding == 2 ? "rotation" : "end")
+                << std::setprecision(4) << "  alpha_p [" << lo << ", " << global_hi
+                << "]  max q2p " << qmax << "  max |U_p| " << umax[1] << std::setprecision(6)
+                << std::endl;
+      }
+    summary.n_steps = step;
+    summary.time    = t;
+    pcout << "particle mass change " << summary.particle_mass_change << ", gas mass change "
+          << summary.gas_mass_change << " (relative)\n";
+    return summary;
+  }
+
+  template class TwoFluidProblem<2>;
+  template class TwoFluidProblem<3>;
+} // namespace gyre
