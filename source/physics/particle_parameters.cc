@@ -49,6 +49,11 @@ namespace gyre
                       "0",
                       Patterns::Double(),
                       "Uniform Θ0 = 2 q2p(0)/3 at t = 0 [m²/s²], not negative.");
+    prm.declare_entry("Agitation iteration tolerance",
+                      "1e-4",
+                      Patterns::Double(0),
+                      "The Newton iterations of each q2p step stop when the last change "
+                      "is below this fraction of the step's change of q2p (or at 50).");
     prm.leave_subsection();
   }
 
@@ -70,6 +75,7 @@ namespace gyre
     friction_angle      = prm.get_double("Angle of internal friction");
     initial_alpha       = prm.get_double("Initial volume fraction");
     initial_temperature = prm.get_double("Initial granular temperature");
+    agitation_tolerance = prm.get_double("Agitation iteration tolerance");
     prm.leave_subsection();
 
     auto check = [](const bool ok, const std::string &what) {

@@ -119,13 +119,17 @@ namespace gyre
         // on the diagonal (P_p is linear in q2p).
         const double production = k.bulk_viscosity * div * div + 0.5 * k.viscosity * SS +
                                   std::max(-k.pressure * div, 0.);
-        const double sink = (k.pressure / q) * std::max(div, 0.) + 2 * a * rho * itf +
-                            a * rho * (1 - std::pow(particles.restitution, 2)) / 3. *
+        // The dissipation c(q) q, c ∝ √q, linearised by Newton about the
+        // iterate q*: c* q* + (3/2) c* (q − q*) = (3/2) c* q − c* q*/2 —
+        // the diagonal stays positive and the rest is a positive source.
+        const double c_star = a * rho * (1 - std::pow(particles.restitution, 2)) / 3. *
                               k.inverse_tau_c;
+        const double sink =
+          (k.pressure / q) * std::max(div, 0.) + 2 * a * rho * itf + 1.5 * c_star;
         const double history = -mass[i] * V / dt *
                                (a1 * q_n.local_element(i) + a2 * q_nm1.local_element(i));
         positive_rhs &= history >= 0;
-        rhs.local_element(i) = history + V * production;
+        rhs.local_element(i) = history + V * (production + 0.5 * c_star * q);
         matrix.add(g(i), g(i), mass[i] * V * a0 / dt + V * sink);
       }
 
@@ -194,16 +198,21 @@ namespace gyre
           report.linear_iterations += solve_linearised(state, a0, a1, a2, dt, q2p, q2p_old, iterate,
                                                        next, tolerance, positive);
           ++report.picard_iterations;
-          double change = 0, size = 0;
+          // Converged when the last change is below a fraction
+          // (particles.agitation_tolerance) of what the step changed, or at
+          // round-off of q2p itself.
+          double change = 0, size = 0, increment = 0;
           for (unsigned int i = 0; i < space.n_owned(); ++i)
             {
               change = std::max(change, std::abs(next.local_element(i) - iterate.local_element(i)));
               size   = std::max(size, std::abs(next.local_element(i)));
+              increment = std::max(increment, std::abs(next.local_element(i) - q2p.local_element(i)));
             }
-          change = Utilities::MPI::max(change, space.get_communicator());
-          size   = Utilities::MPI::max(size, space.get_communicator());
-          iterate = next;
-          if (change <= 1e-10 * size)
+          change    = Utilities::MPI::max(change, space.get_communicator());
+          size      = Utilities::MPI::max(size, space.get_communicator());
+          increment = Utilities::MPI::max(increment, space.get_communicator());
+          iterate   = next;
+          if (change <= std::max(particles.agitation_tolerance * increment, 1e-12 * size))
             break;
         }
       double smallest = std::numeric_limits<double>::max();

@@ -52,6 +52,14 @@ namespace gyre
                                std::to_string(e.last_residual) + " after " +
                                std::to_string(e.last_step) + " iterations"));
       }
+    catch (const dealii::ExceptionBase &e)
+      {
+        // A Krylov breakdown (AztecOO's "loss of precision", ...).
+        AssertThrow(false,
+                    ExcMessage("the " + what + " solve failed at t = " + std::to_string(t) +
+                               " s after " + std::to_string(control.last_step()) +
+                               " iterations: " + e.get_exc_name()));
+      }
     for (unsigned int i = 0; i < part.locally_owned_size(); ++i)
       solution.local_element(i) = x[part.local_to_global(i)];
     solution.update_ghost_values();

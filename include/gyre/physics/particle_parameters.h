@@ -40,6 +40,9 @@ namespace gyre
     /// Floor of q2p in the closures' square roots only (q2p itself is kept
     /// positive by the scheme) [m²/s²].
     double agitation_floor = 1e-12;
+    /// The q2p step's Newton iterations stop when the last change is below
+    /// this fraction of the step's change of q2p.
+    double agitation_tolerance = 1e-4;
 
     static void
     declare(ParameterHandler &prm);

@@ -14,10 +14,12 @@
  * Σ_f m_f (q_f − q_c) (a uniform q2p is not changed by any flux field, a
  * spinning rotor's included), two-point diffusion with the harmonic mean
  * of the cells' α_p ρ_p K, zero flux through every boundary. Every term
- * that is not a positive source is implicit and proportional to q2p, the
- * dissipation with the 1/τ_c of the latest iterate (Picard iterations
- * until the change is below 1e-10 relative): the matrix is an M-matrix and
- * q2p stays positive. BDF2's negative weight of q^{n−1} could break that;
+ * that is not a positive source is implicit and proportional to q2p; the
+ * dissipation c(q) q (c ∝ √q) is linearised by Newton about the latest
+ * iterate q', as (3/2) c(q') q − c(q') q' / 2, iterated (the closures
+ * of the other terms with it) until the last change is below 1e-4 of the
+ * step's change of q2p: the matrix is an M-matrix, the sources are positive, and q2p
+ * stays positive. BDF2's negative weight of q^{n−1} could break that;
  * where it would, the step is taken with backward Euler instead.
  */
 #ifndef gyre_solver_granular_temperature_h

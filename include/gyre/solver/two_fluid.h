@@ -123,6 +123,15 @@ namespace gyre
     evaluate_closures();
     void
     predict(const unsigned int k, const double t, const double dt);
+    /// The coefficients of phase k's face flux after partial elimination:
+    /// φ_k = Ū_k,f·S + gravity_k g·S − pressure_k ∇p·S − particle_pressure_k ∇Π·S.
+    struct FaceCoefficients
+    {
+      std::array<double, 2> alpha, pressure, gravity, particle_pressure;
+      double                stiffness; ///< ∂Π/∂α_p on the face
+    };
+    FaceCoefficients
+    face_coefficients(const unsigned int l, const unsigned int r) const;
     void
     eliminate_drag();
     void
@@ -158,14 +167,12 @@ namespace gyre
     std::array<std::array<DistributedVector, dim>, 2> predicted; ///< Ũ_k
     std::array<FaceFluxes, 2>                         flux;      ///< absolute U_k·S
     /// Per local cell: a_k, the diagonal of phase k's matrix per volume;
-    /// the coefficients of the partially eliminated velocities (see
-    /// eliminate_drag()) and those velocities Ū_k; drag K, particle
-    /// viscosity, Π, ∂Π/∂α_p.
-    std::array<std::vector<double>, 2> diagonal_per_volume, pressure_coefficient,
-      gravity_coefficient, particle_pressure_coefficient;
+    /// the partially eliminated velocities Ū_k (see eliminate_drag());
+    /// drag K, particle viscosity, Π, ∂Π/∂α_p.
+    std::array<std::vector<double>, 2> diagonal_per_volume;
     std::array<std::array<std::vector<double>, dim>, 2> eliminated;
     std::vector<double> drag_coefficient, inverse_tau, particle_viscosity, particle_pressure,
-      particle_stiffness;
+      particle_stiffness, kinetic_stiffness, friction_pressure;
     TrilinosWrappers::SparseMatrix matrix;
     double                         step_rotation = 0;
     unsigned int                   output_count  = 0;
