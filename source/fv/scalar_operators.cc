@@ -178,10 +178,7 @@ namespace gyre
 
   template <int dim>
   void
-  ScalarOperators<dim>::assemble_implicit_matrix(const FaceFluxes               &fluxes,
-                                                 const double                    dt,
-                                                 const double                    kappa,
-                                                 TrilinosWrappers::SparseMatrix &matrix) const
+  ScalarOperators<dim>::prepare_structure(TrilinosWrappers::SparseMatrix &matrix) const
   {
     const auto        &part    = *space.get_partitioner();
     const unsigned int n_owned = space.n_owned();
@@ -245,10 +242,61 @@ namespace gyre
         matrix.reinit(*pattern);
         structured.push_back(&matrix);
       }
+    entries.assign(columns.size(), 0.);
+  }
+
+  template <int dim>
+  void
+  ScalarOperators<dim>::write_entries(TrilinosWrappers::SparseMatrix &matrix) const
+  {
+    const auto &part = *space.get_partitioner();
+    for (unsigned int i = 0; i < space.n_owned(); ++i)
+      matrix.add(part.local_to_global(i), row_start[i + 1] - row_start[i],
+                 columns.data() + row_start[i], entries.data() + row_start[i], false, true);
+    matrix.compress(VectorOperation::add);
+  }
+
+  template <int dim>
+  void
+  ScalarOperators<dim>::assemble_matrix(const std::vector<double>       &diagonal,
+                                        const std::vector<FaceCoupling> &interior,
+                                        const std::vector<FaceCoupling> &mortar,
+                                        TrilinosWrappers::SparseMatrix  &matrix) const
+  {
+    prepare_structure(matrix);
+    const unsigned int n_owned = space.n_owned();
+    for (unsigned int i = 0; i < n_owned; ++i)
+      entries[diagonal_position[i]] += diagonal[i];
+    unsigned int face_index = 0;
+    for_each_inner_face([&](const FvFace<dim> &face, const int kind, const unsigned int f) {
+      const FaceCoupling &c  = kind == 0 ? interior[f] : mortar[f];
+      const auto         &at = face_position[face_index++];
+      if (face.cell[0] < n_owned)
+        {
+          entries[at[0]] += c.ll;
+          entries[at[1]] += c.lr;
+        }
+      if (face.cell[1] < n_owned)
+        {
+          entries[at[2]] += c.rl;
+          entries[at[3]] += c.rr;
+        }
+    });
+    write_entries(matrix);
+  }
+
+  template <int dim>
+  void
+  ScalarOperators<dim>::assemble_implicit_matrix(const FaceFluxes               &fluxes,
+                                                 const double                    dt,
+                                                 const double                    kappa,
+                                                 TrilinosWrappers::SparseMatrix &matrix) const
+  {
+    const unsigned int n_owned = space.n_owned();
+    prepare_structure(matrix);
 
     // Entries are summed in the CSR image, then written a row at a time
     // (owned rows only).
-    entries.assign(columns.size(), 0.);
     for (unsigned int i = 0; i < n_owned; ++i)
       entries[diagonal_position[i]] += space.volume[i] / dt;
     unsigned int face_index = 0;
@@ -281,10 +329,7 @@ namespace gyre
         const unsigned int c = space.boundary_faces[f].cell[0];
         entries[diagonal_position[c]] += std::max(fluxes.boundary[f], 0.);
       }
-    for (unsigned int i = 0; i < n_owned; ++i)
-      matrix.add(g(i), row_start[i + 1] - row_start[i], columns.data() + row_start[i],
-                 entries.data() + row_start[i], false, true);
-    matrix.compress(VectorOperation::add);
+    write_entries(matrix);
   }
 
   template <int dim>

@@ -9,6 +9,9 @@
 namespace gyre
 {
   template <int dim>
+  using FaceCoupling = typename ScalarOperators<dim>::FaceCoupling;
+
+  template <int dim>
   GranularTemperature<dim>::GranularTemperature(const FiniteVolumeSpace<dim> &space,
                                                 const ParticleParameters     &particles)
     : space(space)
@@ -61,20 +64,12 @@ namespace gyre
                                              const double              tolerance,
                                              bool                     &positive_rhs)
   {
-    const auto        &part    = *space.get_partitioner();
     const unsigned int n_owned = space.n_owned();
     const unsigned int n_local = space.n_local();
     const double       rho     = particles.density;
-    auto g = [&](const unsigned int l) { return part.local_to_global(l); };
 
-    // The structure of the FV space's matrices, values zero.
-    {
-      FaceFluxes none;
-      none.interior.assign(space.interior_faces.size(), 0.);
-      none.boundary.assign(space.boundary_faces.size(), 0.);
-      none.mortar.assign(space.mortar_faces.size(), 0.);
-      structure.assemble_implicit_matrix(none, std::numeric_limits<double>::infinity(), 0., matrix);
-    }
+    std::vector<double> diagonal(n_owned);
+    std::array<std::vector<FaceCoupling<dim>>, 2> coupling;
 
     // Cell coefficients on every local cell (ghosts too, for the faces).
     // (The closures floor q2p themselves; the owned cells keep theirs for
@@ -130,12 +125,14 @@ namespace gyre
                                (a1 * q_n.local_element(i) + a2 * q_nm1.local_element(i));
         positive_rhs &= history >= 0;
         rhs.local_element(i) = history + V * (production + 0.5 * c_star * q);
-        matrix.add(g(i), g(i), mass[i] * V * a0 / dt + V * sink);
+        diagonal[i] = mass[i] * V * a0 / dt + V * sink;
       }
 
     // Convection Σ_f m_f (q_f − q_c), upwind: only inflow faces count,
     // m = α_p,upwind ρ_p φ; diffusion with the harmonic mean of α_p ρ_p K.
-    auto inner = [&](const std::vector<FvFace<dim>> &faces, const std::vector<double> &phi) {
+    auto inner = [&](const std::vector<FvFace<dim>> &faces, const std::vector<double> &phi,
+                     std::vector<FaceCoupling<dim>> &out) {
+      out.resize(faces.size());
       for (unsigned int f = 0; f < faces.size(); ++f)
         {
           const FvFace<dim> &face = faces[f];
@@ -148,23 +145,14 @@ namespace gyre
           const double D  = (kl + kr > 0 ? 2 * kl * kr / (kl + kr) : 0.) * alpha;
           // Cell l: inflow when m < 0, from r. Cell r: inflow when m > 0.
           const double cl = std::max(-m, 0.) + D, cr = std::max(m, 0.) + D;
-          if (l < n_owned)
-            {
-              matrix.add(g(l), g(l), cl);
-              matrix.add(g(l), g(r), -cl);
-            }
-          if (r < n_owned)
-            {
-              matrix.add(g(r), g(r), cr);
-              matrix.add(g(r), g(l), -cr);
-            }
+          out[f] = {cl, -cl, -cr, cr};
         }
     };
-    inner(space.interior_faces, state.flux->interior);
-    inner(space.mortar_faces, state.flux->mortar);
+    inner(space.interior_faces, state.flux->interior, coupling[0]);
+    inner(space.mortar_faces, state.flux->mortar, coupling[1]);
     // Boundaries: zero diffusive flux; inflow would carry q2p from outside,
     // of which there is none yet (walls and symmetry carry no mass).
-    matrix.compress(VectorOperation::add);
+    structure.assemble_matrix(diagonal, coupling[0], coupling[1], matrix);
 
     TrilinosWrappers::PreconditionILU ilu;
     ilu.initialize(matrix);

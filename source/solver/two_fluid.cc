@@ -18,6 +18,9 @@ namespace gyre
 {
   namespace
   {
+    template <int dim>
+    using Coupling = typename ScalarOperators<dim>::FaceCoupling;
+
     /// Below this volume fraction a phase's momentum keeps this much mass
     /// and drag, so that its equation stays regular where it is absent.
     constexpr double alpha_floor = 1e-8;
@@ -256,8 +259,6 @@ namespace gyre
     // M_f = ρ_k α_k,upwind (U_k − W)·S, first-order upwind, two-point
     // viscous flux with the mean of the cells' viscosities.
     const unsigned int n_owned = space.n_owned(), n_local = space.n_local();
-    const auto        &part    = *space.get_partitioner();
-    auto               g       = [&](const unsigned int l) { return part.local_to_global(l); };
     const unsigned int other   = 1 - k;
     std::vector<double> alpha(n_local), mu(n_local);
     for (unsigned int i = 0; i < n_local; ++i)
@@ -268,24 +269,14 @@ namespace gyre
       }
     FaceFluxes rel;
     relative_fluxes(k, t, rel);
-    {
-      FaceFluxes none;
-      none.interior.assign(space.interior_faces.size(), 0.);
-      none.boundary.assign(space.boundary_faces.size(), 0.);
-      none.mortar.assign(space.mortar_faces.size(), 0.);
-      operators.assemble_implicit_matrix(none, std::numeric_limits<double>::infinity(), 0., matrix);
-    }
     std::vector<double> diagonal(n_owned, 0.);
-    auto add = [&](const unsigned int row, const unsigned int col, const double v) {
-      if (row >= n_owned)
-        return;
-      matrix.add(g(row), g(col), v);
-      if (row == col)
-        diagonal[row] += v;
-    };
+    std::array<std::vector<Coupling<dim>>, 2> coupling;
     for (unsigned int i = 0; i < n_owned; ++i)
-      add(i, i, density[k] * alpha[i] * space.volume[i] / dt + drag_coefficient[i] * space.volume[i]);
-    auto inner = [&](const std::vector<FvFace<dim>> &faces, const std::vector<double> &phi) {
+      diagonal[i] =
+        density[k] * alpha[i] * space.volume[i] / dt + drag_coefficient[i] * space.volume[i];
+    auto inner = [&](const std::vector<FvFace<dim>> &faces, const std::vector<double> &phi,
+                     std::vector<Coupling<dim>> &out) {
+      out.resize(faces.size());
       for (unsigned int f = 0; f < faces.size(); ++f)
         {
           const FvFace<dim> &face = faces[f];
@@ -293,14 +284,16 @@ namespace gyre
           const double       M = density[k] * phi[f] * (phi[f] >= 0 ? alpha[l] : alpha[r]);
           const double       D = 0.5 * (mu[l] + mu[r]) *
                            two_point(face, space.centroid[l], space.centroid[r]);
-          add(l, l, std::max(-M, 0.) + D);
-          add(l, r, -std::max(-M, 0.) - D);
-          add(r, r, std::max(M, 0.) + D);
-          add(r, l, -std::max(M, 0.) - D);
+          const double in_l = std::max(-M, 0.) + D, in_r = std::max(M, 0.) + D;
+          out[f] = {in_l, -in_l, -in_r, in_r};
+          if (l < n_owned)
+            diagonal[l] += in_l;
+          if (r < n_owned)
+            diagonal[r] += in_r;
         }
     };
-    inner(space.interior_faces, rel.interior);
-    inner(space.mortar_faces, rel.mortar);
+    inner(space.interior_faces, rel.interior, coupling[0]);
+    inner(space.mortar_faces, rel.mortar, coupling[1]);
     std::vector<double> wall(space.boundary_faces.size(), 0.);
     for (unsigned int f = 0; f < space.boundary_faces.size(); ++f)
       {
@@ -311,10 +304,14 @@ namespace gyre
         if (type == FlowBoundary::wall || type == FlowBoundary::moving_wall)
           {
             wall[f] = D;
-            add(i, i, D);
+            diagonal[i] += D;
           }
       }
-    matrix.compress(VectorOperation::add);
+    // (The face couplings' diagonal parts are in `diagonal` already.)
+    for (auto &faces : coupling)
+      for (auto &c : faces)
+        c.ll = c.rr = 0;
+    operators.assemble_matrix(diagonal, coupling[0], coupling[1], matrix);
     diagonal_per_volume[k].resize(n_local);
     {
       DistributedVector r(space.get_partitioner());
@@ -438,7 +435,6 @@ namespace gyre
     // φ_k = φ̂_k − r_k,f α_k,f a_f (p_r − p_l), Σ_k α_k,f φ_k = 0.
     const unsigned int n_owned = space.n_owned();
     const auto        &part    = *space.get_partitioner();
-    auto               g       = [&](const unsigned int l) { return part.local_to_global(l); };
     operators.compute_gradients(pressure, false);
     const std::vector<Tensor<1, dim>> grad_p = operators.gradients();
     std::vector<Tensor<1, dim>>       grad_pi;
@@ -513,31 +509,18 @@ namespace gyre
 
     // The Laplacian of the face coefficients (symmetric), one cell pinned.
     {
-      FaceFluxes none;
-      none.interior.assign(space.interior_faces.size(), 0.);
-      none.boundary.assign(space.boundary_faces.size(), 0.);
-      none.mortar.assign(space.mortar_faces.size(), 0.);
-      operators.assemble_implicit_matrix(none, std::numeric_limits<double>::infinity(), 0., matrix);
-    }
-    auto laplacian = [&](const std::vector<FvFace<dim>> &faces, const std::vector<double> &c) {
-      for (unsigned int f = 0; f < faces.size(); ++f)
+      std::array<std::vector<Coupling<dim>>, 2> coupling;
+      std::vector<double>                       diagonal(n_owned, 0.);
+      for (unsigned int kind = 0; kind < 2; ++kind)
         {
-          const unsigned int l = faces[f].cell[0], r = faces[f].cell[1];
-          if (l < n_owned)
-            {
-              matrix.add(g(l), g(l), c[f]);
-              matrix.add(g(l), g(r), -c[f]);
-            }
-          if (r < n_owned)
-            {
-              matrix.add(g(r), g(r), c[f]);
-              matrix.add(g(r), g(l), -c[f]);
-            }
+          const auto &faces = kind == 0 ? space.interior_faces : space.mortar_faces;
+          const auto &c     = kind == 0 ? coefficient_interior : coefficient_mortar;
+          coupling[kind].resize(faces.size());
+          for (unsigned int f = 0; f < faces.size(); ++f)
+            coupling[kind][f] = {c[f], -c[f], -c[f], c[f]};
         }
-    };
-    laplacian(space.interior_faces, coefficient_interior);
-    laplacian(space.mortar_faces, coefficient_mortar);
-    matrix.compress(VectorOperation::add);
+      operators.assemble_matrix(diagonal, coupling[0], coupling[1], matrix);
+    }
     if (part.in_local_range(0))
       matrix.add(0, 0, matrix.diag_element(0));
     matrix.compress(VectorOperation::add);
@@ -586,31 +569,25 @@ namespace gyre
   {
     // V (α^{n+1} − α^n)/Δt + Σ_f α_upwind^{n+1} φ_p,rel
     //   − Σ_f α_f^n D_f [(α_r − α_l)^{n+1} − (α_r − α_l)^n] = 0,
-    // D_f = r_p,f ∂Π/∂α|_f a_f: the particle-pressure part of φ_p made
+    // D_f = π_p,f ∂Π/∂α|_f a_f: the particle-pressure part of φ_p made
     // implicit; the flux of each face is antisymmetric, so Σ α V is
     // conserved to the solver tolerance.
     const unsigned int n_owned = space.n_owned();
-    const auto        &part    = *space.get_partitioner();
-    auto               g       = [&](const unsigned int l) { return part.local_to_global(l); };
     FaceFluxes         rel;
     relative_fluxes(solid, t, rel);
-    {
-      FaceFluxes none;
-      none.interior.assign(space.interior_faces.size(), 0.);
-      none.boundary.assign(space.boundary_faces.size(), 0.);
-      none.mortar.assign(space.mortar_faces.size(), 0.);
-      operators.assemble_implicit_matrix(none, std::numeric_limits<double>::infinity(), 0., matrix);
-    }
-    DistributedVector rhs(space.get_partitioner());
+    DistributedVector   rhs(space.get_partitioner());
+    std::vector<double> diagonal(n_owned);
     for (unsigned int i = 0; i < n_owned; ++i)
       {
         rhs.local_element(i) = space.volume[i] / dt * alpha_p.local_element(i);
-        matrix.add(g(i), g(i), space.volume[i] / dt);
+        diagonal[i]          = space.volume[i] / dt;
       }
-    std::array<std::vector<double>, 2> implicit_D;
+    std::array<std::vector<double>, 2>        implicit_D;
+    std::array<std::vector<Coupling<dim>>, 2> coupling;
     auto inner = [&](const std::vector<FvFace<dim>> &faces, const std::vector<double> &phi,
-                     std::vector<double> &D_out) {
+                     std::vector<double> &D_out, std::vector<Coupling<dim>> &out) {
       D_out.resize(faces.size());
+      out.resize(faces.size());
       for (unsigned int f = 0; f < faces.size(); ++f)
         {
           const FvFace<dim> &face = faces[f];
@@ -626,21 +603,13 @@ namespace gyre
           // The matrix is then an M-matrix (its columns are diagonally
           // dominant by V/Δt), so α_p stays non-negative.
           const double F = phi[f] + D * (alpha_p.local_element(r) - alpha_p.local_element(l));
-          if (l < n_owned)
-            {
-              matrix.add(g(l), g(l), std::max(F, 0.) + c);
-              matrix.add(g(l), g(r), std::min(F, 0.) - c);
-            }
-          if (r < n_owned)
-            {
-              matrix.add(g(r), g(r), -std::min(F, 0.) + c);
-              matrix.add(g(r), g(l), -std::max(F, 0.) - c);
-            }
+          out[f] = {std::max(F, 0.) + c, std::min(F, 0.) - c, -std::max(F, 0.) - c,
+                    -std::min(F, 0.) + c};
         }
     };
-    inner(space.interior_faces, rel.interior, implicit_D[0]);
-    inner(space.mortar_faces, rel.mortar, implicit_D[1]);
-    matrix.compress(VectorOperation::add);
+    inner(space.interior_faces, rel.interior, implicit_D[0], coupling[0]);
+    inner(space.mortar_faces, rel.mortar, implicit_D[1], coupling[1]);
+    operators.assemble_matrix(diagonal, coupling[0], coupling[1], matrix);
     TrilinosWrappers::PreconditionILU ilu;
     ilu.initialize(matrix);
     alpha_p_old = alpha_p;

@@ -158,6 +158,24 @@ namespace gyre
                              const double                     kappa,
                              TrilinosWrappers::SparseMatrix &matrix) const;
 
+    /// The four entries a face adds to its two cells' rows: row l gets
+    /// ll u_l + lr u_r, row r gets rl u_l + rr u_r.
+    struct FaceCoupling
+    {
+      double ll = 0, lr = 0, rl = 0, rr = 0;
+    };
+
+    /**
+     * A matrix of the FV space's sparsity from a diagonal (owned cells) and
+     * the couplings of every interior and mortar face, summed in the CSR
+     * image and written a row at a time.
+     */
+    void
+    assemble_matrix(const std::vector<double>       &diagonal,
+                    const std::vector<FaceCoupling> &interior,
+                    const std::vector<FaceCoupling> &mortar,
+                    TrilinosWrappers::SparseMatrix  &matrix) const;
+
     /**
      * Matrix of the two-point Laplacian −∇·(c ∇u) over interior and mortar
      * faces (c α_f between the two cells, α = |S|²/(S·d)); zero flux
@@ -167,6 +185,14 @@ namespace gyre
     assemble_laplacian(const double coefficient, TrilinosWrappers::SparseMatrix &matrix) const;
 
   private:
+    /// Give `matrix` the sparsity of the current connectivity (values
+    /// zero) and clear the CSR image of the entries.
+    void
+    prepare_structure(TrilinosWrappers::SparseMatrix &matrix) const;
+    /// Write the CSR image into the owned rows of `matrix` and compress.
+    void
+    write_entries(TrilinosWrappers::SparseMatrix &matrix) const;
+
     template <typename Visitor>
     void
     for_each_inner_face(Visitor &&visit) const;
