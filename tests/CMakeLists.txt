@@ -73,7 +73,8 @@ add_test(NAME prm.rotating_scalar_cylinder
 # The parameter reference is itself a valid parameter file with every key.
 add_test(NAME prm.print_parameters
   COMMAND bash -c "$<TARGET_FILE:gyre> --print-parameters > all.prm && grep -q 'set Angular velocity = 0' all.prm && grep -q 'subsection Scalar transport' all.prm && grep -q 'pattern: \\[Selection drum|annulus|cylinder|gmsh' all.prm")
-foreach(case couette/rotor-stator couette/sliding-wall spin-up/rotor-stator two-fluid/settling-drum)
+foreach(case couette/rotor-stator couette/sliding-wall spin-up/rotor-stator two-fluid/settling-drum
+        drum/rotor-stator drum/sliding-wall)
   string(REPLACE "/" "." name ${case})
   add_test(NAME prm.${name}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_short.sh $<TARGET_FILE:gyre>

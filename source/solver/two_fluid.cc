@@ -11,6 +11,7 @@
 #include <gyre/solver/two_fluid.h>
 
 #include <cmath>
+#include <fstream>
 #include <iomanip>
 #include <sstream>
 
@@ -188,6 +189,13 @@ namespace gyre
               }
           }
       }
+    for (const double tp : parameters.gas.profile_times)
+      if (tp > t * (1 + 1e-12) && t + dt > tp * (1 - 1e-12))
+        {
+          dt      = tp - t;
+          binding = 3;
+          break;
+        }
     if (t + dt > parameters.gas.end_time * (1 - 1e-12))
       {
         dt      = parameters.gas.end_time - t;
@@ -323,13 +331,44 @@ namespace gyre
     }
     TrilinosWrappers::PreconditionILU ilu;
     ilu.initialize(matrix);
+    // The stress is μ (∇U + ∇Uᵀ): the matrix holds ∇·(μ ∇U); the ∇·(μ ∇Uᵀ)
+    // part is explicit, with the cells' least-squares gradients of U^n. It
+    // matters where μ varies (a packed layer): without it a rigid rotation,
+    // whose ∇U is antisymmetric, would be resisted by ∇μ·∇U.
+    std::vector<Tensor<2, dim>> grad_u(n_local);
+    for (unsigned int e = 0; e < dim; ++e)
+      {
+        operators.compute_gradients(velocity[k][e], false);
+        for (unsigned int i = 0; i < n_local; ++i)
+          grad_u[i][e] = operators.gradients()[i]; // grad_u[i][e][d] = ∂U_e/∂x_d
+      }
+    std::vector<Tensor<1, dim>> transpose_force(n_owned);
+    for (const auto *faces : {&space.interior_faces, &space.mortar_faces})
+      for (const FvFace<dim> &face : *faces)
+        {
+          const unsigned int l = face.cell[0], r = face.cell[1];
+          // (μ ∇Uᵀ)·S, component d: μ Σ_e ∂U_e/∂x_d S_e.
+          const Tensor<1, dim> t = 0.5 * (mu[l] + mu[r]) *
+                                   (face.area_vector * (0.5 * (grad_u[l] + grad_u[r])));
+          if (l < n_owned)
+            transpose_force[l] += t;
+          if (r < n_owned)
+            transpose_force[r] -= t;
+        }
+    for (const FvFace<dim> &face : space.boundary_faces)
+      {
+        const FlowBoundary type = boundary_type(face.boundary_id);
+        if (type == FlowBoundary::wall || type == FlowBoundary::moving_wall)
+          transpose_force[face.cell[0]] += mu[face.cell[0]] * (face.area_vector * grad_u[face.cell[0]]);
+      }
     for (unsigned int d = 0; d < dim; ++d)
       {
         DistributedVector rhs(space.get_partitioner());
         for (unsigned int i = 0; i < n_owned; ++i)
           rhs.local_element(i) =
             space.volume[i] * (density[k] * alpha[i] / dt * velocity[k][d].local_element(i) +
-                               drag_coefficient[i] * velocity[other][d].local_element(i));
+                               drag_coefficient[i] * velocity[other][d].local_element(i)) +
+            transpose_force[i][d];
         for (unsigned int f = 0; f < space.boundary_faces.size(); ++f)
           {
             const FvFace<dim> &face = space.boundary_faces[f];
@@ -697,6 +736,53 @@ namespace gyre
 
   template <int dim>
   void
+  TwoFluidProblem<dim>::write_profile(const double t)
+  {
+    // Rings of equal width from the axis to the outer radius; each value is
+    // the volume average over the ring (u_θ of the particles weighted by
+    // α_p, i.e. the particles' mean azimuthal velocity).
+    const unsigned int n  = parameters.gas.profile_bins;
+    const double       r0 = mesh_parameters.type == "annulus" ? mesh_parameters.inner_radius : 0.;
+    const double       r1 = mesh_parameters.outer_radius;
+    std::vector<double> volume(n, 0.), rm(n, 0.), alpha(n, 0.), up(n, 0.), ug(n, 0.), q(n, 0.);
+    for (unsigned int i = 0; i < space.n_owned(); ++i)
+      {
+        const Point<dim> &x = space.centroid[i];
+        const double      r = std::hypot(x[0], x[1]);
+        const unsigned int k =
+          std::min<unsigned int>(n - 1, static_cast<unsigned int>((r - r0) / (r1 - r0) * n));
+        const double v = space.volume[i], a = alpha_p.local_element(i);
+        auto theta_of  = [&](const unsigned int phase) {
+          return (-x[1] * velocity[phase][0].local_element(i) +
+                  x[0] * velocity[phase][1].local_element(i)) /
+                 std::max(r, 1e-300);
+        };
+        volume[k] += v;
+        rm[k] += v * r;
+        alpha[k] += v * a;
+        up[k] += v * a * theta_of(solid);
+        ug[k] += v * (1 - a) * theta_of(gas);
+        q[k] += v * q2p.local_element(i);
+      }
+    for (auto *a : {&volume, &rm, &alpha, &up, &ug, &q})
+      Utilities::MPI::sum(*a, comm, *a);
+    if (Utilities::MPI::this_mpi_process(comm) != 0)
+      return;
+    std::ostringstream name;
+    name << parameters.gas.output_directory << "/profile-t" << std::fixed << std::setprecision(3)
+         << t << ".csv";
+    std::ofstream out(name.str());
+    out << "r,alpha_p,u_theta,u_theta_gas,q2p,volume\n" << std::setprecision(12);
+    for (unsigned int k = 0; k < n; ++k)
+      if (volume[k] > 0)
+        out << rm[k] / volume[k] << ',' << alpha[k] / volume[k] << ','
+            << (alpha[k] > 0 ? up[k] / alpha[k] : 0.) << ','
+            << (volume[k] > alpha[k] ? ug[k] / (volume[k] - alpha[k]) : 0.) << ','
+            << q[k] / volume[k] << ',' << volume[k] << '\n';
+  }
+
+  template <int dim>
+  void
   TwoFluidProblem<dim>::write_output(const double t)
   {
     std::vector<CellField> fields;
@@ -930,6 +1016,9 @@ namespace gyre
         summary.max_packed_speed = upacked;
         summary.max_q2p   = qmax;
         summary.min_q2p   = qmin;
+        for (const double tp : parameters.gas.profile_times)
+          if (std::abs(t - tp) <= 1e-9 * std::max(1., tp))
+            write_profile(t);
         if (schedule.output_due(t, step))
           {
             TimerOutput::Scope scope(timer, "output");
@@ -939,7 +1028,8 @@ namespace gyre
           pcout << schedule.progress_line(step, t, dt,
                                           binding == 0 ? "maximum" :
                                           binding == 1 ? "cfl" :
-                                          binding == 2 ? "rotation" : "end")
+                                          binding == 2 ? "rotation" :
+                                          binding == 3 ? "profile" : "end")
                 << std::setprecision(4) << "  alpha_p [" << lo << ", " << global_hi
                 << "]  max q2p " << qmax << "  max |U_p| " << umax[1] << std::setprecision(6)
                 << std::endl;
