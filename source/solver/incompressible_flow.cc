@@ -43,16 +43,6 @@ namespace gyre
       return FlowBoundary::wall;
     }
 
-    /// Tangential velocity ω e_z × x.
-    template <int dim>
-    Tensor<1, dim>
-    rotation_velocity(const double omega, const Point<dim> &x)
-    {
-      Tensor<1, dim> w;
-      w[0] = -omega * x[1];
-      w[1] = omega * x[0];
-      return w;
-    }
   } // namespace
 
   void
@@ -142,6 +132,7 @@ namespace gyre
     , space(mesh, comm)
     , pressure_operators(space)
     , motion(p.rotor_omega)
+    , walls(p.boundaries, p.method == "rotor-stator", motion)
   {
     reconstruction = reconstruction_from_name(p.reconstruction);
     velocity_operators.reserve(dim);
@@ -153,48 +144,28 @@ namespace gyre
   double
   IncompressibleFlowProblem<dim>::mesh_omega(const double t) const
   {
-    return parameters.method == "rotor-stator" ? motion.omega(t) : 0.;
+    return walls.mesh_omega(t);
   }
 
   template <int dim>
   FlowBoundary
   IncompressibleFlowProblem<dim>::boundary_type(const types::boundary_id id) const
   {
-    const auto it = parameters.boundaries.find(id);
-    AssertThrow(it != parameters.boundaries.end(),
-                ExcMessage("boundary id " + std::to_string(id) +
-                           " of the mesh has no type in Flow/Boundary conditions"));
-    return it->second;
+    return walls.type(id);
   }
 
   template <int dim>
   double
   IncompressibleFlowProblem<dim>::wall_omega(const FvFace<dim> &face, const double t) const
   {
-    switch (boundary_type(face.boundary_id))
-      {
-        case FlowBoundary::wall:
-          return face.on_rotor ? mesh_omega(t) : 0.;
-        case FlowBoundary::moving_wall:
-          return motion.omega(t);
-        default:
-          return 0.;
-      }
+    return walls.wall_omega(face, t);
   }
 
   template <int dim>
   void
   IncompressibleFlowProblem<dim>::relative_fluxes(const double t, FaceFluxes &out) const
   {
-    // U·S − W·S with W·S = ω M_f on rotor faces and 0 on mortar faces.
-    const double w = mesh_omega(t);
-    out            = flux;
-    for (unsigned int f = 0; f < space.interior_faces.size(); ++f)
-      if (space.interior_faces[f].on_rotor)
-        out.interior[f] -= w * space.interior_faces[f].axial_moment;
-    for (unsigned int f = 0; f < space.boundary_faces.size(); ++f)
-      if (space.boundary_faces[f].on_rotor)
-        out.boundary[f] -= w * space.boundary_faces[f].axial_moment;
+    walls.relative_fluxes(space, flux, t, out);
   }
 
   template <int dim>

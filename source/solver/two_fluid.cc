@@ -26,16 +26,6 @@ namespace gyre
     /// and drag, so that its equation stays regular where it is absent.
     constexpr double alpha_floor = 1e-8;
 
-    template <int dim>
-    Tensor<1, dim>
-    rotation_velocity(const double omega, const Point<dim> &x)
-    {
-      Tensor<1, dim> w;
-      w[0] = -omega * x[1];
-      w[1] = omega * x[0];
-      return w;
-    }
-
     /// |S|²/(S·d): the two-point coefficient of a face between x_l and x_r.
     template <int dim>
     double
@@ -87,6 +77,7 @@ namespace gyre
     , space(mesh, comm)
     , operators(space)
     , motion(p.gas.rotor_omega)
+    , walls(p.gas.boundaries, p.gas.method == "rotor-stator", motion)
     , drag(p.particles.make_drag())
     , g0(p.particles.make_radial_distribution())
     , friction(p.particles.make_friction())
@@ -101,47 +92,28 @@ namespace gyre
   FlowBoundary
   TwoFluidProblem<dim>::boundary_type(const types::boundary_id id) const
   {
-    const auto it = parameters.gas.boundaries.find(id);
-    AssertThrow(it != parameters.gas.boundaries.end(),
-                ExcMessage("boundary id " + std::to_string(id) +
-                           " of the mesh has no type in Flow/Boundary conditions"));
-    return it->second;
+    return walls.type(id);
   }
 
   template <int dim>
   double
   TwoFluidProblem<dim>::mesh_omega(const double t) const
   {
-    return parameters.gas.method == "rotor-stator" ? motion.omega(t) : 0.;
+    return walls.mesh_omega(t);
   }
 
   template <int dim>
   double
   TwoFluidProblem<dim>::wall_omega(const FvFace<dim> &face, const double t) const
   {
-    switch (boundary_type(face.boundary_id))
-      {
-        case FlowBoundary::wall:
-          return face.on_rotor ? mesh_omega(t) : 0.;
-        case FlowBoundary::moving_wall:
-          return motion.omega(t);
-        default:
-          return 0.;
-      }
+    return walls.wall_omega(face, t);
   }
 
   template <int dim>
   void
   TwoFluidProblem<dim>::relative_fluxes(const unsigned int k, const double t, FaceFluxes &out) const
   {
-    const double w = mesh_omega(t);
-    out            = flux[k];
-    for (unsigned int f = 0; f < space.interior_faces.size(); ++f)
-      if (space.interior_faces[f].on_rotor)
-        out.interior[f] -= w * space.interior_faces[f].axial_moment;
-    for (unsigned int f = 0; f < space.boundary_faces.size(); ++f)
-      if (space.boundary_faces[f].on_rotor)
-        out.boundary[f] -= w * space.boundary_faces[f].axial_moment;
+    walls.relative_fluxes(space, flux[k], t, out);
   }
 
   template <int dim>

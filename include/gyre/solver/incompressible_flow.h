@@ -18,6 +18,7 @@
 #include <gyre/io/pvd_writer.h>
 #include <gyre/mesh/composite_mesh.h>
 #include <gyre/mesh/rotor_motion.h>
+#include <gyre/solver/rotating_walls.h>
 #include <gyre/solver/run_parameters.h>
 
 #include <map>
@@ -26,15 +27,6 @@
 namespace gyre
 {
   using namespace dealii;
-
-  /// What a boundary id is.
-  enum class FlowBoundary
-  {
-    wall,        ///< no slip relative to its part (a rotor wall turns with the rotor)
-    moving_wall, ///< tangential velocity ω e_z × x, ω the rotor's: the sliding wall
-    symmetry,    ///< no normal velocity, no shear
-    outlet       ///< pressure 0, zero normal gradient of the velocity
-  };
 
   /// Parameters of subsection Flow, on top of the run control.
   struct FlowParameters : RunParameters
@@ -130,6 +122,7 @@ namespace gyre
     std::vector<ScalarOperators<dim>> velocity_operators; // one per component
     ScalarOperators<dim>              pressure_operators;
     RotorMotion                       motion;
+    RotatingWalls                     walls;
     Reconstruction                    reconstruction;
 
     std::array<DistributedVector, dim> velocity;
