@@ -176,17 +176,7 @@ namespace gyre
     relative_fluxes(t, rel);
     std::vector<double> out;
     cell_flux_sums(space, rel, nullptr, nullptr, &out);
-    // A wall sliding past its cells (relative to the mesh) will drag them
-    // along at its speed: count its speed over the cell's size too, so that
-    // a flow starting from rest does not take one huge step.
-    for (const FvFace<dim> &face : space.boundary_faces)
-      {
-        const double w = wall_omega(face, t) - (face.on_rotor ? mesh_omega(t) : 0.);
-        if (w != 0)
-          out[face.cell[0]] = std::max(out[face.cell[0]], std::abs(w) *
-                                                            std::hypot(face.centroid[0], face.centroid[1]) *
-                                                            face.area_vector.norm());
-      }
+    walls.add_wall_sliding(space, t, out);
     double rate = 0;
     for (unsigned int i = 0; i < space.n_owned(); ++i)
       rate = std::max(rate, out[i] / space.volume[i]);
@@ -199,18 +189,12 @@ namespace gyre
         dt      = parameters.cfl / rate;
         binding = "cfl";
       }
-    const double w = parameters.method == "rotor-stator" ?
-                       motion.max_abs_omega(t, t + std::min(dt, parameters.end_time)) :
-                       0.;
-    if (w > 0)
+    const double dt_rot = walls.rotation_time_step(space, t, std::min(dt, parameters.end_time),
+                                                   parameters.rotation_limit);
+    if (dt_rot < dt)
       {
-        const double dt_rot = parameters.rotation_limit * space.min_interface_tangential_size() /
-                              (w * space.interface_radius());
-        if (dt_rot < dt)
-          {
-            dt      = dt_rot;
-            binding = "rotation";
-          }
+        dt      = dt_rot;
+        binding = "rotation";
       }
     for (const double tp : parameters.profile_times)
       if (tp > t * (1 + 1e-12) && t + dt > tp * (1 - 1e-12))

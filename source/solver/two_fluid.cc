@@ -127,14 +127,7 @@ namespace gyre
         relative_fluxes(k, t, rel);
         std::vector<double> out;
         cell_flux_sums(space, rel, nullptr, nullptr, &out);
-        for (const FvFace<dim> &face : space.boundary_faces)
-          {
-            const double w = wall_omega(face, t) - (face.on_rotor ? mesh_omega(t) : 0.);
-            if (w != 0)
-              out[face.cell[0]] =
-                std::max(out[face.cell[0]], std::abs(w) * std::hypot(face.centroid[0], face.centroid[1]) *
-                                              face.area_vector.norm());
-          }
+        walls.add_wall_sliding(space, t, out);
         for (unsigned int i = 0; i < space.n_owned(); ++i)
           rate = std::max(rate, out[i] / space.volume[i]);
       }
@@ -146,20 +139,12 @@ namespace gyre
         dt      = parameters.gas.cfl / rate;
         binding = 1;
       }
-    if (parameters.gas.method == "rotor-stator")
+    const double dt_rot = walls.rotation_time_step(space, t, std::min(dt, parameters.gas.end_time),
+                                                   parameters.gas.rotation_limit);
+    if (dt_rot < dt)
       {
-        const double w = motion.max_abs_omega(t, t + std::min(dt, parameters.gas.end_time));
-        if (w > 0)
-          {
-            const double dt_rot = parameters.gas.rotation_limit *
-                                  space.min_interface_tangential_size() /
-                                  (w * space.interface_radius());
-            if (dt_rot < dt)
-              {
-                dt      = dt_rot;
-                binding = 2;
-              }
-          }
+        dt      = dt_rot;
+        binding = 2;
       }
     for (const double tp : parameters.gas.profile_times)
       if (tp > t * (1 + 1e-12) && t + dt > tp * (1 - 1e-12))

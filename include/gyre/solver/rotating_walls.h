@@ -11,6 +11,7 @@
 #include <gyre/fv/scalar_operators.h>
 #include <gyre/mesh/rotor_motion.h>
 
+#include <limits>
 #include <map>
 #include <string>
 
@@ -98,6 +99,42 @@ namespace gyre
       for (unsigned int f = 0; f < space.boundary_faces.size(); ++f)
         if (space.boundary_faces[f].on_rotor)
           out.boundary[f] -= w * space.boundary_faces[f].axial_moment;
+    }
+
+    /// A wall sliding past its cells (relative to the mesh) drags them
+    /// along at its speed: count |ω_wall − ω_mesh| r |S| in the cell's
+    /// outflow rate too, so that a flow starting from rest does not take
+    /// one huge step.
+    template <int dim>
+    void
+    add_wall_sliding(const FiniteVolumeSpace<dim> &space,
+                     const double                  t,
+                     std::vector<double>          &outflow) const
+    {
+      for (const FvFace<dim> &face : space.boundary_faces)
+        {
+          const double w = wall_omega(face, t) - (face.on_rotor ? mesh_omega(t) : 0.);
+          if (w != 0)
+            outflow[face.cell[0]] =
+              std::max(outflow[face.cell[0]], std::abs(w) *
+                                                std::hypot(face.centroid[0], face.centroid[1]) *
+                                                face.area_vector.norm());
+        }
+    }
+
+    /// The largest Δt from t that keeps ω R_j Δt ≤ limit · s_j at the
+    /// interface (+∞ when no mesh turns); `guess` bounds the window over
+    /// which the largest |ω(t)| is sought.
+    template <int dim>
+    double
+    rotation_time_step(const FiniteVolumeSpace<dim> &space,
+                       const double                  t,
+                       const double                  guess,
+                       const double                  limit) const
+    {
+      const double w = rotor_stator ? motion.max_abs_omega(t, t + guess) : 0.;
+      return w > 0 ? limit * space.min_interface_tangential_size() / (w * space.interface_radius()) :
+                     std::numeric_limits<double>::infinity();
     }
 
   private:
