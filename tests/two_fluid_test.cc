@@ -1,13 +1,17 @@
-// The two-fluid solver: at rest stays at rest on the drum's O-grid, Haff
-// cooling through the whole step, and settling under gravity in a closed
-// drum with the sliding interface (bounded α_p, both masses conserved).
+// The two-fluid solver: at rest stays at rest on the drum's O-grid and on a
+// skewed box, Haff cooling through the whole step, settling under gravity in
+// a closed drum with the sliding interface (bounded α_p, both masses
+// conserved) and in a box (V4: the bed against its static balance).
 #include <deal.II/base/mpi.h>
 
 #include <gtest/gtest.h>
 #include <gyre/io/application.h>
 #include <gyre/solver/two_fluid.h>
 
+#include <algorithm>
 #include <cmath>
+#include <functional>
+#include <map>
 #include <iostream>
 
 using namespace gyre;
@@ -20,8 +24,11 @@ namespace
     return Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
   }
 
+  /// Run a case; `inspect`, if given, sees the problem after the run.
   TwoFluidSummary
-  run_case(const std::string &text, const std::string &file = "")
+  run_case(const std::string                                   &text,
+           const std::string                                   &file    = "",
+           const std::function<void(const TwoFluidProblem<2> &)> &inspect = {})
   {
     ParameterHandler prm;
     declare_all_parameters(prm);
@@ -35,7 +42,10 @@ namespace
     tp.gas.write_vtu         = false;
     tp.gas.progress_interval = 1e9;
     TwoFluidProblem<2> problem(mp, tp, MPI_COMM_WORLD);
-    return problem.run();
+    const auto         summary = problem.run();
+    if (inspect)
+      inspect(problem);
+    return summary;
   }
 
   const std::string drum = R"(
@@ -127,4 +137,145 @@ TEST(TwoFluid, settling_in_a_closed_drum_stays_below_alpha_max_and_conserves_mas
   EXPECT_GT(s.max_alpha, 0.55); // it did pack
   EXPECT_LE(s.particle_mass_change, 1e-12);
   EXPECT_LE(s.gas_mass_change, 1e-12);
+}
+
+// At rest on a parallelogram box skewed by 17° (every cell skewed, so that
+// every face has a non-orthogonal part): gas and particles at α_p = 0.44,
+// no gravity, 1000 steps.
+TEST(TwoFluid, at_rest_stays_at_rest_on_a_box_skewed_by_17_degrees)
+{
+  const auto s = run_case(R"(
+set Case = two-fluid
+subsection Mesh
+  set Type           = box
+  set Box width      = 0.05
+  set Box height     = 0.05
+  set Box cells x    = 12
+  set Box cells y    = 12
+  set Box skew angle = 17
+end
+subsection Flow
+  set Rotation method     = sliding-wall
+  set Boundary conditions = 0: wall, 2: wall, 3: wall
+end
+subsection Particles
+  set Initial volume fraction = 0.44
+end
+subsection Time
+  set End time = 1e9
+  set Maximum steps = 1000
+  set Maximum time step = 0.01
+end
+subsection Output
+  set Directory = output-two-fluid-test
+end
+)");
+  if (root())
+    std::cout << "skewed box, 1000 steps at rest: largest |U| " << s.max_speed << " m/s"
+              << std::endl;
+  EXPECT_EQ(s.n_steps, 1000u);
+  EXPECT_LE(s.max_speed, 1e-10);
+  EXPECT_LE(s.particle_mass_change, 1e-14);
+}
+
+namespace
+{
+  /// α_p(y) of a bed at rest, dp_c/dy = −α_p (ρ_p − ρ_g) g with
+  /// p_c = F (α − α_min)^r / (α_max − α)^s (Srivastava–Sundaresan) and
+  /// α_p = α_min at the surface y_s: p_c integrated down from the surface by
+  /// RK4, α_p recovered from p_c by bisection.
+  double
+  static_bed_alpha(const double y, const double y_s, const double weight)
+  {
+    const double F = 0.05, r = 2, s = 5, a_min = 0.5, a_max = 0.64;
+    auto         alpha_of = [&](const double p) {
+      double lo = a_min, hi = a_max;
+      for (unsigned int k = 0; k < 100; ++k)
+        {
+          const double m = 0.5 * (lo + hi);
+          (F * std::pow(m - a_min, r) / std::pow(a_max - m, s) < p ? lo : hi) = m;
+        }
+      return 0.5 * (lo + hi);
+    };
+    const unsigned int n = 2000;
+    const double       h = (y_s - y) / n;
+    double             p = 0;
+    auto               f = [&](const double pc) { return alpha_of(pc) * weight; };
+    for (unsigned int k = 0; k < n; ++k)
+      {
+        const double k1 = f(p), k2 = f(p + 0.5 * h * k1), k3 = f(p + 0.5 * h * k2),
+                     k4 = f(p + h * k3);
+        p += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+      }
+    return alpha_of(p);
+  }
+} // namespace
+
+// V4: glass beads at α_p = 0.3 settling in air in a closed 0.05 m × 0.2 m box
+// (prm/two-fluid/settling-box.prm, 10 × 40 cells, 3 s): α_p < α_max in every
+// cell at every step, each phase's mass kept, and the bed's layer averages
+// of α_p on the static balance within 0.005 below its top cell layer (the
+// highest layer at α_p ≥ α_min; above it α_p falls to the gas's in one cell).
+TEST(TwoFluid, settling_in_a_box_packs_to_the_static_balance)
+{
+  std::map<double, std::pair<double, double>> layers; // y -> (Σ α V, Σ V)
+  const auto s = run_case(
+    "set Case = two-fluid\nsubsection Output\n  set Directory = output-two-fluid-test\nend\n",
+    std::string(GYRE_SOURCE_DIR) + "/prm/two-fluid/settling-box.prm",
+    [&](const TwoFluidProblem<2> &problem) {
+      const auto &space = problem.fv_space();
+      for (unsigned int i = 0; i < space.n_owned(); ++i)
+        {
+          const double y = std::round(space.centroid[i][1] * 1e6) / 1e6;
+          layers[y].first += problem.alpha().local_element(i) * space.volume[i];
+          layers[y].second += space.volume[i];
+        }
+    });
+  ASSERT_EQ(Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD), 1u);
+  unsigned int cfl_steps = 0;
+  for (const auto &h : s.dt_history)
+    cfl_steps += h[2] == 1;
+  std::vector<double> y, a;
+  for (const auto &[yl, sums] : layers)
+    {
+      y.push_back(yl);
+      a.push_back(sums.first / sums.second);
+    }
+  // The surface: where the layer averages cross α_min, from the top.
+  const double a_min = 0.5;
+  unsigned int k     = 0;
+  for (unsigned int j = 0; j + 1 < a.size(); ++j)
+    if (a[j] >= a_min && a[j + 1] < a_min)
+      k = j;
+  ASSERT_GT(k, 2u);
+  const double y_s    = y[k] + (a[k] - a_min) / (a[k] - a[k + 1]) * (y[k + 1] - y[k]);
+  const double weight = (2500 - 1.2) * 9.81;
+  double       worst  = 0;
+  std::cout << "V4 settling box, " << s.n_steps << " steps (" << cfl_steps
+            << " CFL-limited, the others at the 0.01 s maximum); alpha_p in [" << s.min_alpha
+            << ", " << s.max_alpha << "], mass change particles " << s.particle_mass_change
+            << ", gas " << s.gas_mass_change << "\nbed surface y_s = " << y_s
+            << " m; layer, alpha_p, static balance, difference:\n";
+  for (unsigned int j = 0; j <= k; ++j)
+    {
+      const double exact = static_bed_alpha(y[j], y_s, weight);
+      std::cout << "  " << y[j] << "  " << a[j] << "  " << exact << "  " << a[j] - exact
+                << (j == k ? "  (top layer)" : "") << '\n';
+      if (j < k)
+        worst = std::max(worst, std::abs(a[j] - exact));
+    }
+  const char *limit_name[] = {"max", "cfl", "rotation", "profile", "end"};
+  std::cout << "largest difference below the top layer " << worst
+            << "; at the end largest |U_p| where packed " << s.max_packed_speed
+            << " m/s, largest |U| " << s.max_speed << " m/s\nDelta t history (t, dt, limit):";
+  for (unsigned int j = 0; j < s.dt_history.size(); j += 20)
+    std::cout << (j % 100 == 0 ? "\n " : "") << " (" << s.dt_history[j][0] << ", "
+              << s.dt_history[j][1] << ", "
+              << limit_name[std::min<int>(4, static_cast<int>(s.dt_history[j][2]))] << ")";
+  std::cout << std::endl;
+  EXPECT_LT(s.max_alpha, 0.64);
+  EXPECT_GE(s.min_alpha, 0.);
+  EXPECT_LE(s.particle_mass_change, 1e-12);
+  EXPECT_LE(s.gas_mass_change, 1e-12);
+  EXPECT_LE(worst, 0.005);
 }

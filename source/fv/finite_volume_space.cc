@@ -129,7 +129,8 @@ namespace gyre
     const unsigned int n_ranks = Utilities::MPI::n_mpi_processes(comm);
     const unsigned int me      = Utilities::MPI::this_mpi_process(comm);
 
-    for (const Part p : {Part::stator, Part::rotor})
+    first_rotor_dof.assign(n_ranks + 1, 0); // stays so without a rotor
+    for (const Part p : mesh.parts())
       {
         DoFHandler<dim> &dh = p == Part::stator ? dof_stator : dof_rotor;
         dh.reinit(mesh.part(p));
@@ -144,8 +145,7 @@ namespace gyre
         AssertThrow(owned.n_elements() == 0 || owned.nth_index_in_set(0) == first[me],
                     ExcInternalError());
       }
-    AssertThrow(first_stator_dof.back() > 0 && first_rotor_dof.back() > 0,
-                ExcMessage("the stator and the rotor must each have at least one cell"));
+    AssertThrow(first_stator_dof.back() > 0, ExcMessage("the stator has no cell"));
 
     const types::global_dof_index n_total = first_stator_dof.back() + first_rotor_dof.back();
     const types::global_dof_index my_start = first_stator_dof[me] + first_rotor_dof[me];
@@ -222,7 +222,7 @@ namespace gyre
       return true;
     };
     std::vector<double> records[2];
-    for (const Part p : {Part::stator, Part::rotor})
+    for (const Part p : mesh.parts())
       for (const auto &cell : dof_handler(p).active_cell_iterators())
         {
           if (cell->is_ghost())
@@ -304,7 +304,7 @@ namespace gyre
         }
     interior_reference.clear();
     boundary_reference.clear();
-    for (const Part p : {Part::stator, Part::rotor})
+    for (const Part p : mesh.parts())
       for (const auto &cell : dof_handler(p).active_cell_iterators())
         {
           if (!cell->is_locally_owned() && !cell->is_ghost())
@@ -380,7 +380,8 @@ namespace gyre
     interface = SlidingInterface<dim>(mesh.interface_radius);
     interface.set_faces(std::move(faces[0]), std::move(faces[1]));
 
-    rotor_vertices_reference = mesh.rotor.get_vertices();
+    if (mesh.has_rotor())
+      rotor_vertices_reference = mesh.rotor.get_vertices();
     centroid       = centroid_reference;
     interior_faces = interior_reference;
     boundary_faces = boundary_reference;
@@ -405,7 +406,8 @@ namespace gyre
               Point<dim>(RotorMotion::rotate<dim>((*reference)[f].centroid, theta));
           }
 
-    interface.update(theta);
+    if (mesh.has_rotor())
+      interface.update(theta);
     std::vector<std::array<unsigned int, 2>> old_pairs;
     old_pairs.reserve(mortar_faces.size());
     for (const FvFace<dim> &m : mortar_faces)
@@ -451,7 +453,7 @@ namespace gyre
     const QGauss<dim>    quadrature(n_points);
     FEValues<dim>        fe_values(mapping, fe, quadrature,
                                    update_JxW_values | update_quadrature_points);
-    for (const Part p : {Part::stator, Part::rotor})
+    for (const Part p : mesh.parts())
       for (const auto &cell : dof_handler(p).active_cell_iterators())
         if (cell->is_locally_owned())
           {
@@ -474,6 +476,8 @@ namespace gyre
   FiniteVolumeSpace<dim>::place_rotor_vertices(const bool at_current_angle)
   {
     const double angle = at_current_angle ? theta : 0.;
+    if (!mesh.has_rotor())
+      return;
     for (const auto &cell : mesh.rotor.active_cell_iterators())
       for (const auto v : cell->vertex_indices())
         cell->vertex(v) =

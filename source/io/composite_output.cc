@@ -34,7 +34,7 @@ namespace gyre
   {
     const MPI_Comm           comm = space.get_communicator();
     std::vector<std::string> files;
-    for (const Part p : {Part::stator, Part::rotor})
+    for (const Part p : space.get_mesh().parts())
       {
         const auto                 &dh = space.dof_handler(p);
         const unsigned int          n  = dh.get_triangulation().n_active_cells();

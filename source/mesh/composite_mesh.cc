@@ -1,5 +1,6 @@
 #include <gyre/mesh/composite_mesh.h>
 
+#include <deal.II/grid/grid_generator.h>
 #include <deal.II/grid/grid_in.h>
 #include <deal.II/grid/grid_tools.h>
 #include <deal.II/grid/tria.h>
@@ -19,7 +20,7 @@ namespace gyre
     prm.declare_entry(
       "Type",
       "drum",
-      Patterns::Selection("drum|annulus|cylinder|gmsh"),
+      Patterns::Selection("drum|annulus|cylinder|box|gmsh"),
       "drum: a disk whose fixed core (a square block inside an O-grid ring) "
       "is the stator and whose outer crown is the rotor. annulus: a ring "
       "split at the interface radius, the rotor inside or outside. In 3D "
@@ -28,7 +29,11 @@ namespace gyre
       "inside a stator cylinder r < 'Outer radius', 0 < z < 'Height'; the "
       "interface is a cylinder and two discs. gmsh: read each part from a "
       ".msh file (boundary ids: 0 outer wall, 1 inner wall, 2 bottom, 3 top, "
-      "10 interface).");
+      "10 interface). box (2D only): a single fixed part, no rotor and no "
+      "interface, the parallelogram 0 < y < 'Box height' with its sides "
+      "x = y tan('Box skew angle') and x = 'Box width' + y tan(...); "
+      "boundary ids 0 sides, 2 bottom, 3 top (for settling and at-rest "
+      "checks; set 'Rotation method' = sliding-wall, no wall moving).");
     prm.declare_entry("Outer radius",
                       "0.12",
                       Patterns::Double(0),
@@ -116,6 +121,16 @@ namespace gyre
                       Patterns::Double(0),
                       "Largest distance, relative to the interface radius, "
                       "of an interface vertex from the interface surface.");
+    prm.declare_entry("Box width", "0.05", Patterns::Double(0), "box: width along x [m].");
+    prm.declare_entry("Box height", "0.2", Patterns::Double(0), "box: height along y [m].");
+    prm.declare_entry("Box cells x", "10", Patterns::Integer(1), "box: cells along x.");
+    prm.declare_entry("Box cells y", "40", Patterns::Integer(1), "box: cells along y.");
+    prm.declare_entry("Box skew angle",
+                      "0",
+                      Patterns::Double(-60, 60),
+                      "box: angle [degrees] of the sides from the vertical: 0 is a "
+                      "rectangle, anything else a parallelogram whose cells are "
+                      "skewed by that angle.");
     prm.leave_subsection();
   }
 
@@ -143,6 +158,11 @@ namespace gyre
     stator_file         = prm.get("Stator file");
     rotor_file          = prm.get("Rotor file");
     gap_tolerance       = prm.get_double("Gap tolerance");
+    box_width           = prm.get_double("Box width");
+    box_height          = prm.get_double("Box height");
+    box_cells_x         = prm.get_integer("Box cells x");
+    box_cells_y         = prm.get_integer("Box cells y");
+    box_skew_degrees    = prm.get_double("Box skew angle");
     prm.leave_subsection();
   }
 
@@ -546,6 +566,33 @@ namespace gyre
     mesh.interface_radius    = p.interface_radius;
     mesh.gap_tolerance       = p.gap_tolerance;
     Triangulation<dim> stator, rotor;
+    if (p.type == "box")
+      {
+        AssertThrow(dim == 2, ExcMessage("Mesh type 'box' is two-dimensional: set Dimension = 2"));
+        AssertThrow(p.box_width > 0 && p.box_height > 0,
+                    ExcMessage("Mesh type 'box': 'Box width' and 'Box height' must be positive"));
+        const std::vector<unsigned int> cells = {p.box_cells_x * scale, p.box_cells_y * scale};
+        Point<dim> top;
+        top[0] = p.box_width;
+        top[1] = p.box_height;
+        GridGenerator::subdivided_hyper_rectangle(stator, cells, Point<dim>(), top, true);
+        // colorize: 0 x = 0, 1 x = W, 2 y = 0, 3 y = H.
+        for (const auto &cell : stator.active_cell_iterators())
+          for (const auto f : cell->face_indices())
+            if (cell->face(f)->at_boundary() && cell->face(f)->boundary_id() == 1)
+              cell->face(f)->set_boundary_id(BoundaryIds::outer_wall);
+        const double shear = std::tan(p.box_skew_degrees * numbers::PI / 180.);
+        GridTools::transform(
+          [shear](const Point<dim> &x) {
+            Point<dim> y = x;
+            y[0] += shear * x[1];
+            return y;
+          },
+          stator);
+        mesh.stator.copy_triangulation(stator);
+        mesh.rotor_present = false;
+        return;
+      }
     if (p.type == "gmsh")
       {
         AssertThrow(p.refinements == 0,

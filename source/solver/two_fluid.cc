@@ -11,6 +11,7 @@
 #include <gyre/solver/two_fluid.h>
 
 #include <cmath>
+#include <limits>
 #include <fstream>
 #include <iomanip>
 #include <sstream>
@@ -699,6 +700,11 @@ namespace gyre
     // the volume average over the ring (u_θ of the particles weighted by
     // α_p, i.e. the particles' mean azimuthal velocity).
     const unsigned int n  = parameters.gas.profile_bins;
+    if (mesh_parameters.type == "box")
+      {
+        write_vertical_profile(t);
+        return;
+      }
     const double       r0 = mesh_parameters.type == "annulus" ? mesh_parameters.inner_radius : 0.;
     const double       r1 = mesh_parameters.outer_radius;
     std::vector<double> volume(n, 0.), rm(n, 0.), alpha(n, 0.), up(n, 0.), ug(n, 0.), q(n, 0.);
@@ -736,6 +742,47 @@ namespace gyre
             << (alpha[k] > 0 ? up[k] / alpha[k] : 0.) << ','
             << (volume[k] > alpha[k] ? ug[k] / (volume[k] - alpha[k]) : 0.) << ','
             << q[k] / volume[k] << ',' << volume[k] << '\n';
+  }
+
+  template <int dim>
+  void
+  TwoFluidProblem<dim>::write_vertical_profile(const double t)
+  {
+    // Layers of equal height 0 < y < H (the box's height, along −g in the
+    // settling case): volume averages of α_p, the vertical velocity of each
+    // phase (the particles' weighted by α_p), q2p and the gas pressure.
+    const unsigned int n = parameters.gas.profile_bins;
+    const double       H = mesh_parameters.box_height;
+    std::vector<double> volume(n, 0.), ym(n, 0.), alpha(n, 0.), vp(n, 0.), vg(n, 0.), q(n, 0.),
+      p(n, 0.);
+    for (unsigned int i = 0; i < space.n_owned(); ++i)
+      {
+        const double       y = space.centroid[i][1];
+        const unsigned int k = std::min<unsigned int>(n - 1, static_cast<unsigned int>(y / H * n));
+        const double       v = space.volume[i], a = alpha_p.local_element(i);
+        volume[k] += v;
+        ym[k] += v * y;
+        alpha[k] += v * a;
+        vp[k] += v * a * velocity[solid][1].local_element(i);
+        vg[k] += v * (1 - a) * velocity[gas][1].local_element(i);
+        q[k] += v * q2p.local_element(i);
+        p[k] += v * pressure.local_element(i);
+      }
+    for (auto *a : {&volume, &ym, &alpha, &vp, &vg, &q, &p})
+      Utilities::MPI::sum(*a, comm, *a);
+    if (Utilities::MPI::this_mpi_process(comm) != 0)
+      return;
+    std::ostringstream name;
+    name << parameters.gas.output_directory << "/profile-t" << std::fixed << std::setprecision(3)
+         << t << ".csv";
+    std::ofstream out(name.str());
+    out << "y,alpha_p,u_y,u_y_gas,q2p,pressure,volume\n" << std::setprecision(12);
+    for (unsigned int k = 0; k < n; ++k)
+      if (volume[k] > 0)
+        out << ym[k] / volume[k] << ',' << alpha[k] / volume[k] << ','
+            << (alpha[k] > 0 ? vp[k] / alpha[k] : 0.) << ','
+            << (volume[k] > alpha[k] ? vg[k] / (volume[k] - alpha[k]) : 0.) << ','
+            << q[k] / volume[k] << ',' << p[k] / volume[k] << ',' << volume[k] << '\n';
   }
 
   template <int dim>
@@ -892,6 +939,36 @@ namespace gyre
         {
           TimerOutput::Scope scope(timer, "volume fraction");
           transport_alpha(t + dt, dt);
+        }
+        // α_p must be in [0, α_max) before the closures see it again.
+        {
+          double       lo = 1e300, hi = -1e300;
+          unsigned int where = 0;
+          for (unsigned int i = 0; i < space.n_owned(); ++i)
+            {
+              const double a = alpha_p.local_element(i);
+              if (!(a <= hi))
+                where = i;
+              hi = std::isfinite(a) ? std::max(hi, a) : std::numeric_limits<double>::infinity();
+              lo = std::min(lo, a);
+            }
+          const double global_hi = Utilities::MPI::max(hi, comm);
+          lo                     = Utilities::MPI::min(lo, comm);
+          if (!(global_hi < parameters.particles.alpha_max) || lo < -1e-10)
+            {
+              std::ostringstream what;
+              what << "the particle volume fraction left [0, α_max) in step " << step + 1
+                   << ", from t = " << t << " s with Δt = " << dt << " s (α_p in [" << lo
+                   << ", " << global_hi << "]";
+              if (hi == global_hi)
+                what << ", largest in the cell at (" << space.centroid[where] << ") m";
+              what << "); lower 'Maximum time step' or the CFL number. The last good output "
+                      "is in "
+                   << parameters.gas.output_directory;
+              const unsigned int owner = Utilities::MPI::max(
+                hi == global_hi ? Utilities::MPI::this_mpi_process(comm) : 0u, comm);
+              AssertThrow(false, ExcMessage(Utilities::MPI::broadcast(comm, what.str(), owner)));
+            }
         }
         correct_velocities();
         {

@@ -170,6 +170,12 @@ namespace gyre
       return comm;
     }
 
+    const CompositeMesh<dim> &
+    get_mesh() const
+    {
+      return mesh;
+    }
+
   private:
     CompositeMesh<dim> &mesh;
     MPI_Comm            comm;

@@ -11,6 +11,7 @@
 #include <deal.II/distributed/tria.h>
 
 #include <string>
+#include <vector>
 
 namespace gyre
 {
@@ -24,6 +25,8 @@ namespace gyre
     constexpr types::boundary_id bottom     = 2; ///< z = 0 (3D)
     constexpr types::boundary_id top        = 3; ///< z = height (3D)
     constexpr types::boundary_id interface  = 10; ///< sliding interface
+    // Mesh type `box` (2D): the side walls x = const carry outer_wall (0),
+    // the bottom y = 0 `bottom` (2) and the top y = H `top` (3).
   } // namespace BoundaryIds
 
   /// The two parts of a composite mesh.
@@ -56,6 +59,11 @@ namespace gyre
     std::string  stator_file;
     std::string  rotor_file;
     double       gap_tolerance = 1e-8;
+    double       box_width        = 0.05;
+    double       box_height       = 0.2;
+    unsigned int box_cells_x      = 10;
+    unsigned int box_cells_y      = 40;
+    double       box_skew_degrees = 0;
 
     static void declare(ParameterHandler &prm);
     void        parse(ParameterHandler &prm);
@@ -78,11 +86,30 @@ namespace gyre
     /// Distance from the interface surface, relative to its radius, below
     /// which a vertex is on it (MeshParameters::gap_tolerance).
     double gap_tolerance = 1e-8;
+    /// False for the `box` mesh, whose rotor triangulation is left empty
+    /// (an empty p4est triangulation cannot report its size).
+    bool rotor_present = true;
 
     const parallel::distributed::Triangulation<dim> &
     part(const Part p) const
     {
       return p == Part::stator ? stator : rotor;
+    }
+
+    /// Whether there is a rotor (the `box` mesh has none: no interface).
+    bool
+    has_rotor() const
+    {
+      return rotor_present;
+    }
+
+    /// The parts that have cells: the stator, then the rotor if any.
+    std::vector<Part>
+    parts() const
+    {
+      if (has_rotor())
+        return {Part::stator, Part::rotor};
+      return {Part::stator};
     }
   };
 

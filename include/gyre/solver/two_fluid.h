@@ -145,6 +145,9 @@ namespace gyre
     /// Angle-averaged radial profiles of α_p, u_θ of both phases and q2p.
     void
     write_profile(const double t);
+    /// Box mesh: horizontally averaged profiles along y instead.
+    void
+    write_vertical_profile(const double t);
     /// Relative (U − W)·S of phase k on every face.
     void
     relative_fluxes(const unsigned int k, const double t, FaceFluxes &out) const;
