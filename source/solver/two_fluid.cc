@@ -46,6 +46,13 @@ namespace gyre
                       "g [m/s²] as x, y, z (in 2D the z component is ignored). The gas "
                       "is described by subsection Flow (density, viscosity, boundary "
                       "types, rotation method), the particles by subsection Particles.");
+    prm.declare_entry("Momentum time scheme",
+                      "backward-euler",
+                      Patterns::Selection("backward-euler|bdf2"),
+                      "Time discretisation of both phases' momentum along each cell's "
+                      "path: backward-euler, or bdf2 (second order, backward Euler on "
+                      "the first step). The volume fraction is always advanced by "
+                      "backward Euler.");
     prm.leave_subsection();
   }
 
@@ -58,6 +65,7 @@ namespace gyre
     const auto g = Utilities::string_to_double(Utilities::split_string_list(prm.get("Gravity")));
     for (unsigned int d = 0; d < 3; ++d)
       gravity[d] = g[d];
+    bdf2 = prm.get("Momentum time scheme") == "bdf2";
     prm.leave_subsection();
     for (const auto &[id, type] : gas.boundaries)
       AssertThrow(type != FlowBoundary::outlet,
@@ -83,6 +91,7 @@ namespace gyre
     , g0(p.particles.make_radial_distribution())
     , friction(p.particles.make_friction())
     , temperature(space, p.particles)
+    , reconstruction(reconstruction_from_name(p.gas.reconstruction))
   {
     for (unsigned int d = 0; d < dim; ++d)
       gravity[d] = p.gravity[d];
@@ -221,9 +230,18 @@ namespace gyre
   void
   TwoFluidProblem<dim>::predict(const unsigned int k, const double t, const double dt)
   {
-    // ρ_k α_k (Ũ − U^n)/Δt + Σ_f M_f (Ũ_f − Ũ_c) − ∇·(μ_k ∇Ũ) + K Ũ = K U^n_other:
-    // M_f = ρ_k α_k,upwind (U_k − W)·S, first-order upwind, two-point
-    // viscous flux with the mean of the cells' viscosities.
+    // ρ_k α_k (a0 Ũ + a1 U^n + a2 U^{n−1})/Δt + Σ_f M_f (Ũ_f − Ũ_c)
+    //   − ∇·(μ_k ∇Ũ) + K Ũ = K U^n_other:
+    // BDF2 along each cell's path (backward Euler on the first step: a0 = 1,
+    // a1 = −1, a2 = 0); M_f = ρ_k α_k,upwind (U_k − W)·S, first-order upwind
+    // in the matrix and the SOLU face value by deferred correction; two-point
+    // viscous flux with the mean of the cells' viscosities. Second order in
+    // time matters on the rotor: a rigid rotation is steady in the fixed
+    // frame but turns in a rotor cell, where backward Euler would put an
+    // O(ω Δt) tangential error on its centripetal acceleration.
+    const double ratio = parameters.bdf2 && previous_dt > 0 ? dt / previous_dt : 0.;
+    const double a0 = (1 + 2 * ratio) / (1 + ratio), a1 = -(1 + ratio),
+                 a2 = ratio * ratio / (1 + ratio);
     const unsigned int n_owned = space.n_owned(), n_local = space.n_local();
     const unsigned int other   = 1 - k;
     std::vector<double> alpha(n_local), mu(n_local);
@@ -238,8 +256,8 @@ namespace gyre
     std::vector<double> diagonal(n_owned, 0.);
     std::array<std::vector<Coupling<dim>>, 2> coupling;
     for (unsigned int i = 0; i < n_owned; ++i)
-      diagonal[i] =
-        density[k] * alpha[i] * space.volume[i] / dt + drag_coefficient[i] * space.volume[i];
+      diagonal[i] = a0 * density[k] * alpha[i] * space.volume[i] / dt +
+                    drag_coefficient[i] * space.volume[i];
     auto inner = [&](const std::vector<FvFace<dim>> &faces, const std::vector<double> &phi,
                      std::vector<Coupling<dim>> &out) {
       out.resize(faces.size());
@@ -293,10 +311,29 @@ namespace gyre
     // part is explicit, with the cells' least-squares gradients of U^n. It
     // matters where μ varies (a packed layer): without it a rigid rotation,
     // whose ∇U is antisymmetric, would be resisted by ∇μ·∇U.
+    // Explicit terms see U^n on the mesh at t_{n+1}: on the rotor, U^n is
+    // taken turned with its cell by the step's rotation (as for the moved
+    // faces' fluxes). Unturned, a rigid rotation would show the rotor cells
+    // a gradient with a symmetric part ω sin(ω Δt), a spurious strain that
+    // the large frictional viscosity of a packed bed turns into a stress.
+    std::array<DistributedVector, dim> carried;
+    for (unsigned int e = 0; e < dim; ++e)
+      carried[e] = velocity[k][e];
+    if (step_rotation != 0)
+      for (unsigned int i = 0; i < n_local; ++i)
+        if (space.on_rotor[i])
+          {
+            Tensor<1, dim> u;
+            for (unsigned int e = 0; e < dim; ++e)
+              u[e] = carried[e].local_element(i);
+            u = RotorMotion::rotate<dim>(u, step_rotation);
+            for (unsigned int e = 0; e < dim; ++e)
+              carried[e].local_element(i) = u[e];
+          }
     std::vector<Tensor<2, dim>> grad_u(n_local);
     for (unsigned int e = 0; e < dim; ++e)
       {
-        operators.compute_gradients(velocity[k][e], false);
+        operators.compute_gradients(carried[e], false);
         for (unsigned int i = 0; i < n_local; ++i)
           grad_u[i][e] = operators.gradients()[i]; // grad_u[i][e][d] = ∂U_e/∂x_d
       }
@@ -319,14 +356,41 @@ namespace gyre
         if (type == FlowBoundary::wall || type == FlowBoundary::moving_wall)
           transpose_force[face.cell[0]] += mu[face.cell[0]] * (face.area_vector * grad_u[face.cell[0]]);
       }
+    // The mass fluxes M_f, for the SOLU deferred correction.
+    FaceFluxes mass_flux;
+    if (reconstruction != Reconstruction::first_order)
+      {
+        auto mass = [&](const std::vector<FvFace<dim>> &faces, const std::vector<double> &phi,
+                        std::vector<double> &out) {
+          out.resize(faces.size());
+          for (unsigned int f = 0; f < faces.size(); ++f)
+            out[f] = density[k] * phi[f] *
+                     (phi[f] >= 0 ? alpha[faces[f].cell[0]] : alpha[faces[f].cell[1]]);
+        };
+        mass(space.interior_faces, rel.interior, mass_flux.interior);
+        mass(space.mortar_faces, rel.mortar, mass_flux.mortar);
+        mass_flux.boundary.assign(space.boundary_faces.size(), 0.); // walls, symmetry
+      }
     for (unsigned int d = 0; d < dim; ++d)
       {
+        std::vector<double> high(n_owned, 0.), low(n_owned, 0.);
+        if (reconstruction != Reconstruction::first_order)
+          {
+            auto inside = [](types::boundary_id, const Point<dim> &, const double u) { return u; };
+            operators.compute_gradients(carried[d],
+                                        reconstruction == Reconstruction::solu_limited);
+            operators.add_convective_outflow(carried[d], mass_flux, reconstruction, inside, high);
+            operators.add_convective_outflow(carried[d], mass_flux, Reconstruction::first_order,
+                                             inside, low);
+          }
         DistributedVector rhs(space.get_partitioner());
         for (unsigned int i = 0; i < n_owned; ++i)
           rhs.local_element(i) =
-            space.volume[i] * (density[k] * alpha[i] / dt * velocity[k][d].local_element(i) +
-                               drag_coefficient[i] * velocity[other][d].local_element(i)) +
-            transpose_force[i][d];
+            space.volume[i] *
+              (-density[k] * alpha[i] / dt *
+                 (a1 * velocity[k][d].local_element(i) + a2 * velocity_old[k][d].local_element(i)) +
+               drag_coefficient[i] * velocity[other][d].local_element(i)) +
+            transpose_force[i][d] - (high[i] - low[i]);
         for (unsigned int f = 0; f < space.boundary_faces.size(); ++f)
           {
             const FvFace<dim> &face = space.boundary_faces[f];
@@ -346,7 +410,7 @@ namespace gyre
           }
         predicted[k][d].reinit(space.get_partitioner());
         for (unsigned int i = 0; i < n_owned; ++i)
-          predicted[k][d].local_element(i) = velocity[k][d].local_element(i);
+          predicted[k][d].local_element(i) = carried[d].local_element(i); // guess
         krylov_solve<TrilinosWrappers::SolverGMRES>(k == gas ? "gas momentum" :
                                                                   "particle momentum",
                                                        t, matrix, rhs, predicted[k][d], ilu,
@@ -642,6 +706,7 @@ namespace gyre
     // and Π instead leaves a spurious circulation of 0.1 m/s in a settled
     // bed of the drum.
     const unsigned int n_owned = space.n_owned();
+    velocity_old = velocity; // U^n becomes U^{n−1} of the next step
     for (unsigned int k = 0; k < 2; ++k)
       {
         std::vector<SymmetricTensor<2, dim>> M(n_owned);
@@ -827,9 +892,10 @@ namespace gyre
     for (auto &phase : velocity)
       for (auto &v : phase)
         space.initialize_vector(v);
-    for (auto &phase : predicted)
-      for (auto &v : phase)
-        space.initialize_vector(v);
+    for (auto *phases : {&predicted, &velocity_old})
+      for (auto &phase : *phases)
+        for (auto &v : phase)
+          space.initialize_vector(v);
     for (auto &phase : eliminated)
       for (auto &v : phase)
         v.assign(space.n_local(), 0.);
@@ -876,7 +942,7 @@ namespace gyre
     const auto [mp0, mg0] = masses();
     TwoFluidSummary summary;
     RunSchedule     schedule(parameters.gas);
-    double          t = 0, previous_dt = 0;
+    double          t = 0;
     unsigned int    step = 0;
     unsigned long   agitation_iterations = 0;
     while (!schedule.finished(t, step))

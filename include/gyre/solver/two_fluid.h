@@ -55,6 +55,7 @@ namespace gyre
     FlowParameters     gas;
     ParticleParameters particles;
     Tensor<1, 3>       gravity;
+    bool               bdf2 = false; ///< momentum time scheme
 
     /// Declares subsection Two-fluid only.
     static void
@@ -171,6 +172,7 @@ namespace gyre
 
     DistributedVector alpha_p, alpha_p_old, pressure, q2p, q2p_old;
     std::array<std::array<DistributedVector, dim>, 2> velocity; ///< U_k
+    std::array<std::array<DistributedVector, dim>, 2> velocity_old; ///< U_k^{n−1} (BDF2)
     std::array<std::array<DistributedVector, dim>, 2> predicted; ///< Ũ_k
     std::array<FaceFluxes, 2>                         flux;      ///< absolute U_k·S
     /// Per local cell: a_k, the diagonal of phase k's matrix per volume;
@@ -182,6 +184,8 @@ namespace gyre
       particle_stiffness, kinetic_stiffness, friction_pressure;
     TrilinosWrappers::SparseMatrix matrix;
     double                         step_rotation = 0;
+    double                         previous_dt   = 0; ///< Δt of the last step (BDF2)
+    Reconstruction                 reconstruction;
     unsigned int                   output_count  = 0;
     PvdWriter                      pvd;
   };
