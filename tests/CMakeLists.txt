@@ -72,14 +72,23 @@ add_test(NAME prm.rotating_scalar_cylinder
 
 # The parameter reference is itself a valid parameter file with every key.
 add_test(NAME prm.print_parameters
-  COMMAND bash -c "$<TARGET_FILE:gyre> --print-parameters > all.prm && grep -q 'set Angular velocity = 0' all.prm && grep -q 'subsection Scalar transport' all.prm && grep -q 'pattern: \\[Selection drum|annulus|cylinder|gmsh' all.prm")
-foreach(case couette/rotor-stator couette/sliding-wall spin-up/rotor-stator two-fluid/settling-drum
-        drum/rotor-stator drum/sliding-wall)
+  COMMAND bash -c "$<TARGET_FILE:gyre> --print-parameters > all.prm && grep -q 'set Angular velocity = 0' all.prm && grep -q 'subsection Scalar transport' all.prm && grep -q 'pattern: \\[Selection drum|annulus|cylinder|box|gmsh' all.prm")
+foreach(case couette/rotor-stator couette/sliding-wall spin-up/rotor-stator two-fluid/settling-drum)
   string(REPLACE "/" "." name ${case})
   add_test(NAME prm.${name}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_short.sh $<TARGET_FILE:gyre>
     ${CMAKE_SOURCE_DIR}/prm/${case}.prm)
 endforeach()
+# The drum runs 100 s; CI runs its first 3 s (and so checks --set too).
+foreach(case drum/rotor-stator drum/sliding-wall)
+  string(REPLACE "/" "." name ${case})
+  add_test(NAME prm.${name}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_short.sh $<TARGET_FILE:gyre>
+    ${CMAKE_SOURCE_DIR}/prm/${case}.prm --set "Time/End time=3")
+endforeach()
+# A bad override is refused with a message naming it.
+add_test(NAME input.bad-override
+  COMMAND bash -c "! $<TARGET_FILE:gyre> --set 'Time/End time=soon' ${CMAKE_SOURCE_DIR}/prm/drum/rotor-stator.prm 2> err.txt && grep -q 'End time=soon.*does not match' err.txt")
 # gyre --convergence on a flow case prints the table with observed orders.
 add_test(NAME prm.couette_convergence_table
   COMMAND bash -c "$<TARGET_FILE:gyre> --convergence 2 ${CMAKE_SOURCE_DIR}/prm/couette/sliding-wall.prm > table.txt && cat table.txt | sed -n '/^Convergence/,$p' && awk '$1 == 1 && $5 + 0 > 0 { found = 1; if ($6 < 1.8) exit 1 } END { exit !found }' table.txt")

@@ -1,12 +1,14 @@
 #!/usr/bin/env bash
 # Run a shipped case file and check that it wrote its outputs.
+#   run_short.sh gyre case.prm [gyre options, e.g. --set 'Time/End time=3']
 set -eu
 gyre=$1
 prm=$2
+shift 2
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 cd "$work"
-"$gyre" "$prm" | tail -n 15
+"$gyre" "$@" "$prm" | tail -n 15
 dir=$(find . -name solution.pvd -printf '%h\n' | head -n 1)
 test -n "$dir" && test -s "$dir/monitor.csv" && test -s "$dir/parameters.prm"
 grep -q 'part="1"' "$dir/solution.pvd"

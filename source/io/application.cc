@@ -301,16 +301,53 @@ namespace gyre
       }
   }
 
+  void
+  apply_override(ParameterHandler &prm, const std::string &text)
+  {
+    const auto eq = text.find('=');
+    AssertThrow(eq != std::string::npos && eq > 0,
+                ExcMessage("--set '" + text + "': expected 'Section/Key=value'"));
+    const std::vector<std::string> path =
+      Utilities::split_string_list(text.substr(0, eq), '/');
+    const std::string value = Utilities::trim(text.substr(eq + 1));
+    unsigned int      depth = 0;
+    try
+      {
+        for (; depth + 1 < path.size(); ++depth)
+          prm.enter_subsection(path[depth]);
+        prm.set(path.back(), value);
+      }
+    catch (const std::exception &e)
+      {
+        for (; depth > 0; --depth)
+          prm.leave_subsection();
+        AssertThrow(false, ExcMessage("--set '" + text + "': " + message_of(e)));
+      }
+    for (; depth > 0; --depth)
+      prm.leave_subsection();
+  }
+
   int
   run_application(int argc, char **argv)
   {
     const MPI_Comm comm = MPI_COMM_WORLD;
     const bool     root = Utilities::MPI::this_mpi_process(comm) == 0;
     const std::string usage =
-      "usage: gyre case.prm\n"
+      "usage: gyre [--set 'Section/Key=value' ...] case.prm\n"
       "       gyre --convergence N case.prm   run N successive refinements, print the error table\n"
-      "       gyre --print-parameters         every parameter with default, pattern, documentation\n";
+      "       gyre --print-parameters         every parameter with default, pattern, documentation\n"
+      "  --set overrides one entry of the file, e.g. --set 'Time/End time=20'\n"
+      "  (subsections separated by '/'; checked like the file's entries).\n";
     std::vector<std::string> args(argv + 1, argv + argc);
+    std::vector<std::string> overrides;
+    for (unsigned int k = 0; k + 1 < args.size();)
+      if (args[k] == "--set")
+        {
+          overrides.push_back(args[k + 1]);
+          args.erase(args.begin() + k, args.begin() + k + 2);
+        }
+      else
+        ++k;
     ParameterHandler         prm;
     declare_all_parameters(prm);
     if (args.size() == 1 && args[0] == "--print-parameters")
@@ -348,6 +385,8 @@ namespace gyre
     try
       {
         read_parameter_file(prm, args[0]);
+        for (const std::string &o : overrides)
+          apply_override(prm, o);
         const int dim = prm.get_integer("Dimension");
         if (levels > 0)
           return dim == 2 ? run_convergence<2>(prm, levels, comm) :

@@ -31,8 +31,16 @@ namespace gyre
   void
   read_parameter_file(ParameterHandler &prm, const std::string &file);
 
-  /// `gyre [--print-parameters] [--convergence N] case.prm`; returns the
-  /// process exit status.
+  /**
+   * Apply one command-line override "Section/Subsection/Key=value" to prm
+   * (after the file). An unknown section or key, or a value that does not
+   * match the entry's pattern, throws ExcMessage naming the override.
+   */
+  void
+  apply_override(ParameterHandler &prm, const std::string &text);
+
+  /// `gyre [--print-parameters] [--convergence N] [--set S/K=V ...] case.prm`;
+  /// returns the process exit status.
   int
   run_application(int argc, char **argv);
 } // namespace gyre
