@@ -62,7 +62,8 @@ namespace gyre
                                              const DistributedVector  &q_iterate,
                                              DistributedVector        &q_new,
                                              const double              tolerance,
-                                             bool                     &positive_rhs)
+                                             bool                     &positive_rhs,
+                                             const bool                new_preconditioner)
   {
     const unsigned int n_owned = space.n_owned();
     const unsigned int n_local = space.n_local();
@@ -154,8 +155,8 @@ namespace gyre
     // of which there is none yet (walls and symmetry carry no mass).
     structure.assemble_matrix(diagonal, coupling[0], coupling[1], matrix);
 
-    TrilinosWrappers::PreconditionILU ilu;
-    ilu.initialize(matrix);
+    if (new_preconditioner)
+      ilu.initialize(matrix);
     q_new = q_iterate;
     return krylov_solve<TrilinosWrappers::SolverBicgstab>("agitation (q2p)", 0., matrix, rhs, q_new,
                                                           ilu, tolerance, 1000);
@@ -184,7 +185,7 @@ namespace gyre
       for (unsigned int k = 0; k < 50; ++k)
         {
           report.linear_iterations += solve_linearised(state, a0, a1, a2, dt, q2p, q2p_old, iterate,
-                                                       next, tolerance, positive);
+                                                       next, tolerance, positive, k == 0);
           ++report.picard_iterations;
           // Converged when the last change is below a fraction
           // (particles.agitation_tolerance) of what the step changed, or at

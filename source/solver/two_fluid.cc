@@ -944,7 +944,7 @@ namespace gyre
     RunSchedule     schedule(parameters.gas);
     double          t = 0;
     unsigned int    step = 0;
-    unsigned long   agitation_iterations = 0;
+    unsigned long   agitation_iterations = 0, agitation_linear = 0;
     while (!schedule.finished(t, step))
       {
         int          binding = 0;
@@ -1049,6 +1049,7 @@ namespace gyre
           const auto report = temperature.advance(state, dt, previous_dt, q2p, q2p_old,
                                                   parameters.gas.solver_tolerance);
           agitation_iterations += report.picard_iterations;
+          agitation_linear += report.linear_iterations;
         }
         t = motion.time();
         previous_dt = dt;
@@ -1137,7 +1138,9 @@ namespace gyre
     summary.n_steps = step;
     summary.time    = t;
     pcout << "q2p: " << std::setprecision(3) << (step ? double(agitation_iterations) / step : 0.)
-          << std::setprecision(6) << " Newton iterations per step\n";
+          << " Newton iterations per step, "
+          << (agitation_iterations ? double(agitation_linear) / agitation_iterations : 0.)
+          << std::setprecision(6) << " BiCGStab iterations per Newton iteration\n";
     pcout << "particle mass change " << summary.particle_mass_change << ", gas mass change "
           << summary.gas_mass_change << " (relative)\n";
     return summary;

@@ -25,6 +25,7 @@
 #ifndef gyre_solver_granular_temperature_h
 #define gyre_solver_granular_temperature_h
 
+#include <deal.II/lac/trilinos_precondition.h>
 #include <deal.II/lac/trilinos_sparse_matrix.h>
 
 #include <gyre/fv/scalar_operators.h>
@@ -96,7 +97,8 @@ namespace gyre
                      const DistributedVector  &q_iterate,
                      DistributedVector        &q_new,
                      const double              tolerance,
-                     bool                     &positive_rhs);
+                     bool                     &positive_rhs,
+                     const bool                new_preconditioner);
 
     const FiniteVolumeSpace<dim>       &space;
     ParticleParameters                  particles;
@@ -104,6 +106,9 @@ namespace gyre
     std::vector<ScalarOperators<dim>>   velocity_operators; ///< one per component of U_p
     ScalarOperators<dim>                structure; ///< holds the sparsity pattern
     TrilinosWrappers::SparseMatrix      matrix;
+    /// ILU of the first Newton iteration of the step, kept for the others
+    /// (the matrix changes only through the linearised dissipation).
+    TrilinosWrappers::PreconditionILU ilu;
   };
 } // namespace gyre
 
