@@ -3,7 +3,7 @@
 wall) through their angle-averaged radial profiles (profile-t*.csv).
 
     compare-drum.py [--omega 1.21] [--radius 0.12] [--out-dir DIR]
-                    [--steady-from 90] RUN_A RUN_B
+                    [--steady-from 90] [--combined 10,20,30,40] RUN_A RUN_B
 
 For every time both runs wrote, draws one PNG per quantity (alpha_p and
 u_theta/(omega R), the paper's Figs. 6-8; the steady plots add u_theta = omega r)
@@ -13,6 +13,8 @@ and prints, per time and quantity,
   - the largest pointwise difference;
 and, for the times >= --steady-from, the largest |u_theta - omega r|/(omega R)
 over the bins where alpha_p > 0.3 (the rigid-body criterion).
+--combined also draws drum-alpha_p.png and drum-u_theta.png with the listed
+times on one figure each (both runs, one colour per time).
 Exit status 0; the numbers are the result, the judgement is the reader's.
 """
 import argparse
@@ -54,6 +56,7 @@ def main():
     parser.add_argument("--steady-from", type=float, default=90.0, help="times from which the rigid-body check runs [s]")
     parser.add_argument("--label-a", default=None)
     parser.add_argument("--label-b", default=None)
+    parser.add_argument("--combined", default=None, help="comma-separated times for the combined figures")
     args = parser.parse_args()
 
     label_a = args.label_a or os.path.basename(os.path.normpath(args.run_a))
@@ -87,6 +90,23 @@ def main():
             ax.legend(fontsize=8)
             fig.tight_layout()
             fig.savefig(os.path.join(args.out_dir, "drum-%s-t%g.png" % (q, t)), dpi=110)
+            plt.close(fig)
+
+    if args.combined:
+        wanted = [round(float(x), 6) for x in args.combined.split(",")]
+        for q, label, s in (("alpha_p", "alpha_p", 1.0), ("u_theta", "u_theta/(omega R)", scale)):
+            fig, ax = plt.subplots(figsize=(7, 5))
+            for j, t in enumerate(w for w in wanted if w in pa and w in pb):
+                ax.plot(pa[t]["r"], [v / s for v in pa[t][q]], "-", color="C%d" % j,
+                        label="%s, t = %g s" % (label_a, t))
+                ax.plot(pb[t]["r"], [v / s for v in pb[t][q]], "o", ms=4, mfc="none", color="C%d" % j,
+                        label="%s, t = %g s" % (label_b, t))
+            ax.set_xlabel("r [m]")
+            ax.set_ylabel(label)
+            ax.grid(True, alpha=0.3)
+            ax.legend(fontsize=8)
+            fig.tight_layout()
+            fig.savefig(os.path.join(args.out_dir, "drum-%s.png" % q), dpi=110)
             plt.close(fig)
 
     steady = [t for t in times if t >= args.steady_from]
