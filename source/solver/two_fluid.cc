@@ -214,6 +214,7 @@ namespace gyre
         fin.d_p         = pp.diameter;
         const auto fr   = friction->evaluate(fin);
         particle_viscosity[i] = kt.viscosity + fr.viscosity;
+        particle_bulk_viscosity[i] = kt.bulk_viscosity;
         particle_pressure[i]  = kt.pressure + fr.pressure;
         // ∂P_p/∂α_p at fixed q2p, P_p = (2/3) α ρ q (1 + 2 α g0 (1 + e)).
         const double e = pp.restitution;
@@ -337,14 +338,21 @@ namespace gyre
         for (unsigned int i = 0; i < n_local; ++i)
           grad_u[i][e] = operators.gradients()[i]; // grad_u[i][e][d] = ∂U_e/∂x_d
       }
+    // The rest of the stress, explicit too: the bulk part
+    // (λ_k − (2/3) μ_k)(∇·U) I of Σ = μ (∇U + ∇Uᵀ) + (λ − (2/3) μ)(∇·U) I,
+    // λ_p the collisional bulk viscosity, λ_g = 0.
+    std::vector<double> bulk(n_local);
+    for (unsigned int i = 0; i < n_local; ++i)
+      bulk[i] = (k == solid ? particle_bulk_viscosity[i] : 0.) - 2. / 3. * mu[i];
     std::vector<Tensor<1, dim>> transpose_force(n_owned);
     for (const auto *faces : {&space.interior_faces, &space.mortar_faces})
       for (const FvFace<dim> &face : *faces)
         {
           const unsigned int l = face.cell[0], r = face.cell[1];
-          // (μ ∇Uᵀ)·S, component d: μ Σ_e ∂U_e/∂x_d S_e.
-          const Tensor<1, dim> t = 0.5 * (mu[l] + mu[r]) *
-                                   (face.area_vector * (0.5 * (grad_u[l] + grad_u[r])));
+          // (μ ∇Uᵀ)·S, component d: μ Σ_e ∂U_e/∂x_d S_e; plus b (∇·U) S.
+          const Tensor<2, dim> g = 0.5 * (grad_u[l] + grad_u[r]);
+          const Tensor<1, dim> t = 0.5 * (mu[l] + mu[r]) * (face.area_vector * g) +
+                                   0.5 * (bulk[l] + bulk[r]) * trace(g) * face.area_vector;
           if (l < n_owned)
             transpose_force[l] += t;
           if (r < n_owned)
@@ -353,8 +361,10 @@ namespace gyre
     for (const FvFace<dim> &face : space.boundary_faces)
       {
         const FlowBoundary type = boundary_type(face.boundary_id);
+        const unsigned int i    = face.cell[0];
         if (type == FlowBoundary::wall || type == FlowBoundary::moving_wall)
-          transpose_force[face.cell[0]] += mu[face.cell[0]] * (face.area_vector * grad_u[face.cell[0]]);
+          transpose_force[i] += mu[i] * (face.area_vector * grad_u[i]) +
+                                bulk[i] * trace(grad_u[i]) * face.area_vector;
       }
     // The mass fluxes M_f, for the SOLU deferred correction.
     FaceFluxes mass_flux;
@@ -913,7 +923,8 @@ namespace gyre
         f.mortar.assign(space.mortar_faces.size(), 0.);
       }
     const unsigned int n_local = space.n_local();
-    for (auto *v : {&drag_coefficient, &inverse_tau, &particle_viscosity, &particle_pressure,
+    for (auto *v : {&drag_coefficient, &inverse_tau, &particle_viscosity,
+                    &particle_bulk_viscosity, &particle_pressure,
                     &particle_stiffness, &kinetic_stiffness, &friction_pressure})
       v->assign(n_local, 0.);
 

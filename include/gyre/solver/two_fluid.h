@@ -180,7 +180,8 @@ namespace gyre
     /// drag K, particle viscosity, Π, ∂Π/∂α_p.
     std::array<std::vector<double>, 2> diagonal_per_volume;
     std::array<std::array<std::vector<double>, dim>, 2> eliminated;
-    std::vector<double> drag_coefficient, inverse_tau, particle_viscosity, particle_pressure,
+    std::vector<double> drag_coefficient, inverse_tau, particle_viscosity, particle_bulk_viscosity,
+      particle_pressure,
       particle_stiffness, kinetic_stiffness, friction_pressure;
     TrilinosWrappers::SparseMatrix matrix;
     double                         step_rotation = 0;
