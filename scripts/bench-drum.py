@@ -69,15 +69,20 @@ def summarise(out, wall, peak_mb, steady_from):
 
 
 def peer(args):
+    """The OpenFOAM peer's sliding-wall drum (its own 5169-cell staircase
+    mesh, R = 0.1 m): its SUMMARY line as a dict, or None."""
     run = os.path.join(ROOT, "..", "shared", "peers", "openfoam-drum", "run.sh")
-    if not os.path.exists(run) or shutil.which("twoPhaseEulerFoam") is None and not os.path.exists(
-            "/usr/share/openfoam/etc/bashrc"):
+    if not os.path.exists(run) or not os.path.exists("/usr/share/openfoam/etc/bashrc"):
         print("peer: OpenFOAM (Debian package openfoam) or %s not found; skipped" % run)
         return None
-    t0 = time.time()
-    subprocess.run(["bash", run, "slide", "%g" % args.end_time, "%g" % args.end_time],
-                   stdout=open(os.path.join(args.out, "peer.log"), "w"), stderr=subprocess.STDOUT)
-    return time.time() - t0
+    out = subprocess.run(["bash", run, "slide", "%g" % args.end_time, "%g" % args.end_time],
+                         capture_output=True, text=True).stdout
+    open(os.path.join(args.out, "peer.log"), "w").write(out)
+    line = [l for l in out.splitlines() if l.startswith("SUMMARY")]
+    if not line:
+        print("peer: no SUMMARY line, see %s" % os.path.join(args.out, "peer.log"))
+        return None
+    return dict(kv.split("=", 1) for kv in line[-1].split() if "=" in kv)
 
 
 def main():
@@ -117,10 +122,15 @@ def main():
         for name, calls, seconds, percent in results[m]["split"]:
             print("  %-30s %8s calls %9.1f s %6s %%" % (name, calls, float(seconds), percent))
     if args.peer:
-        t = peer(args)
-        if t:
-            print("\nOpenFOAM twoPhaseEulerFoam, sliding wall, %g s: %.1f s wall; Gyre sliding wall / OpenFOAM = %.3f" % (
-                args.end_time, t, sw["wall"] / t))
+        p = peer(args)
+        if p:
+            wall = float(p.get("wall_s", "nan"))
+            print("\nOpenFOAM twoPhaseEulerFoam (peer), sliding wall, %s cells, %s steps to t = %s s: "
+                  "%.1f s wall, %s us/cell-step (status %s)" % (
+                      p.get("cells"), p.get("steps"), p.get("t_end_reached"), wall,
+                      p.get("cost_us_per_cell_step"), p.get("status")))
+            print("Gyre sliding wall / OpenFOAM sliding wall, wall time: %.3f; rotor/stator / OpenFOAM: %.3f" % (
+                sw["wall"] / wall, rs["wall"] / wall))
     print()
     subprocess.run([sys.executable, os.path.join(ROOT, "scripts", "compare-drum.py"),
                     os.path.join(args.out, "rotor-stator"), os.path.join(args.out, "sliding-wall"),

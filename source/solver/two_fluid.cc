@@ -421,11 +421,12 @@ namespace gyre
         predicted[k][d].reinit(space.get_partitioner());
         for (unsigned int i = 0; i < n_owned; ++i)
           predicted[k][d].local_element(i) = carried[d].local_element(i); // guess
-        krylov_solve<TrilinosWrappers::SolverGMRES>(k == gas ? "gas momentum" :
-                                                                  "particle momentum",
-                                                       t, matrix, rhs, predicted[k][d], ilu,
-                                                       parameters.gas.solver_tolerance,
-                                                       parameters.gas.solver_max_iterations);
+        momentum_iterations[k] +=
+          krylov_solve<TrilinosWrappers::SolverGMRES>(k == gas ? "gas momentum" :
+                                                                 "particle momentum",
+                                                      t, matrix, rhs, predicted[k][d], ilu,
+                                                      parameters.gas.solver_tolerance,
+                                                      parameters.gas.solver_max_iterations);
       }
   }
 
@@ -1152,6 +1153,10 @@ namespace gyre
           << " Newton iterations per step, "
           << (agitation_iterations ? double(agitation_linear) / agitation_iterations : 0.)
           << std::setprecision(6) << " BiCGStab iterations per Newton iteration\n";
+    pcout << "momentum: " << std::setprecision(3)
+          << (step ? double(momentum_iterations[gas]) / (dim * step) : 0.) << " (gas), "
+          << (step ? double(momentum_iterations[solid]) / (dim * step) : 0.)
+          << std::setprecision(6) << " (particles) GMRES iterations per component and step\n";
     pcout << "particle mass change " << summary.particle_mass_change << ", gas mass change "
           << summary.gas_mass_change << " (relative)\n";
     return summary;

@@ -186,6 +186,7 @@ namespace gyre
     TrilinosWrappers::SparseMatrix matrix;
     double                         step_rotation = 0;
     double                         previous_dt   = 0; ///< Δt of the last step (BDF2)
+    std::array<unsigned long, 2>   momentum_iterations = {{0, 0}}; ///< GMRES, whole run
     Reconstruction                 reconstruction;
     unsigned int                   output_count  = 0;
     PvdWriter                      pvd;
