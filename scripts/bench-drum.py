@@ -42,10 +42,11 @@ def start(method, args):
     return out, subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT), time.time()
 
 
-def finish(run):
+def finish(run, status=None, usage=None):
     out, proc, t0 = run
     # Peak memory of this child alone: wait4 reports its rusage.
-    _, status, usage = os.wait4(proc.pid, 0)
+    if status is None:
+        _, status, usage = os.wait4(proc.pid, 0)
     wall = time.time() - t0
     code = os.waitstatus_to_exitcode(status)
     if code != 0:
@@ -97,8 +98,14 @@ def main():
     os.makedirs(args.out, exist_ok=True)
     results = {}
     if args.concurrent:
-        runs = [start(m, args) for m in METHODS]
-        done = [finish(r) for r in runs]
+        runs = {r[1].pid: r for r in (start(m, args) for m in METHODS)}
+        finished = {}
+        while len(finished) < len(runs):
+            # Whichever ends first: its own wall time and peak memory.
+            pid, status, usage = os.wait4(-1, 0)
+            if pid in runs:
+                finished[pid] = finish(runs[pid], status, usage)
+        done = [finished[pid] for pid in runs]
     else:
         done = [finish(start(m, args)) for m in METHODS]
     steady_from = 0.9 * args.end_time
