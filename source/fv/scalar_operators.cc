@@ -185,37 +185,60 @@ namespace gyre
     auto g = [&](const unsigned int l) { return part.local_to_global(l); };
     if (!pattern || pattern_version != space.connectivity_version())
       {
-        IndexSet relevant = part.locally_owned_range();
-        relevant.add_indices(part.ghost_indices());
-        DynamicSparsityPattern dsp(space.n_global(), space.n_global(), relevant);
+        // The owned rows' columns (global), straight into the CSR image:
+        // the cell itself and both cells of each of its faces. (Through a
+        // DynamicSparsityPattern this cost as much as everything else a
+        // rotor/stator step adds to a sliding-wall one.)
+        row_start.assign(n_owned + 1, 0);
         for (unsigned int i = 0; i < n_owned; ++i)
-          dsp.add(g(i), g(i));
+          row_start[i + 1] = 1;
+        for_each_inner_face([&](const FvFace<dim> &face, int, unsigned int) {
+          for (const unsigned int c : {face.cell[0], face.cell[1]})
+            if (c < n_owned)
+              ++row_start[c + 1];
+        });
+        for (unsigned int i = 0; i < n_owned; ++i)
+          row_start[i + 1] += row_start[i];
+        columns.resize(row_start[n_owned]);
+        std::vector<unsigned int> fill(row_start.begin(), row_start.end() - 1);
+        for (unsigned int i = 0; i < n_owned; ++i)
+          columns[fill[i]++] = g(i);
         for_each_inner_face([&](const FvFace<dim> &face, int, unsigned int) {
           const unsigned int l = face.cell[0], r = face.cell[1];
-          for (const unsigned int c : {l, r})
-            if (c < n_owned)
-              {
-                dsp.add(g(c), g(l));
-                dsp.add(g(c), g(r));
-              }
+          if (l < n_owned)
+            columns[fill[l]++] = g(r);
+          if (r < n_owned)
+            columns[fill[r]++] = g(l);
         });
-        pattern = std::make_unique<TrilinosWrappers::SparsityPattern>();
-        pattern->reinit(part.locally_owned_range(), part.locally_owned_range(), dsp,
-                        space.get_communicator());
-        pattern_version = space.connectivity_version();
-        structured.clear();
-        // The owned rows as a flat CSR image, and where each face's four
-        // entries sit in it: values are summed there and written a row at
-        // a time (Trilinos' one-entry add is a search per call).
-        row_start.assign(n_owned + 1, 0);
-        columns.clear();
+        // Sort each row and drop repeats (two faces between the same
+        // cells, e.g. several mortar pieces), compacting in place.
+        unsigned int out = 0;
         for (unsigned int i = 0; i < n_owned; ++i)
           {
-            for (auto it = dsp.begin(g(i)); it != dsp.end(g(i)); ++it)
-              columns.push_back(it->column());
-            std::sort(columns.begin() + row_start[i], columns.end());
-            row_start[i + 1] = columns.size();
+            const auto begin = columns.begin() + row_start[i];
+            const auto end   = columns.begin() + row_start[i + 1];
+            std::sort(begin, end);
+            const auto last = std::unique(begin, end);
+            row_start[i]    = out;
+            for (auto it = begin; it != last; ++it)
+              columns[out++] = *it;
           }
+        row_start[n_owned] = out;
+        columns.resize(out);
+        pattern = std::make_unique<TrilinosWrappers::SparsityPattern>();
+        // (The per-row-length variant of reinit() wants every global row's
+        // length on every rank; the longest owned row is enough here.)
+        unsigned int longest = 0;
+        for (unsigned int i = 0; i < n_owned; ++i)
+          longest = std::max(longest, row_start[i + 1] - row_start[i]);
+        pattern->reinit(part.locally_owned_range(), part.locally_owned_range(),
+                        space.get_communicator(), longest);
+        for (unsigned int i = 0; i < n_owned; ++i)
+          pattern->add_entries(g(i), columns.begin() + row_start[i],
+                               columns.begin() + row_start[i + 1], true);
+        pattern->compress();
+        pattern_version = space.connectivity_version();
+        structured.clear();
         auto position = [&](const unsigned int row, const unsigned int col) {
           if (row >= n_owned)
             return numbers::invalid_unsigned_int;
