@@ -11,6 +11,7 @@
 #include <gyre/solver/two_fluid.h>
 
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <fstream>
 #include <iomanip>
@@ -772,79 +773,68 @@ namespace gyre
   void
   TwoFluidProblem<dim>::write_profile(const double t)
   {
-    // Rings of equal width from the axis to the outer radius; each value is
-    // the volume average over the ring (u_θ of the particles weighted by
-    // α_p, i.e. the particles' mean azimuthal velocity).
-    const unsigned int n  = parameters.gas.profile_bins;
+    // Drum, annulus: rings of equal width from the axis (or inner wall) to
+    // the outer radius, with u_θ of each phase. Box: layers of equal height
+    // 0 < y < H, with the vertical velocities and the gas pressure.
     if (mesh_parameters.type == "box")
       {
-        write_vertical_profile(t);
+        write_binned_profile(
+          t, {{"y", "u_y", "u_y_gas"}}, 0., mesh_parameters.box_height,
+          [this](const unsigned int i) { return space.centroid[i][1]; },
+          [this](const unsigned int phase, const unsigned int i) {
+            return velocity[phase][1].local_element(i);
+          },
+          true);
         return;
       }
-    const double       r0 = mesh_parameters.type == "annulus" ? mesh_parameters.inner_radius : 0.;
-    const double       r1 = mesh_parameters.outer_radius;
-    std::vector<double> volume(n, 0.), rm(n, 0.), alpha(n, 0.), up(n, 0.), ug(n, 0.), q(n, 0.);
-    for (unsigned int i = 0; i < space.n_owned(); ++i)
-      {
+    auto radius = [this](const unsigned int i) {
+      return std::hypot(space.centroid[i][0], space.centroid[i][1]);
+    };
+    write_binned_profile(
+      t, {{"r", "u_theta", "u_theta_gas"}},
+      mesh_parameters.type == "annulus" ? mesh_parameters.inner_radius : 0.,
+      mesh_parameters.outer_radius, radius,
+      [this, radius](const unsigned int phase, const unsigned int i) {
         const Point<dim> &x = space.centroid[i];
-        const double      r = std::hypot(x[0], x[1]);
-        const unsigned int k =
-          std::min<unsigned int>(n - 1, static_cast<unsigned int>((r - r0) / (r1 - r0) * n));
-        const double v = space.volume[i], a = alpha_p.local_element(i);
-        auto theta_of  = [&](const unsigned int phase) {
-          return (-x[1] * velocity[phase][0].local_element(i) +
-                  x[0] * velocity[phase][1].local_element(i)) /
-                 std::max(r, 1e-300);
-        };
-        volume[k] += v;
-        rm[k] += v * r;
-        alpha[k] += v * a;
-        up[k] += v * a * theta_of(solid);
-        ug[k] += v * (1 - a) * theta_of(gas);
-        q[k] += v * q2p.local_element(i);
-      }
-    for (auto *a : {&volume, &rm, &alpha, &up, &ug, &q})
-      Utilities::MPI::sum(*a, comm, *a);
-    if (Utilities::MPI::this_mpi_process(comm) != 0)
-      return;
-    std::ostringstream name;
-    name << parameters.gas.output_directory << "/profile-t" << std::fixed << std::setprecision(3)
-         << t << ".csv";
-    std::ofstream out(name.str());
-    out << "r,alpha_p,u_theta,u_theta_gas,q2p,volume\n" << std::setprecision(12);
-    for (unsigned int k = 0; k < n; ++k)
-      if (volume[k] > 0)
-        out << rm[k] / volume[k] << ',' << alpha[k] / volume[k] << ','
-            << (alpha[k] > 0 ? up[k] / alpha[k] : 0.) << ','
-            << (volume[k] > alpha[k] ? ug[k] / (volume[k] - alpha[k]) : 0.) << ','
-            << q[k] / volume[k] << ',' << volume[k] << '\n';
+        return (-x[1] * velocity[phase][0].local_element(i) +
+                x[0] * velocity[phase][1].local_element(i)) /
+               std::max(radius(i), 1e-300);
+      },
+      false);
   }
 
   template <int dim>
   void
-  TwoFluidProblem<dim>::write_vertical_profile(const double t)
+  TwoFluidProblem<dim>::write_binned_profile(
+    const double                                                      t,
+    const std::array<std::string, 3>                                 &names,
+    const double                                                      s0,
+    const double                                                      s1,
+    const std::function<double(unsigned int)>                        &coordinate,
+    const std::function<double(unsigned int, unsigned int)>          &velocity_of,
+    const bool                                                        with_pressure)
   {
-    // Layers of equal height 0 < y < H (the box's height, along −g in the
-    // settling case): volume averages of α_p, the vertical velocity of each
-    // phase (the particles' weighted by α_p), q2p and the gas pressure.
-    const unsigned int n = parameters.gas.profile_bins;
-    const double       H = mesh_parameters.box_height;
-    std::vector<double> volume(n, 0.), ym(n, 0.), alpha(n, 0.), vp(n, 0.), vg(n, 0.), q(n, 0.),
+    // Bins of equal width in s0 < s < s1; each value is the volume average
+    // over the bin, a phase's velocity weighted by its volume fraction (the
+    // phase's mean velocity there).
+    const unsigned int  n = parameters.gas.profile_bins;
+    std::vector<double> volume(n, 0.), sm(n, 0.), alpha(n, 0.), up(n, 0.), ug(n, 0.), q(n, 0.),
       p(n, 0.);
     for (unsigned int i = 0; i < space.n_owned(); ++i)
       {
-        const double       y = space.centroid[i][1];
-        const unsigned int k = std::min<unsigned int>(n - 1, static_cast<unsigned int>(y / H * n));
-        const double       v = space.volume[i], a = alpha_p.local_element(i);
+        const double       c = coordinate(i);
+        const unsigned int k =
+          std::min<unsigned int>(n - 1, static_cast<unsigned int>((c - s0) / (s1 - s0) * n));
+        const double v = space.volume[i], a = alpha_p.local_element(i);
         volume[k] += v;
-        ym[k] += v * y;
+        sm[k] += v * c;
         alpha[k] += v * a;
-        vp[k] += v * a * velocity[solid][1].local_element(i);
-        vg[k] += v * (1 - a) * velocity[gas][1].local_element(i);
+        up[k] += v * a * velocity_of(solid, i);
+        ug[k] += v * (1 - a) * velocity_of(gas, i);
         q[k] += v * q2p.local_element(i);
         p[k] += v * pressure.local_element(i);
       }
-    for (auto *a : {&volume, &ym, &alpha, &vp, &vg, &q, &p})
+    for (auto *a : {&volume, &sm, &alpha, &up, &ug, &q, &p})
       Utilities::MPI::sum(*a, comm, *a);
     if (Utilities::MPI::this_mpi_process(comm) != 0)
       return;
@@ -852,13 +842,20 @@ namespace gyre
     name << parameters.gas.output_directory << "/profile-t" << std::fixed << std::setprecision(3)
          << t << ".csv";
     std::ofstream out(name.str());
-    out << "y,alpha_p,u_y,u_y_gas,q2p,pressure,volume\n" << std::setprecision(12);
+    out << names[0] << ",alpha_p," << names[1] << ',' << names[2] << ",q2p,"
+        << (with_pressure ? "pressure," : "") << "volume\n"
+        << std::setprecision(12);
     for (unsigned int k = 0; k < n; ++k)
       if (volume[k] > 0)
-        out << ym[k] / volume[k] << ',' << alpha[k] / volume[k] << ','
-            << (alpha[k] > 0 ? vp[k] / alpha[k] : 0.) << ','
-            << (volume[k] > alpha[k] ? vg[k] / (volume[k] - alpha[k]) : 0.) << ','
-            << q[k] / volume[k] << ',' << p[k] / volume[k] << ',' << volume[k] << '\n';
+        {
+          out << sm[k] / volume[k] << ',' << alpha[k] / volume[k] << ','
+              << (alpha[k] > 0 ? up[k] / alpha[k] : 0.) << ','
+              << (volume[k] > alpha[k] ? ug[k] / (volume[k] - alpha[k]) : 0.) << ','
+              << q[k] / volume[k] << ',';
+          if (with_pressure)
+            out << p[k] / volume[k] << ',';
+          out << volume[k] << '\n';
+        }
   }
 
   template <int dim>

@@ -44,6 +44,7 @@
 #include <gyre/solver/incompressible_flow.h>
 
 #include <array>
+#include <functional>
 #include <memory>
 
 namespace gyre
@@ -143,12 +144,20 @@ namespace gyre
     correct_velocities();
     void
     write_output(const double t);
-    /// Angle-averaged radial profiles of α_p, u_θ of both phases and q2p.
+    /// Angle-averaged radial profiles of α_p, u_θ of both phases and q2p
+    /// (on a box: horizontal averages along y, with the pressure).
     void
     write_profile(const double t);
-    /// Box mesh: horizontally averaged profiles along y instead.
+    /// The averages over bins s0 < coordinate < s1 that write_profile()
+    /// writes: names = {coordinate, particle velocity, gas velocity}.
     void
-    write_vertical_profile(const double t);
+    write_binned_profile(const double                                             t,
+                         const std::array<std::string, 3>                        &names,
+                         const double                                             s0,
+                         const double                                             s1,
+                         const std::function<double(unsigned int)>               &coordinate,
+                         const std::function<double(unsigned int, unsigned int)> &velocity_of,
+                         const bool with_pressure);
     /// Relative (U − W)·S of phase k on every face.
     void
     relative_fluxes(const unsigned int k, const double t, FaceFluxes &out) const;
