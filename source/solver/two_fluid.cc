@@ -771,6 +771,27 @@ namespace gyre
 
   template <int dim>
   void
+  TwoFluidProblem<dim>::stop_run(const std::string &head,
+                                 const double       lo,
+                                 const double       hi,
+                                 const double       global_hi,
+                                 const unsigned int where,
+                                 const std::string &tail) const
+  {
+    // "<head> (α_p in [lo, hi], largest in the cell at (x) m); <tail>", the
+    // cell named by the rank that holds the largest α_p, thrown on all ranks.
+    std::ostringstream what;
+    what << head << " (α_p in [" << lo << ", " << global_hi << "]";
+    if (hi == global_hi)
+      what << ", largest in the cell at (" << space.centroid[where] << ") m";
+    what << "); " << tail;
+    const unsigned int owner =
+      Utilities::MPI::max(hi == global_hi ? Utilities::MPI::this_mpi_process(comm) : 0u, comm);
+    AssertThrow(false, ExcMessage(Utilities::MPI::broadcast(comm, what.str(), owner)));
+  }
+
+  template <int dim>
+  void
   TwoFluidProblem<dim>::write_profile(const double t)
   {
     // Drum, annulus: rings of equal width from the axis (or inner wall) to
@@ -1031,18 +1052,12 @@ namespace gyre
           lo                     = Utilities::MPI::min(lo, comm);
           if (!(global_hi < parameters.particles.alpha_max) || lo < -1e-10)
             {
-              std::ostringstream what;
-              what << "the particle volume fraction left [0, α_max) in step " << step + 1
-                   << ", from t = " << t << " s with Δt = " << dt << " s (α_p in [" << lo
-                   << ", " << global_hi << "]";
-              if (hi == global_hi)
-                what << ", largest in the cell at (" << space.centroid[where] << ") m";
-              what << "); lower 'Maximum time step' or the CFL number. The last good output "
-                      "is in "
-                   << parameters.gas.output_directory;
-              const unsigned int owner = Utilities::MPI::max(
-                hi == global_hi ? Utilities::MPI::this_mpi_process(comm) : 0u, comm);
-              AssertThrow(false, ExcMessage(Utilities::MPI::broadcast(comm, what.str(), owner)));
+              std::ostringstream head;
+              head << "the particle volume fraction left [0, α_max) in step " << step + 1
+                   << ", from t = " << t << " s with Δt = " << dt << " s";
+              stop_run(head.str(), lo, hi, global_hi, where,
+                       "lower 'Maximum time step' or the CFL number. The last good output is in " +
+                         parameters.gas.output_directory);
             }
         }
         correct_velocities();
@@ -1110,17 +1125,12 @@ namespace gyre
                      umax[1], upacked});
         if (!finite || global_hi >= parameters.particles.alpha_max || lo < -1e-10)
           {
-            std::ostringstream what;
-            what << (finite ? "the particle volume fraction left [0, α_max)" :
+            std::ostringstream head;
+            head << (finite ? "the particle volume fraction left [0, α_max)" :
                               "a field is not finite")
-                 << " at step " << step << ", t = " << t << " s (α_p in [" << lo << ", "
-                 << global_hi << "]";
-            if (hi == global_hi)
-              what << ", largest in the cell at (" << space.centroid[where] << ") m";
-            what << "); the last good output is in " << parameters.gas.output_directory;
-            const unsigned int owner = Utilities::MPI::max(
-              hi == global_hi ? Utilities::MPI::this_mpi_process(comm) : 0u, comm);
-            AssertThrow(false, ExcMessage(Utilities::MPI::broadcast(comm, what.str(), owner)));
+                 << " at step " << step << ", t = " << t << " s";
+            stop_run(head.str(), lo, hi, global_hi, where,
+                     "the last good output is in " + parameters.gas.output_directory);
           }
         summary.max_speed        = std::max(umax[0], umax[1]);
         summary.max_packed_speed = upacked;

@@ -144,6 +144,16 @@ namespace gyre
     correct_velocities();
     void
     write_output(const double t);
+    /// Stop the run with a message naming the step's α_p range and the
+    /// cell of its largest value (lo, global_hi over all ranks; hi, where
+    /// this rank's own).
+    [[noreturn]] void
+    stop_run(const std::string &head,
+             const double       lo,
+             const double       hi,
+             const double       global_hi,
+             const unsigned int where,
+             const std::string &tail) const;
     /// Angle-averaged radial profiles of α_p, u_θ of both phases and q2p
     /// (on a box: horizontal averages along y, with the pressure).
     void
