@@ -332,13 +332,49 @@ namespace gyre
             for (unsigned int e = 0; e < dim; ++e)
               carried[e].local_element(i) = u[e];
           }
+    // The mass fluxes M_f, for the SOLU deferred correction.
+    FaceFluxes mass_flux;
+    if (reconstruction != Reconstruction::first_order)
+      {
+        auto mass = [&](const std::vector<FvFace<dim>> &faces, const std::vector<double> &phi,
+                        std::vector<double> &out) {
+          out.resize(faces.size());
+          for (unsigned int f = 0; f < faces.size(); ++f)
+            out[f] = density[k] * phi[f] *
+                     (phi[f] >= 0 ? alpha[faces[f].cell[0]] : alpha[faces[f].cell[1]]);
+        };
+        mass(space.interior_faces, rel.interior, mass_flux.interior);
+        mass(space.mortar_faces, rel.mortar, mass_flux.mortar);
+        mass_flux.boundary.assign(space.boundary_faces.size(), 0.); // walls, symmetry
+      }
+    // SOLU minus upwind, Σ_f M_f (U_f,SOLU − U_f,upwind), explicit: from the
+    // gradients just computed (the same unlimited ones as the stress's).
+    std::array<std::vector<double>, dim> convective_correction;
+    auto add_convective_correction = [&](const unsigned int e) {
+      auto inside = [](types::boundary_id, const Point<dim> &, const double u) { return u; };
+      std::vector<double> high(n_owned, 0.), low(n_owned, 0.);
+      operators.add_convective_outflow(carried[e], mass_flux, reconstruction, inside, high);
+      operators.add_convective_outflow(carried[e], mass_flux, Reconstruction::first_order, inside,
+                                       low);
+      convective_correction[e].resize(n_owned);
+      for (unsigned int i = 0; i < n_owned; ++i)
+        convective_correction[e][i] = high[i] - low[i];
+    };
     std::vector<Tensor<2, dim>> grad_u(n_local);
     for (unsigned int e = 0; e < dim; ++e)
       {
         operators.compute_gradients(carried[e], false);
         for (unsigned int i = 0; i < n_local; ++i)
           grad_u[i][e] = operators.gradients()[i]; // grad_u[i][e][d] = ∂U_e/∂x_d
+        if (reconstruction == Reconstruction::solu)
+          add_convective_correction(e);
       }
+    if (reconstruction == Reconstruction::solu_limited)
+      for (unsigned int e = 0; e < dim; ++e)
+        {
+          operators.compute_gradients(carried[e], true);
+          add_convective_correction(e);
+        }
     // The rest of the stress, explicit too: the bulk part
     // (λ_k − (2/3) μ_k)(∇·U) I of Σ = μ (∇U + ∇Uᵀ) + (λ − (2/3) μ)(∇·U) I,
     // λ_p the collisional bulk viscosity, λ_g = 0.
@@ -367,33 +403,8 @@ namespace gyre
           transpose_force[i] += mu[i] * (face.area_vector * grad_u[i]) +
                                 bulk[i] * trace(grad_u[i]) * face.area_vector;
       }
-    // The mass fluxes M_f, for the SOLU deferred correction.
-    FaceFluxes mass_flux;
-    if (reconstruction != Reconstruction::first_order)
-      {
-        auto mass = [&](const std::vector<FvFace<dim>> &faces, const std::vector<double> &phi,
-                        std::vector<double> &out) {
-          out.resize(faces.size());
-          for (unsigned int f = 0; f < faces.size(); ++f)
-            out[f] = density[k] * phi[f] *
-                     (phi[f] >= 0 ? alpha[faces[f].cell[0]] : alpha[faces[f].cell[1]]);
-        };
-        mass(space.interior_faces, rel.interior, mass_flux.interior);
-        mass(space.mortar_faces, rel.mortar, mass_flux.mortar);
-        mass_flux.boundary.assign(space.boundary_faces.size(), 0.); // walls, symmetry
-      }
     for (unsigned int d = 0; d < dim; ++d)
       {
-        std::vector<double> high(n_owned, 0.), low(n_owned, 0.);
-        if (reconstruction != Reconstruction::first_order)
-          {
-            auto inside = [](types::boundary_id, const Point<dim> &, const double u) { return u; };
-            operators.compute_gradients(carried[d],
-                                        reconstruction == Reconstruction::solu_limited);
-            operators.add_convective_outflow(carried[d], mass_flux, reconstruction, inside, high);
-            operators.add_convective_outflow(carried[d], mass_flux, Reconstruction::first_order,
-                                             inside, low);
-          }
         DistributedVector rhs(space.get_partitioner());
         for (unsigned int i = 0; i < n_owned; ++i)
           rhs.local_element(i) =
@@ -401,7 +412,8 @@ namespace gyre
               (-density[k] * alpha[i] / dt *
                  (a1 * velocity[k][d].local_element(i) + a2 * velocity_old[k][d].local_element(i)) +
                drag_coefficient[i] * velocity[other][d].local_element(i)) +
-            transpose_force[i][d] - (high[i] - low[i]);
+            transpose_force[i][d] -
+            (convective_correction[d].empty() ? 0. : convective_correction[d][i]);
         for (unsigned int f = 0; f < space.boundary_faces.size(); ++f)
           {
             const FvFace<dim> &face = space.boundary_faces[f];
