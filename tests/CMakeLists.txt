@@ -56,7 +56,7 @@ foreach(case unknown-key wrong-type out-of-range interface-outside zero-cells mi
         zero-rotation-limit diverging
         missing-file gap nonfinite-omega
         particles-initial-alpha particles-alpha-min particles-restitution particles-density
-        particles-diameter)
+        particles-diameter wall-velocity-normal wall-velocity-id wall-angular-velocity-id)
   add_test(NAME input.${case}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/expect_error.sh $<TARGET_FILE:gyre>
     ${CMAKE_CURRENT_SOURCE_DIR}/prm/bad-${case}.prm)

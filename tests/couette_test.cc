@@ -124,6 +124,34 @@ TEST(Couette, outer_wall_turning_converges_at_second_order_both_methods)
   expect_second_order_with_exact_torque("rotor-stator", true, 2);
 }
 
+TEST(Couette, counter_rotating_walls_converge_at_second_order_with_exact_torque)
+{
+  // Both walls sliding (Flow/Wall angular velocities), in opposite
+  // directions: the exact A r + B/r and torque 4πμB take both ω's.
+  std::vector<FlowSummary> runs;
+  for (unsigned int level = 0; level < 2; ++level)
+    {
+      FlowParameters p = couette("sliding-wall", 1.);
+      p.boundaries     = {{BoundaryIds::outer_wall, FlowBoundary::moving_wall},
+                          {BoundaryIds::inner_wall, FlowBoundary::moving_wall}};
+      p.wall_angular_velocities = {{BoundaryIds::outer_wall, -0.5}, {BoundaryIds::inner_wall, 1.}};
+      IncompressibleFlowProblem<2> problem(annulus(level), p, MPI_COMM_WORLD);
+      runs.push_back(problem.run());
+    }
+  std::cout << "counter-rotating walls (inner 1 rad/s, outer -0.5 rad/s), sliding wall, CFL 1:\n"
+            << "  cells  u_theta L2 error  order  torque error inner  outer\n";
+  for (unsigned int k = 0; k < runs.size(); ++k)
+    std::cout << std::setw(7) << runs[k].n_cells << std::setw(18) << std::setprecision(4)
+              << runs[k].u_theta_error << std::setw(7) << std::setprecision(3)
+              << (k > 0 ? std::log2(runs[k - 1].u_theta_error / runs[k].u_theta_error) : 0.)
+              << std::setw(19) << torque_error(runs[k], BoundaryIds::inner_wall) << std::setw(10)
+              << torque_error(runs[k], BoundaryIds::outer_wall) << '\n';
+  EXPECT_GE(std::log2(runs[0].u_theta_error / runs[1].u_theta_error), 1.8);
+  EXPECT_LE(torque_error(runs[1], BoundaryIds::inner_wall), 0.01);
+  EXPECT_LE(torque_error(runs[1], BoundaryIds::outer_wall), 0.01);
+  EXPECT_LE(runs[1].max_divergence, 1e-12);
+}
+
 TEST(Couette, rotor_stator_error_does_not_depend_on_the_interface_radius)
 {
   // The same radial spacing (16 cells over the gap at this level), the

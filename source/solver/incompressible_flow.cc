@@ -67,6 +67,22 @@ namespace gyre
                       "with the rotor's ω: the sliding wall), symmetry, outlet "
                       "(pressure 0). Built-in meshes: 0 outer wall, 1 inner wall, "
                       "2 bottom, 3 top.");
+    prm.declare_entry("Wall velocities",
+                      "",
+                      Patterns::Map(Patterns::Integer(0, 255),
+                                    Patterns::List(Patterns::Double(), 2, 3, " ")),
+                      "A translation velocity added to the walls of these boundary "
+                      "ids, as 'id: ux uy[ uz]' pairs separated by commas, e.g. "
+                      "'2: -0.1 0, 3: 0.1 0' (bottom and top of a box moving in "
+                      "opposite directions: plane shear). Only for wall and "
+                      "moving-wall ids, and tangential to every face of the id.");
+    prm.declare_entry("Wall angular velocities",
+                      "",
+                      Patterns::Map(Patterns::Integer(0, 255), Patterns::Double()),
+                      "ω [rad/s] of the moving-wall ids listed, as 'id: ω' pairs, "
+                      "e.g. '1: -0.1, 0: 0.1' (the walls of an annulus turning in "
+                      "opposite directions); a moving-wall id not listed turns "
+                      "with the rotor's Angular velocity.");
     prm.declare_entry("Reconstruction",
                       "solu",
                       Patterns::Selection("first-order|solu|solu-limited"),
@@ -115,6 +131,32 @@ namespace gyre
         const auto parts = Utilities::split_string_list(pair, ':');
         boundaries[Utilities::string_to_int(parts[0])] = boundary_from_name(parts[1]);
       }
+    wall_angular_velocities.clear();
+    for (const std::string &pair :
+         Utilities::split_string_list(prm.get("Wall angular velocities"), ','))
+      {
+        const auto parts = Utilities::split_string_list(pair, ':');
+        const int  id    = Utilities::string_to_int(parts[0]);
+        const auto it    = boundaries.find(id);
+        AssertThrow(it != boundaries.end() && it->second == FlowBoundary::moving_wall,
+                    ExcMessage("Flow/Wall angular velocities gives an angular velocity to "
+                               "boundary id " + std::to_string(id) +
+                               ", which is not a moving-wall in Flow/Boundary conditions"));
+        wall_angular_velocities[id] = Utilities::string_to_double(parts[1]);
+      }
+    wall_velocities.clear();
+    for (const std::string &pair : Utilities::split_string_list(prm.get("Wall velocities"), ','))
+      {
+        const auto parts = Utilities::split_string_list(pair, ':');
+        const int  id    = Utilities::string_to_int(parts[0]);
+        const auto it    = boundaries.find(id);
+        AssertThrow(it != boundaries.end() &&
+                      (it->second == FlowBoundary::wall || it->second == FlowBoundary::moving_wall),
+                    ExcMessage("Flow/Wall velocities gives a velocity to boundary id " +
+                               std::to_string(id) +
+                               ", which is not a wall or moving-wall in Flow/Boundary conditions"));
+        wall_velocities[id] = Utilities::string_to_double(Utilities::split_string_list(parts[1], ' '));
+      }
     prm.leave_subsection();
     AssertThrow(density > 0 && viscosity > 0,
                 ExcMessage("Flow/Density and Flow/Viscosity must be positive"));
@@ -132,7 +174,7 @@ namespace gyre
     , space(mesh, comm)
     , pressure_operators(space)
     , motion(p.rotor_omega)
-    , walls(p.boundaries, p.method == "rotor-stator", motion)
+    , walls(p.boundaries, p.wall_velocities, p.wall_angular_velocities, p.method == "rotor-stator", motion)
   {
     reconstruction = reconstruction_from_name(p.reconstruction);
     velocity_operators.reserve(dim);
@@ -403,7 +445,7 @@ namespace gyre
             const FlowBoundary type = boundary_type(face.boundary_id);
             if (type == FlowBoundary::wall || type == FlowBoundary::moving_wall)
               rhs.local_element(i) +=
-                wall_coefficient[f] * rotation_velocity(wall_omega(face, t), face.centroid)[d];
+                wall_coefficient[f] * walls.wall_velocity(face, t, face.centroid)[d];
             else if (type == FlowBoundary::symmetry)
               {
                 // Face value: the cell's velocity without its normal part.
@@ -639,7 +681,7 @@ namespace gyre
         // Rigid rotation carries no stress, so the traction is that of the
         // velocity relative to the wall's rigid rotation, which vanishes on
         // the wall: take that rotation at the cell's centroid.
-        const Tensor<1, dim> w = rotation_velocity(wall_omega(face, t), space.centroid[i]);
+        const Tensor<1, dim> w = walls.wall_velocity(face, t, space.centroid[i]);
         Tensor<1, dim>       force;
         for (unsigned int e = 0; e < dim; ++e)
           force[e] = alpha * (velocity[e].local_element(i) - w[e]);
@@ -656,7 +698,7 @@ namespace gyre
         auto omega_of_wall = [&](const types::boundary_id id, const bool on_rotor) {
           const FlowBoundary type = boundary_type(id);
           if (type == FlowBoundary::moving_wall)
-            return motion.omega(t);
+            return walls.moving_wall_omega(id, t);
           if (type == FlowBoundary::wall && on_rotor)
             return mesh_omega(t);
           return 0.;
@@ -774,6 +816,7 @@ namespace gyre
     }
     for (const auto &face : space.boundary_faces)
       boundary_type(face.boundary_id); // every boundary id must have a type
+    walls.check_translations(space, comm);
     for (auto &v : velocity)
       space.initialize_vector(v);
     for (auto &v : velocity_old)

@@ -87,7 +87,8 @@ namespace gyre
     , space(mesh, comm)
     , operators(space)
     , motion(p.gas.rotor_omega)
-    , walls(p.gas.boundaries, p.gas.method == "rotor-stator", motion)
+    , walls(p.gas.boundaries, p.gas.wall_velocities, p.gas.wall_angular_velocities,
+            p.gas.method == "rotor-stator", motion)
     , drag(p.particles.make_drag())
     , g0(p.particles.make_radial_distribution())
     , friction(p.particles.make_friction())
@@ -420,7 +421,7 @@ namespace gyre
             const unsigned int i    = face.cell[0];
             if (wall[f] > 0)
               rhs.local_element(i) +=
-                wall[f] * rotation_velocity(wall_omega(face, t), face.centroid)[d];
+                wall[f] * walls.wall_velocity(face, t, face.centroid)[d];
             else if (boundary_type(face.boundary_id) == FlowBoundary::symmetry)
               {
                 const Tensor<1, dim> n = face.area_vector / face.area_vector.norm();
@@ -928,6 +929,7 @@ namespace gyre
     }
     for (const auto &face : space.boundary_faces)
       boundary_type(face.boundary_id);
+    walls.check_translations(space, comm);
     for (auto *v : {&alpha_p, &alpha_p_old, &pressure, &q2p, &q2p_old})
       space.initialize_vector(*v);
     for (auto &phase : velocity)

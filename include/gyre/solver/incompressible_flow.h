@@ -35,6 +35,10 @@ namespace gyre
     double                                       density   = 1.2;
     double                                       viscosity = 1.85e-5;
     std::map<types::boundary_id, FlowBoundary>   boundaries;
+    /// Translation velocity added to the walls of these ids (components).
+    std::map<types::boundary_id, std::vector<double>> wall_velocities;
+    /// Angular velocity of the moving-wall ids listed (else the rotor's).
+    std::map<types::boundary_id, double> wall_angular_velocities;
     std::string                                  reconstruction = "solu";
     double                                       pressure_tolerance = 1e-12;
     std::string                                  exact_solution = "none";

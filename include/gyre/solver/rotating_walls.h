@@ -14,6 +14,7 @@
 #include <limits>
 #include <map>
 #include <string>
+#include <vector>
 
 namespace gyre
 {
@@ -40,13 +41,60 @@ namespace gyre
   class RotatingWalls
   {
   public:
-    RotatingWalls(const std::map<types::boundary_id, FlowBoundary> &boundaries,
-                  const bool                                        rotor_stator,
-                  const RotorMotion                                &motion)
+    /// `translations`: a constant velocity added to the walls of some ids
+    /// (Flow/Wall velocities), each with one component per dimension;
+    /// `wall_omegas`: the angular velocity of some moving-wall ids (Flow/Wall
+    /// angular velocities), the others turning at the rotor's.
+    RotatingWalls(const std::map<types::boundary_id, FlowBoundary>        &boundaries,
+                  const std::map<types::boundary_id, std::vector<double>> &translations,
+                  const std::map<types::boundary_id, double>              &wall_omegas,
+                  const bool                                               rotor_stator,
+                  const RotorMotion                                       &motion)
       : boundaries(boundaries)
+      , translations(translations)
+      , wall_omegas(wall_omegas)
       , rotor_stator(rotor_stator)
       , motion(motion)
     {}
+
+    /// Every wall translation has dim components and is tangential to every
+    /// face of its id (a wall lets nothing through); an error names the id.
+    template <int dim>
+    void
+    check_translations(const FiniteVolumeSpace<dim> &space, const MPI_Comm comm) const
+    {
+      for (const auto &[id, v] : translations)
+        AssertThrow(v.size() == dim,
+                    ExcMessage("Flow/Wall velocities: boundary id " + std::to_string(id) + " has " +
+                               std::to_string(v.size()) + " components; this is a " +
+                               std::to_string(dim) + "D run"));
+      double worst = 0;
+      int    worst_id = -1;
+      for (const FvFace<dim> &face : space.boundary_faces)
+        {
+          const auto it = translations.find(face.boundary_id);
+          if (it == translations.end())
+            continue;
+          double vn = 0, vv = 0;
+          for (unsigned int d = 0; d < dim; ++d)
+            {
+              vn += it->second[d] * face.area_vector[d];
+              vv += it->second[d] * it->second[d];
+            }
+          const double r = std::abs(vn) / (std::sqrt(vv) * face.area_vector.norm());
+          if (r > worst)
+            {
+              worst    = r;
+              worst_id = face.boundary_id;
+            }
+        }
+      const double global = Utilities::MPI::max(worst, comm);
+      const int    id     = Utilities::MPI::max(global == worst ? worst_id : -1, comm);
+      AssertThrow(global <= 1e-10,
+                  ExcMessage("Flow/Wall velocities: the velocity of boundary id " + std::to_string(id) +
+                             " is not tangential to its wall (|v.n|/|v| = " + std::to_string(global) +
+                             "); a wall lets nothing through"));
+    }
 
     /// The type given to boundary id `id` (an error names an id without one).
     FlowBoundary
@@ -66,6 +114,15 @@ namespace gyre
       return rotor_stator ? motion.omega(t) : 0.;
     }
 
+    /// Angular velocity of the moving-wall id `id`: its own if it has one,
+    /// else the rotor's.
+    double
+    moving_wall_omega(const types::boundary_id id, const double t) const
+    {
+      const auto it = wall_omegas.find(id);
+      return it != wall_omegas.end() ? it->second : motion.omega(t);
+    }
+
     /// Angular velocity of the wall a boundary face belongs to.
     template <int dim>
     double
@@ -76,10 +133,24 @@ namespace gyre
           case FlowBoundary::wall:
             return face.on_rotor ? mesh_omega(t) : 0.;
           case FlowBoundary::moving_wall:
-            return motion.omega(t);
+            return moving_wall_omega(face.boundary_id, t);
           default:
             return 0.;
         }
+    }
+
+    /// Velocity of the wall a boundary face belongs to, at the point x:
+    /// ω_wall e_z × x plus the id's translation, if any.
+    template <int dim>
+    Tensor<1, dim>
+    wall_velocity(const FvFace<dim> &face, const double t, const Point<dim> &x) const
+    {
+      Tensor<1, dim> w  = rotation_velocity(wall_omega(face, t), x);
+      const auto     it = translations.find(face.boundary_id);
+      if (it != translations.end())
+        for (unsigned int d = 0; d < dim; ++d)
+          w[d] += it->second[d];
+      return w;
     }
 
     /// (U − W)·S from the absolute fluxes U·S: W·S = ω M_f on the rotor's
@@ -113,12 +184,16 @@ namespace gyre
     {
       for (const FvFace<dim> &face : space.boundary_faces)
         {
-          const double w = wall_omega(face, t) - (face.on_rotor ? mesh_omega(t) : 0.);
-          if (w != 0)
+          const FlowBoundary type = this->type(face.boundary_id);
+          if (type != FlowBoundary::wall && type != FlowBoundary::moving_wall)
+            continue;
+          const Tensor<1, dim> w =
+            wall_velocity(face, t, face.centroid) -
+            rotation_velocity(face.on_rotor ? mesh_omega(t) : 0., face.centroid);
+          const double speed = w.norm();
+          if (speed != 0)
             outflow[face.cell[0]] =
-              std::max(outflow[face.cell[0]], std::abs(w) *
-                                                std::hypot(face.centroid[0], face.centroid[1]) *
-                                                face.area_vector.norm());
+              std::max(outflow[face.cell[0]], speed * face.area_vector.norm());
         }
     }
 
@@ -138,7 +213,9 @@ namespace gyre
     }
 
   private:
-    std::map<types::boundary_id, FlowBoundary> boundaries;
+    std::map<types::boundary_id, FlowBoundary>        boundaries;
+    std::map<types::boundary_id, std::vector<double>> translations;
+    std::map<types::boundary_id, double>              wall_omegas;
     bool                                       rotor_stator;
     const RotorMotion                         &motion;
   };
