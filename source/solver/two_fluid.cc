@@ -535,7 +535,7 @@ namespace gyre
     std::array<FaceFluxes, 2> hat;
     std::vector<double>       coefficient_interior(space.interior_faces.size()),
       coefficient_mortar(space.mortar_faces.size());
-    std::vector<double> divergence(n_owned, 0.);
+    std::vector<double> divergence(n_owned, 0.), gross(n_owned, 0.);
     auto inner = [&](const std::vector<FvFace<dim>> &faces, const int kind) {
       auto &c = kind == 0 ? coefficient_interior : coefficient_mortar;
       for (unsigned int k = 0; k < 2; ++k)
@@ -575,9 +575,15 @@ namespace gyre
               c[f] += alpha_f * c_f * a;
             }
           if (l < n_owned)
-            divergence[l] += volume;
+            {
+              divergence[l] += volume;
+              gross[l] += std::abs(volume);
+            }
           if (r < n_owned)
-            divergence[r] -= volume;
+            {
+              divergence[r] -= volume;
+              gross[r] += std::abs(volume);
+            }
         }
     };
     inner(space.interior_faces, 0);
@@ -591,6 +597,7 @@ namespace gyre
         for (unsigned int k = 0; k < 2; ++k)
           hat[k].boundary[f] = boundary_type(face.boundary_id) == FlowBoundary::symmetry ? 0. : w;
         divergence[face.cell[0]] += hat[gas].boundary[f];
+        gross[face.cell[0]] += std::abs(hat[gas].boundary[f]);
       }
 
     // The Laplacian of the face coefficients (symmetric), one cell pinned.
@@ -621,9 +628,17 @@ namespace gyre
     TrilinosWrappers::PreconditionAMG::AdditionalData data;
     data.elliptic = true;
     amg.initialize(matrix, data);
+    // The divergence is made small against the cells' gross volume flux
+    // Σ_f |Σ_k α_k φ_k|: in a steady state the predicted fluxes are nearly
+    // divergence-free already, and a target relative to their tiny
+    // divergence alone would lie below round-off.
+    double gross_norm = 0;
+    for (unsigned int i = 0; i < n_owned; ++i)
+      gross_norm += gross[i] * gross[i];
+    gross_norm = std::sqrt(Utilities::MPI::sum(gross_norm, comm));
     krylov_solve<TrilinosWrappers::SolverCG>("pressure", t, matrix, rhs, p_new, amg,
                                              parameters.gas.pressure_tolerance,
-                                             parameters.gas.solver_max_iterations);
+                                             parameters.gas.solver_max_iterations, gross_norm);
     // Corrected fluxes.
     auto correct = [&](const std::vector<FvFace<dim>> &faces, const int kind) {
       for (unsigned int k = 0; k < 2; ++k)

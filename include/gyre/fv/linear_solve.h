@@ -2,7 +2,8 @@
  * @file
  * A Trilinos Krylov solve of a system whose vectors are the FV space's
  * distributed vectors; non-convergence becomes a message that names the
- * system and the time. Returns the number of iterations.
+ * system and the time. Returns the number of iterations. The target
+ * residual is tolerance × max(|b|, reference_norm).
  */
 #ifndef gyre_fv_linear_solve_h
 #define gyre_fv_linear_solve_h
@@ -26,7 +27,8 @@ namespace gyre
         DistributedVector                    &solution,
         const Preconditioner                 &preconditioner,
         const double                          tolerance,
-        const unsigned int                    max_iterations)
+        const unsigned int                    max_iterations,
+        const double                          reference_norm = 0)
   {
     const auto                   &part = *solution.get_partitioner();
     TrilinosWrappers::MPI::Vector x(part.locally_owned_range(), part.get_mpi_communicator()),
@@ -38,7 +40,12 @@ namespace gyre
       }
     x.compress(VectorOperation::insert);
     b.compress(VectorOperation::insert);
-    SolverControl control(max_iterations, std::max(tolerance * b.l2_norm(), 1e-300));
+    // The residual is reduced to `tolerance` times the larger of |b| and
+    // `reference_norm`: a caller whose b may vanish (a divergence in a
+    // steady state) passes the scale against which it is small (the gross
+    // flux), which keeps the target above round-off.
+    SolverControl control(max_iterations,
+                          std::max(tolerance * std::max(b.l2_norm(), reference_norm), 1e-300));
     Solver        solver(control);
     try
       {
