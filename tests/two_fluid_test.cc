@@ -1,14 +1,21 @@
 // The two-fluid solver: at rest stays at rest on the drum's O-grid and on a
 // skewed box, Haff cooling through the whole step, settling under gravity in
 // a closed drum with the sliding interface (bounded α_p, both masses
-// conserved) and in a box (V4: the bed against its static balance).
+// conserved) and in a box (V4: the bed against its static balance), and
+// granular shear between walls sliding in opposite directions (the agitation
+// balance production = dissipation in the homogeneous core).
 #include <deal.II/base/mpi.h>
 
 #include <gtest/gtest.h>
 #include <gyre/io/application.h>
+#include <gyre/physics/drag.h>
+#include <gyre/physics/friction.h>
+#include <gyre/physics/kinetic_theory.h>
+#include <gyre/physics/radial_distribution.h>
 #include <gyre/solver/two_fluid.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 #include <map>
@@ -278,4 +285,137 @@ TEST(TwoFluid, settling_in_a_box_packs_to_the_static_balance)
   EXPECT_LE(s.particle_mass_change, 1e-12);
   EXPECT_LE(s.gas_mass_change, 1e-12);
   EXPECT_LE(worst, 0.005);
+}
+
+namespace
+{
+  /// The steady agitation of homogeneous simple shear at the shear rate
+  /// gamma, from the closures (design.md §6): with S_p:S_p = 2 gamma² and
+  /// no divergence the q2p equation is local,
+  ///   mu_p(q) gamma² = 2 alpha_p rho_p q / tau_F(q) + alpha_p rho_p (1 - e_c²) q / (3 tau_c(q)),
+  /// tau_F from Gobin's drag at <|v_r|> = sqrt(|V_r|² + 2 q). Production
+  /// grows like q^(1/2) and the sinks like q^(3/2): one root, by bisection
+  /// in ln q.
+  double
+  shear_balance_q2p(const double alpha, const double gamma, const double vr2)
+  {
+    const LunSavageRadialDistribution g0(0.64);
+    const GobinDrag                   drag;
+    auto residual = [&](const double q) {
+      DragInputs din;
+      din.alpha_p        = alpha;
+      din.rho_g          = 1.2;
+      din.rho_p          = 2500;
+      din.d_p            = 3e-3;
+      din.mu_g           = 1.85e-5;
+      din.relative_speed = std::sqrt(vr2 + 2 * q);
+      KineticTheoryInputs in;
+      in.alpha_p     = alpha;
+      in.rho_p       = 2500;
+      in.d_p         = 3e-3;
+      in.e_c         = 0.9;
+      in.q2p         = q;
+      in.g0          = g0.evaluate(alpha).g0;
+      in.inverse_tau = drag.evaluate(din).inverse_tau;
+      const KineticTheoryOutputs k = simonin_kinetic_theory(in);
+      return k.viscosity * gamma * gamma - 2 * alpha * 2500 * in.inverse_tau * q - k.dissipation;
+    };
+    double lo = std::log(1e-12), hi = std::log(10.);
+    EXPECT_GT(residual(std::exp(lo)), 0.);
+    EXPECT_LT(residual(std::exp(hi)), 0.);
+    for (unsigned int it = 0; it < 200; ++it)
+      {
+        const double mid = 0.5 * (lo + hi);
+        (residual(std::exp(mid)) > 0 ? lo : hi) = mid;
+      }
+    return std::exp(0.5 * (lo + hi));
+  }
+} // namespace
+
+TEST(TwoFluid, granular_shear_core_matches_the_local_agitation_balance)
+{
+  ASSERT_EQ(Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD), 1u);
+  const double d_p = 3e-3, rho_p = 2500, e_c = 0.9;
+  for (const double alpha0 : {0.44, 0.55})
+    {
+      // Ring r -> Σ α V, Σ q2p V, Σ (u_θ/r) V, Σ |U_p − U_g|² V, Σ V.
+      std::map<double, std::array<double, 5>> rings;
+      const auto s = run_case(
+        "set Case = two-fluid\nsubsection Particles\n  set Initial volume fraction = " +
+          std::to_string(alpha0) +
+          "\nend\nsubsection Output\n  set Directory = output-two-fluid-test\nend\n" +
+          // At 0.55 the explicit frictional viscosity needs the smaller step
+          // (see the case file); steady from about 2 s.
+          (alpha0 > 0.5 ? "subsection Time\n  set End time = 3\n  set Maximum time step = 0.004\nend\n" :
+                          ""),
+        std::string(GYRE_SOURCE_DIR) + "/prm/two-fluid/shear-annulus.prm",
+        [&](const TwoFluidProblem<2> &problem) {
+          const auto &space = problem.fv_space();
+          for (unsigned int i = 0; i < space.n_owned(); ++i)
+            {
+              const Point<2> &x = space.centroid[i];
+              const double    r = x.norm();
+              auto            u = [&](const unsigned int k, const unsigned int d) {
+                return problem.phase_velocity(k, d).local_element(i);
+              };
+              const double omega = (x[0] * u(1, 1) - x[1] * u(1, 0)) / (r * r);
+              const double vr2   = std::pow(u(1, 0) - u(0, 0), 2) + std::pow(u(1, 1) - u(0, 1), 2);
+              auto        &ring  = rings[std::round(r * 1e7) / 1e7];
+              const double V     = space.volume[i];
+              ring[0] += problem.alpha().local_element(i) * V;
+              ring[1] += problem.agitation().local_element(i) * V;
+              ring[2] += omega * V;
+              ring[3] += vr2 * V;
+              ring[4] += V;
+            }
+        });
+      std::vector<double> r, alpha, q, omega, vr2;
+      for (const auto &[rr, sums] : rings)
+        {
+          r.push_back(rr);
+          alpha.push_back(sums[0] / sums[4]);
+          q.push_back(sums[1] / sums[4]);
+          omega.push_back(sums[2] / sums[4]);
+          vr2.push_back(sums[3] / sums[4]);
+        }
+      ASSERT_EQ(r.size(), 16u); // the mesh's radial layers
+
+      // The middle half of the gap, away from the walls.
+      std::cout << "granular shear, alpha_p(0) = " << alpha0 << ": " << s.n_steps
+                << " steps to t = " << s.time << " s, mass change particles "
+                << s.particle_mass_change << ", gas " << s.gas_mass_change
+                << "\n  r [m]      alpha_p   gamma [1/s]  Theta/(gamma d)^2  balance  difference\n";
+      double worst = 0;
+      for (unsigned int j = 4; j < 12; ++j)
+        {
+          // Shear rate r d(u_θ/r)/dr, central differences over the rings.
+          const double gamma = r[j] * (omega[j + 1] - omega[j - 1]) / (r[j + 1] - r[j - 1]);
+          const double root  = shear_balance_q2p(alpha[j], std::abs(gamma), vr2[j]);
+          const double scale = 1.5 * std::pow(gamma * d_p, 2); // Θ = 2 q2p / 3
+          worst              = std::max(worst, std::abs(q[j] / root - 1));
+          std::cout << "  " << r[j] << "  " << alpha[j] << "  " << std::abs(gamma) << "  "
+                    << q[j] / scale << "  " << root / scale << "  " << q[j] / root - 1 << '\n';
+        }
+
+      // The stress ratio in the middle of the gap: shear (kinetic-collisional
+      // plus frictional, μ_f as the solver evaluates it) over normal stress.
+      const unsigned int                 j     = 8;
+      const double                       gamma = r[j] * (omega[j + 1] - omega[j - 1]) / (r[j + 1] - r[j - 1]);
+      const LunSavageRadialDistribution  g0(0.64);
+      const GobinDrag                    drag;
+      const SrivastavaSundaresanFriction friction; // the case's Table 1 constants
+      DragInputs                         din{alpha[j], 1.2, rho_p, d_p, 1.85e-5,
+                             std::sqrt(vr2[j] + 2 * q[j])};
+      const KineticTheoryOutputs         k = simonin_kinetic_theory(
+        {alpha[j], rho_p, d_p, e_c, q[j], g0.evaluate(alpha[j]).g0, drag.evaluate(din).inverse_tau});
+      const FrictionOutputs f = friction.evaluate({alpha[j], 0., q[j], d_p});
+      const double          shear  = (k.viscosity + f.viscosity) * std::abs(gamma);
+      const double          normal = k.pressure + f.pressure;
+      std::cout << "  largest difference " << worst << "; mid-gap shear/normal stress "
+                << shear / normal << " (kinetic-collisional " << k.viscosity * std::abs(gamma) / normal
+                << ", frictional " << f.viscosity * std::abs(gamma) / normal << "), sin(phi) = "
+                << std::sin(25 * M_PI / 180) << std::endl;
+      EXPECT_LE(s.particle_mass_change, 1e-12);
+      EXPECT_LE(worst, 0.01) << "alpha_p(0) = " << alpha0;
+    }
 }

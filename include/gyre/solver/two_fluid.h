@@ -109,6 +109,12 @@ namespace gyre
     {
       return q2p;
     }
+    /// Component d of phase k's velocity (k = 0 gas, 1 particles).
+    const DistributedVector &
+    phase_velocity(const unsigned int k, const unsigned int d) const
+    {
+      return velocity[k][d];
+    }
 
   private:
     static constexpr unsigned int gas = 0, solid = 1;
