@@ -57,6 +57,9 @@ namespace gyre
     ParticleParameters particles;
     Tensor<1, 3>       gravity;
     bool               bdf2 = false; ///< momentum time scheme
+    /// Steps over which one AMG hierarchy of the pressure matrix serves
+    /// (Two-fluid/Pressure preconditioner reuse); 1 rebuilds it every step.
+    unsigned int       amg_reuse = 10;
 
     /// Declares subsection Two-fluid only.
     static void
@@ -212,6 +215,13 @@ namespace gyre
     double                         step_rotation = 0;
     double                         previous_dt   = 0; ///< Δt of the last step (BDF2)
     std::array<unsigned long, 2>   momentum_iterations = {{0, 0}}; ///< GMRES, whole run
+    /// The pressure's AMG and the matrix it was built from (kept, since
+    /// `matrix` serves every system and a rotor step changes its pattern).
+    TrilinosWrappers::SparseMatrix    amg_matrix;
+    TrilinosWrappers::PreconditionAMG pressure_amg;
+    unsigned int                      amg_age = 0, amg_fresh_iterations = 0, amg_last_iterations = 0;
+    bool                              amg_ready = false;
+    unsigned long                     pressure_iterations = 0, amg_builds = 0; ///< whole run
     Reconstruction                 reconstruction;
     unsigned int                   output_count  = 0;
     PvdWriter                      pvd;
