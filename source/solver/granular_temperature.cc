@@ -155,11 +155,13 @@ namespace gyre
     // of which there is none yet (walls and symmetry carry no mass).
     structure.assemble_matrix(diagonal, coupling[0], coupling[1], matrix);
 
-    if (new_preconditioner)
-      ilu.initialize(matrix);
+    const auto &P = new_preconditioner ? ilu.get(matrix) : ilu.current();
     q_new = q_iterate;
-    return krylov_solve<TrilinosWrappers::SolverBicgstab>("agitation (q2p)", 0., matrix, rhs, q_new,
-                                                          ilu, tolerance, 1000);
+    const unsigned int iterations = krylov_solve<TrilinosWrappers::SolverBicgstab>(
+      "agitation (q2p)", 0., matrix, rhs, q_new, P, tolerance, 1000);
+    if (new_preconditioner)
+      ilu.record(iterations);
+    return iterations;
   }
 
   template <int dim>

@@ -54,15 +54,17 @@ namespace gyre
                       "path: backward-euler, or bdf2 (second order, backward Euler on "
                       "the first step). The volume fraction is always advanced by "
                       "backward Euler.");
-    prm.declare_entry("Pressure preconditioner reuse",
+    prm.declare_entry("Preconditioner reuse",
                       "10",
                       Patterns::Integer(1),
-                      "Steps over which one algebraic-multigrid hierarchy of the "
-                      "pressure matrix preconditions the pressure solve (CG). The "
-                      "matrix changes every step (α_p, Δt, and with rotor/stator the "
-                      "mortar couplings), so an older hierarchy costs CG iterations; "
-                      "it is rebuilt sooner when a solve takes more than 1.5 times "
-                      "(+2) the iterations of the first solve after the last build. "
+                      "Steps over which one preconditioner of each system serves: the "
+                      "algebraic multigrid of the pressure (CG), the ILUs of each "
+                      "phase's momentum and of α_p (GMRES) and of q2p (BiCGStab). The "
+                      "matrices change every step (α_p, Δt, and with rotor/stator the "
+                      "mortar couplings), so an older preconditioner costs iterations, "
+                      "never accuracy; each is rebuilt sooner when a solve takes more "
+                      "than 1.5 times (+2) the iterations of the first solve after its "
+                      "last build. "
                       "1: rebuild every step. (Drum, first 10 s: 10 instead of 1 takes "
                       "the pressure's time from 5.5 to 3.4 s with rotor/stator and from "
                       "4.8 to 2.2 s with the sliding wall; the fields agree to 1e-12.)");
@@ -79,7 +81,7 @@ namespace gyre
     for (unsigned int d = 0; d < 3; ++d)
       gravity[d] = g[d];
     bdf2 = prm.get("Momentum time scheme") == "bdf2";
-    amg_reuse = prm.get_integer("Pressure preconditioner reuse");
+    preconditioner_reuse = prm.get_integer("Preconditioner reuse");
     prm.leave_subsection();
     for (const auto &[id, type] : gas.boundaries)
       AssertThrow(type != FlowBoundary::outlet,
@@ -321,8 +323,7 @@ namespace gyre
       for (unsigned int i = 0; i < n_local; ++i)
         diagonal_per_volume[k][i] = r.local_element(i);
     }
-    TrilinosWrappers::PreconditionILU ilu;
-    ilu.initialize(matrix);
+    const auto &ilu = momentum_ilu[k].get(matrix);
     // The stress is μ (∇U + ∇Uᵀ): the matrix holds ∇·(μ ∇U); the ∇·(μ ∇Uᵀ)
     // part is explicit, with the cells' least-squares gradients of U^n. It
     // matters where μ varies (a packed layer): without it a rigid rotation,
@@ -417,6 +418,7 @@ namespace gyre
           transpose_force[i] += mu[i] * (face.area_vector * grad_u[i]) +
                                 bulk[i] * trace(grad_u[i]) * face.area_vector;
       }
+    unsigned int most = 0; // GMRES iterations, the most over the components
     for (unsigned int d = 0; d < dim; ++d)
       {
         DistributedVector rhs(space.get_partitioner());
@@ -448,13 +450,16 @@ namespace gyre
         predicted[k][d].reinit(space.get_partitioner());
         for (unsigned int i = 0; i < n_owned; ++i)
           predicted[k][d].local_element(i) = carried[d].local_element(i); // guess
-        momentum_iterations[k] +=
+        const unsigned int it =
           krylov_solve<TrilinosWrappers::SolverGMRES>(k == gas ? "gas momentum" :
                                                                  "particle momentum",
                                                       t, matrix, rhs, predicted[k][d], ilu,
                                                       parameters.gas.solver_tolerance,
                                                       parameters.gas.solver_max_iterations);
+        momentum_iterations[k] += it;
+        most = std::max(most, it);
       }
+    momentum_ilu[k].record(most);
   }
 
   template <int dim>
@@ -637,23 +642,9 @@ namespace gyre
         rhs.local_element(i)   = -divergence[i];
         p_new.local_element(i) = pressure.local_element(i);
       }
-    const bool rebuild = !amg_ready || amg_age >= parameters.amg_reuse ||
-                         amg_last_iterations > 1.5 * amg_fresh_iterations + 2;
-    if (rebuild)
-      {
-        TrilinosWrappers::PreconditionAMG::AdditionalData data;
-        data.elliptic = true;
-        if (parameters.amg_reuse > 1)
-          {
-            amg_matrix.copy_from(matrix);
-            pressure_amg.initialize(amg_matrix, data);
-          }
-        else
-          pressure_amg.initialize(matrix, data);
-        amg_age   = 0;
-        amg_ready = true;
-        ++amg_builds;
-      }
+    TrilinosWrappers::PreconditionAMG::AdditionalData data;
+    data.elliptic = true;
+    const auto &amg = pressure_amg.get(matrix, data);
     // The divergence is made small against the cells' gross volume flux
     // Σ_f |Σ_k α_k φ_k|: in a steady state the predicted fluxes are nearly
     // divergence-free already, and a target relative to their tiny
@@ -662,14 +653,12 @@ namespace gyre
     for (unsigned int i = 0; i < n_owned; ++i)
       gross_norm += gross[i] * gross[i];
     gross_norm = std::sqrt(Utilities::MPI::sum(gross_norm, comm));
-    amg_last_iterations =
-      krylov_solve<TrilinosWrappers::SolverCG>("pressure", t, matrix, rhs, p_new, pressure_amg,
+    const unsigned int iterations =
+      krylov_solve<TrilinosWrappers::SolverCG>("pressure", t, matrix, rhs, p_new, amg,
                                                parameters.gas.pressure_tolerance,
                                                parameters.gas.solver_max_iterations, gross_norm);
-    if (amg_age == 0)
-      amg_fresh_iterations = amg_last_iterations;
-    ++amg_age;
-    pressure_iterations += amg_last_iterations;
+    pressure_amg.record(iterations);
+    pressure_iterations += iterations;
     // Corrected fluxes.
     auto correct = [&](const std::vector<FvFace<dim>> &faces, const int kind) {
       for (unsigned int k = 0; k < 2; ++k)
@@ -742,13 +731,13 @@ namespace gyre
     inner(space.interior_faces, rel.interior, implicit_D[0], coupling[0]);
     inner(space.mortar_faces, rel.mortar, implicit_D[1], coupling[1]);
     operators.assemble_matrix(diagonal, coupling[0], coupling[1], matrix);
-    TrilinosWrappers::PreconditionILU ilu;
-    ilu.initialize(matrix);
+    const auto &ilu = alpha_ilu.get(matrix);
     alpha_p_old = alpha_p;
     DistributedVector a_new(alpha_p);
-    krylov_solve<TrilinosWrappers::SolverGMRES>("volume fraction", t, matrix, rhs, a_new, ilu,
-                                                   parameters.gas.solver_tolerance,
-                                                   parameters.gas.solver_max_iterations);
+    alpha_ilu.record(
+      krylov_solve<TrilinosWrappers::SolverGMRES>("volume fraction", t, matrix, rhs, a_new, ilu,
+                                                  parameters.gas.solver_tolerance,
+                                                  parameters.gas.solver_max_iterations));
     // The particle flux with its particle-pressure part at the new α_p.
     auto update = [&](const std::vector<FvFace<dim>> &faces, std::vector<double> &phi,
                       const std::vector<double> &D) {
@@ -972,6 +961,11 @@ namespace gyre
       space.setup();
       operators.reinit();
       temperature.reinit();
+      temperature.set_preconditioner_reuse(parameters.preconditioner_reuse);
+      pressure_amg.set_max_age(parameters.preconditioner_reuse);
+      alpha_ilu.set_max_age(parameters.preconditioner_reuse);
+      for (auto &p : momentum_ilu)
+        p.set_max_age(parameters.preconditioner_reuse);
     }
     for (const auto &face : space.boundary_faces)
       boundary_type(face.boundary_id);
@@ -1225,7 +1219,10 @@ namespace gyre
           << (step ? double(momentum_iterations[solid]) / (dim * step) : 0.)
           << std::setprecision(6) << " (particles) GMRES iterations per component and step\n";
     pcout << "pressure: " << std::setprecision(3) << (step ? double(pressure_iterations) / step : 0.)
-          << " CG iterations per step, " << amg_builds << " AMG builds" << std::setprecision(6)
+          << " CG iterations per step, " << pressure_amg.builds() << " AMG builds; ILU builds: "
+          << momentum_ilu[gas].builds() << " (gas momentum), " << momentum_ilu[solid].builds()
+          << " (particle momentum), " << alpha_ilu.builds() << " (alpha_p), "
+          << temperature.preconditioner_builds() << " (q2p)" << std::setprecision(6)
           << '\n';
     pcout << "particle mass change " << summary.particle_mass_change << ", gas mass change "
           << summary.gas_mass_change << " (relative)\n";

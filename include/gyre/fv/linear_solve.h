@@ -14,6 +14,7 @@
 
 #include <gyre/fv/scalar_operators.h>
 
+#include <algorithm>
 #include <string>
 
 namespace gyre
@@ -72,6 +73,83 @@ namespace gyre
     solution.update_ghost_values();
     return control.last_step();
   }
+
+  /**
+   * A preconditioner kept over several solves of a changing system: built
+   * from a copy of the matrix (the caller's matrix may be reused for other
+   * systems or change its pattern), rebuilt after `max_age` solves, or
+   * sooner when a solve needed more than 1.5 times (+2) the iterations of
+   * the first solve after the last build. max_age = 1 builds it every time,
+   * on the matrix itself.
+   */
+  template <typename Preconditioner>
+  class ReusedPreconditioner
+  {
+  public:
+    explicit ReusedPreconditioner(const unsigned int max_age = 1)
+      : max_age(std::max(max_age, 1u))
+    {}
+
+    void
+    set_max_age(const unsigned int n)
+    {
+      max_age = std::max(n, 1u);
+    }
+
+    /// The preconditioner to use for `matrix` now (rebuilt if due).
+    const Preconditioner &
+    get(const TrilinosWrappers::SparseMatrix                  &matrix,
+        const typename Preconditioner::AdditionalData         &data = {})
+    {
+      if (!ready || age >= max_age || last > 1.5 * fresh + 2)
+        {
+          if (max_age > 1)
+            {
+              copy.copy_from(matrix);
+              preconditioner.initialize(copy, data);
+            }
+          else
+            preconditioner.initialize(matrix, data);
+          ready = true;
+          age   = 0;
+          ++n_builds;
+        }
+      return preconditioner;
+    }
+
+    /// The preconditioner of the last get(), for further solves that
+    /// should not count as uses (the Newton iterations of one step).
+    const Preconditioner &
+    current() const
+    {
+      Assert(ready, ExcMessage("ReusedPreconditioner::current() before get()"));
+      return preconditioner;
+    }
+
+    /// The iterations of the solve that used get()'s preconditioner.
+    void
+    record(const unsigned int iterations)
+    {
+      if (age == 0)
+        fresh = iterations;
+      last = iterations;
+      ++age;
+    }
+
+    unsigned long
+    builds() const
+    {
+      return n_builds;
+    }
+
+  private:
+    unsigned int                   max_age;
+    unsigned int                   age = 0, fresh = 0, last = 0;
+    bool                           ready    = false;
+    unsigned long                  n_builds = 0;
+    TrilinosWrappers::SparseMatrix copy;
+    Preconditioner                 preconditioner;
+  };
 
 } // namespace gyre
 

@@ -28,6 +28,7 @@
 #include <deal.II/lac/trilinos_precondition.h>
 #include <deal.II/lac/trilinos_sparse_matrix.h>
 
+#include <gyre/fv/linear_solve.h>
 #include <gyre/fv/scalar_operators.h>
 #include <gyre/physics/kinetic_theory.h>
 #include <gyre/physics/particle_parameters.h>
@@ -68,6 +69,18 @@ namespace gyre
     void
     reinit();
 
+    /// Keep the ILU over up to n steps (see ReusedPreconditioner).
+    void
+    set_preconditioner_reuse(const unsigned int n)
+    {
+      ilu.set_max_age(n);
+    }
+    unsigned long
+    preconditioner_builds() const
+    {
+      return ilu.builds();
+    }
+
     /// The closures of one cell at (α_p, q2p).
     KineticTheoryOutputs
     closures(const double alpha_p, const double q2p, const double inverse_tau_drag) const;
@@ -106,9 +119,10 @@ namespace gyre
     std::vector<ScalarOperators<dim>>   velocity_operators; ///< one per component of U_p
     ScalarOperators<dim>                structure; ///< holds the sparsity pattern
     TrilinosWrappers::SparseMatrix      matrix;
-    /// ILU of the first Newton iteration of the step, kept for the others
-    /// (the matrix changes only through the linearised dissipation).
-    TrilinosWrappers::PreconditionILU ilu;
+    /// ILU of the first Newton iteration of a step, kept for the others
+    /// (the matrix changes only through the linearised dissipation) and
+    /// over steps (set_preconditioner_reuse()).
+    ReusedPreconditioner<TrilinosWrappers::PreconditionILU> ilu;
   };
 } // namespace gyre
 

@@ -35,6 +35,7 @@
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/lac/trilinos_sparse_matrix.h>
 
+#include <gyre/fv/linear_solve.h>
 #include <gyre/fv/scalar_operators.h>
 #include <gyre/io/pvd_writer.h>
 #include <gyre/mesh/composite_mesh.h>
@@ -57,9 +58,9 @@ namespace gyre
     ParticleParameters particles;
     Tensor<1, 3>       gravity;
     bool               bdf2 = false; ///< momentum time scheme
-    /// Steps over which one AMG hierarchy of the pressure matrix serves
-    /// (Two-fluid/Pressure preconditioner reuse); 1 rebuilds it every step.
-    unsigned int       amg_reuse = 10;
+    /// Steps over which one preconditioner of each system serves
+    /// (Two-fluid/Preconditioner reuse); 1 rebuilds them every step.
+    unsigned int       preconditioner_reuse = 10;
 
     /// Declares subsection Two-fluid only.
     static void
@@ -215,13 +216,13 @@ namespace gyre
     double                         step_rotation = 0;
     double                         previous_dt   = 0; ///< Δt of the last step (BDF2)
     std::array<unsigned long, 2>   momentum_iterations = {{0, 0}}; ///< GMRES, whole run
-    /// The pressure's AMG and the matrix it was built from (kept, since
-    /// `matrix` serves every system and a rotor step changes its pattern).
-    TrilinosWrappers::SparseMatrix    amg_matrix;
-    TrilinosWrappers::PreconditionAMG pressure_amg;
-    unsigned int                      amg_age = 0, amg_fresh_iterations = 0, amg_last_iterations = 0;
-    bool                              amg_ready = false;
-    unsigned long                     pressure_iterations = 0, amg_builds = 0; ///< whole run
+    /// The preconditioners kept over steps (each with its own copy of the
+    /// matrix it was built from: `matrix` serves every system, and a rotor
+    /// step changes its pattern).
+    ReusedPreconditioner<TrilinosWrappers::PreconditionAMG>              pressure_amg;
+    std::array<ReusedPreconditioner<TrilinosWrappers::PreconditionILU>, 2> momentum_ilu;
+    ReusedPreconditioner<TrilinosWrappers::PreconditionILU>              alpha_ilu;
+    unsigned long pressure_iterations = 0; ///< CG, whole run
     Reconstruction                 reconstruction;
     unsigned int                   output_count  = 0;
     PvdWriter                      pvd;
