@@ -13,11 +13,13 @@ namespace gyre
 
   template <int dim>
   GranularTemperature<dim>::GranularTemperature(const FiniteVolumeSpace<dim> &space,
-                                                const ParticleParameters     &particles)
+                                                const ParticleParameters     &particles,
+                                                const ScalarOperators<dim>   *shared_structure)
     : space(space)
     , particles(particles)
     , g0(particles.make_radial_distribution())
     , structure(space)
+    , shared_structure(shared_structure)
   {
     velocity_operators.reserve(dim);
     for (unsigned int d = 0; d < dim; ++d)
@@ -30,7 +32,8 @@ namespace gyre
   {
     for (auto &ops : velocity_operators)
       ops.reinit();
-    structure.reinit();
+    if (!shared_structure)
+      structure.reinit();
   }
 
   template <int dim>
@@ -153,7 +156,8 @@ namespace gyre
     inner(space.mortar_faces, state.flux->mortar, coupling[1]);
     // Boundaries: zero diffusive flux; inflow would carry q2p from outside,
     // of which there is none yet (walls and symmetry carry no mass).
-    structure.assemble_matrix(diagonal, coupling[0], coupling[1], matrix);
+    (shared_structure ? *shared_structure : structure)
+      .assemble_matrix(diagonal, coupling[0], coupling[1], matrix);
 
     const auto &P = new_preconditioner ? ilu.get(matrix) : ilu.current();
     q_new = q_iterate;

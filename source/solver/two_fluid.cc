@@ -107,7 +107,7 @@ namespace gyre
     , drag(p.particles.make_drag())
     , g0(p.particles.make_radial_distribution())
     , friction(p.particles.make_friction())
-    , temperature(space, p.particles)
+    , temperature(space, p.particles, &operators)
     , reconstruction(reconstruction_from_name(p.gas.reconstruction))
   {
     for (unsigned int d = 0; d < dim; ++d)

@@ -63,7 +63,11 @@ namespace gyre
   class GranularTemperature
   {
   public:
-    GranularTemperature(const FiniteVolumeSpace<dim> &space, const ParticleParameters &particles);
+    /// `shared_structure`, if given, lends its sparsity pattern (the same
+    /// cells and faces): a rotor step then builds one pattern, not two.
+    GranularTemperature(const FiniteVolumeSpace<dim> &space,
+                        const ParticleParameters     &particles,
+                        const ScalarOperators<dim>   *shared_structure = nullptr);
 
     /// Size the work arrays (after FiniteVolumeSpace::setup()).
     void
@@ -118,6 +122,7 @@ namespace gyre
     std::unique_ptr<RadialDistribution> g0;
     std::vector<ScalarOperators<dim>>   velocity_operators; ///< one per component of U_p
     ScalarOperators<dim>                structure; ///< holds the sparsity pattern
+    const ScalarOperators<dim>         *shared_structure; ///< or lends it (may be null)
     TrilinosWrappers::SparseMatrix      matrix;
     /// ILU of the first Newton iteration of a step, kept for the others
     /// (the matrix changes only through the linearised dissipation) and
