@@ -1,6 +1,8 @@
 #include <deal.II/base/symmetric_tensor.h>
 #include <deal.II/lac/dynamic_sparsity_pattern.h>
 
+#include <Epetra_CrsMatrix.h>
+
 #include <gyre/fv/scalar_operators.h>
 
 namespace gyre
@@ -239,6 +241,7 @@ namespace gyre
         pattern->compress();
         pattern_version = space.connectivity_version();
         structured.clear();
+        storage_known = false;
         auto position = [&](const unsigned int row, const unsigned int col) {
           if (row >= n_owned)
             return numbers::invalid_unsigned_int;
@@ -272,11 +275,44 @@ namespace gyre
   void
   ScalarOperators<dim>::write_entries(TrilinosWrappers::SparseMatrix &matrix) const
   {
-    const auto &part = *space.get_partitioner();
-    for (unsigned int i = 0; i < space.n_owned(); ++i)
-      matrix.add(part.local_to_global(i), row_start[i + 1] - row_start[i],
-                 columns.data() + row_start[i], entries.data() + row_start[i], false, true);
-    matrix.compress(VectorOperation::add);
+    const auto        &part    = *space.get_partitioner();
+    const unsigned int n_owned = space.n_owned();
+    // The matrix is compressed with this pattern (prepare_structure()):
+    // its rows are in place, only values change. SumIntoGlobalValues would
+    // search each column, an eighth of a sliding-wall step's instructions.
+    auto &A = const_cast<Epetra_CrsMatrix &>(matrix.trilinos_matrix());
+    if (!storage_known)
+      {
+        storage_position.assign(columns.size(), -1);
+        for (unsigned int i = 0; i < n_owned; ++i)
+          {
+            const int row = A.LRID(static_cast<int>(part.local_to_global(i)));
+            int       n   = 0;
+            int      *index = nullptr;
+            AssertThrow(row >= 0 && A.Graph().ExtractMyRowView(row, n, index) == 0 &&
+                          n == static_cast<int>(row_start[i + 1] - row_start[i]),
+                        ExcInternalError());
+            for (int k = 0; k < n; ++k)
+              {
+                const auto global = static_cast<types::global_dof_index>(A.GCID64(index[k]));
+                const auto begin  = columns.begin() + row_start[i];
+                const auto end    = columns.begin() + row_start[i + 1];
+                const auto at     = std::lower_bound(begin, end, global);
+                AssertThrow(at != end && *at == global, ExcInternalError());
+                storage_position[at - columns.begin()] = k;
+              }
+          }
+        storage_known = true;
+      }
+    for (unsigned int i = 0; i < n_owned; ++i)
+      {
+        const int row = A.LRID(static_cast<int>(part.local_to_global(i)));
+        int       n   = 0;
+        double   *values = nullptr;
+        A.ExtractMyRowView(row, n, values);
+        for (unsigned int e = row_start[i]; e < row_start[i + 1]; ++e)
+          values[storage_position[e]] = entries[e];
+      }
   }
 
   template <int dim>

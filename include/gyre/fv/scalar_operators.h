@@ -189,7 +189,8 @@ namespace gyre
     /// zero) and clear the CSR image of the entries.
     void
     prepare_structure(TrilinosWrappers::SparseMatrix &matrix) const;
-    /// Write the CSR image into the owned rows of `matrix` and compress.
+    /// Write the CSR image into the owned rows of `matrix` (straight into
+    /// its Epetra row storage).
     void
     write_entries(TrilinosWrappers::SparseMatrix &matrix) const;
 
@@ -216,6 +217,11 @@ namespace gyre
     mutable std::vector<unsigned int>                        diagonal_position;
     mutable std::vector<std::array<unsigned int, 4>>         face_position;
     mutable std::vector<double>                              entries;
+    /// For each CSR entry, its place in the Epetra row storage of a matrix
+    /// with this pattern (every such matrix stores its rows alike), so that
+    /// write_entries() copies values instead of looking columns up.
+    mutable std::vector<int> storage_position;
+    mutable bool             storage_known = false;
   };
 } // namespace gyre
 
