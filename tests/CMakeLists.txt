@@ -27,7 +27,7 @@ add_test(NAME unit.agitation COMMAND unit_tests --gtest_filter=Agitation*)
 # Two-fluid: at rest, Haff through the whole step, settling.
 add_test(NAME unit.two_fluid COMMAND unit_tests --gtest_filter=TwoFluid*)
 # Transport through the spinning rotor: conservation, GCL, exactness, order.
-add_test(NAME unit.transport COMMAND unit_tests --gtest_filter=PassiveScalar*:ScalarOperators*:FiniteVolumeSpace*)
+add_test(NAME unit.transport COMMAND unit_tests --gtest_filter=PassiveScalar*:ScalarOperators*:FiniteVolumeSpace*:ReusedPreconditioner*)
 # Incompressible flow: Couette by sliding wall and by rotor/stator.
 add_test(NAME unit.couette COMMAND unit_tests --gtest_filter=Couette*:SpinUp*)
 # The same invariants with the mesh split over two ranks.

@@ -3,6 +3,11 @@
 // fields across mortar faces, and the convergence order.
 #include <gtest/gtest.h>
 
+#include <deal.II/lac/trilinos_precondition.h>
+#include <deal.II/lac/trilinos_sparse_matrix.h>
+#include <deal.II/lac/trilinos_vector.h>
+
+#include <gyre/fv/linear_solve.h>
 #include <gyre/fv/scalar_operators.h>
 #include <gyre/solver/passive_scalar.h>
 
@@ -360,4 +365,70 @@ TEST(PassiveScalar, short_rotor_cylinder_conserves_mass_and_preserves_uniform_fi
   if (root())
     std::cout << "short-rotor cylinder: largest relative mass change over 2000 steps "
               << s.max_relative_mass_change << std::endl;
+}
+
+namespace
+{
+  /// c I on n rows spread over the ranks.
+  void
+  scaled_identity(TrilinosWrappers::SparseMatrix &A, const IndexSet &owned, const double c)
+  {
+    TrilinosWrappers::SparsityPattern sp(owned, MPI_COMM_WORLD, 1);
+    for (const auto i : owned)
+      sp.add(i, i);
+    sp.compress();
+    A.reinit(sp);
+    for (const auto i : owned)
+      A.set(i, i, c);
+    A.compress(VectorOperation::insert);
+  }
+} // namespace
+
+TEST(ReusedPreconditioner, rebuilds_when_old_or_slow_and_keeps_its_own_matrix)
+{
+  const unsigned int n_ranks = Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD);
+  const IndexSet     owned   = Utilities::create_evenly_distributed_partitioning(
+    Utilities::MPI::this_mpi_process(MPI_COMM_WORLD), n_ranks, 8 * n_ranks);
+  TrilinosWrappers::SparseMatrix A;
+  scaled_identity(A, owned, 2.);
+
+  ReusedPreconditioner<TrilinosWrappers::PreconditionILU> P(3);
+  // Three solves on one build, then a new one.
+  for (unsigned int k = 0; k < 3; ++k)
+    {
+      P.get(A);
+      P.record(5);
+    }
+  EXPECT_EQ(P.builds(), 1u);
+  P.get(A);
+  EXPECT_EQ(P.builds(), 2u);
+  // A solve slower than 1.5 x 4 + 2 iterations forces the next build.
+  P.record(4);
+  P.get(A);
+  P.record(8);
+  P.get(A);
+  EXPECT_EQ(P.builds(), 2u);
+  P.record(9);
+
+  // The kept preconditioner is that of the matrix it was built from, even
+  // after the caller's matrix is rebuilt (another pattern's object).
+  const auto &kept = P.get(A); // built from 2 I
+  EXPECT_EQ(P.builds(), 3u);
+  scaled_identity(A, owned, 4.);
+  TrilinosWrappers::MPI::Vector x(owned, MPI_COMM_WORLD), y(owned, MPI_COMM_WORLD);
+  for (const auto i : owned)
+    x[i] = 1. + i;
+  x.compress(VectorOperation::insert);
+  kept.vmult(y, x);
+  for (const auto i : owned)
+    EXPECT_DOUBLE_EQ(y[i], 0.5 * (1. + i));
+
+  // max_age 1: a build for every use.
+  ReusedPreconditioner<TrilinosWrappers::PreconditionILU> every(1);
+  for (unsigned int k = 0; k < 4; ++k)
+    {
+      every.get(A);
+      every.record(1);
+    }
+  EXPECT_EQ(every.builds(), 4u);
 }
