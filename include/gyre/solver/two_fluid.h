@@ -61,6 +61,8 @@ namespace gyre
     /// Steps over which one preconditioner of each system serves
     /// (Two-fluid/Preconditioner reuse); 1 rebuilds them every step.
     unsigned int       preconditioner_reuse = 10;
+    /// Fill level of the momentum ILUs (Two-fluid/Momentum ILU fill).
+    unsigned int       momentum_ilu_fill = 1;
 
     /// Declares subsection Two-fluid only.
     static void
