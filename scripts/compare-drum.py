@@ -40,6 +40,19 @@ def read_profiles(directory):
     return profiles
 
 
+def save_radial_figure(fig, ax, ylabel, path, title=None):
+    """Label a figure of profiles against r, save it as a PNG and close it."""
+    ax.set_xlabel("r [m]")
+    ax.set_ylabel(ylabel)
+    if title:
+        ax.set_title(title)
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
 def relative_l2(a, b, w):
     num = sum(wi * (ai - bi) ** 2 for ai, bi, wi in zip(a, b, w))
     den = sum(wi * bi ** 2 for bi, wi in zip(b, w))
@@ -83,14 +96,8 @@ def main():
             ax.plot(r, qb, "--s", ms=3, label=label_b)
             if q == "u_theta" and t >= args.steady_from:
                 ax.plot([0, args.radius], [0, 1], ":k", label="rigid body, u_theta = omega r")
-            ax.set_xlabel("r [m]")
-            ax.set_ylabel(label)
-            ax.set_title("drum, t = %g s" % t)
-            ax.grid(True, alpha=0.3)
-            ax.legend(fontsize=8)
-            fig.tight_layout()
-            fig.savefig(os.path.join(args.out_dir, "drum-%s-t%g.png" % (q, t)), dpi=110)
-            plt.close(fig)
+            save_radial_figure(fig, ax, label, os.path.join(args.out_dir, "drum-%s-t%g.png" % (q, t)),
+                               "drum, t = %g s" % t)
 
     if args.combined:
         wanted = [round(float(x), 6) for x in args.combined.split(",")]
@@ -101,13 +108,7 @@ def main():
                         label="%s, t = %g s" % (label_a, t))
                 ax.plot(pb[t]["r"], [v / s for v in pb[t][q]], "o", ms=4, mfc="none", color="C%d" % j,
                         label="%s, t = %g s" % (label_b, t))
-            ax.set_xlabel("r [m]")
-            ax.set_ylabel(label)
-            ax.grid(True, alpha=0.3)
-            ax.legend(fontsize=8)
-            fig.tight_layout()
-            fig.savefig(os.path.join(args.out_dir, "drum-%s.png" % q), dpi=110)
-            plt.close(fig)
+            save_radial_figure(fig, ax, label, os.path.join(args.out_dir, "drum-%s.png" % q))
 
     steady = [t for t in times if t >= args.steady_from]
     for t in steady:

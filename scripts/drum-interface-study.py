@@ -159,15 +159,8 @@ def main():
                 ax.plot(p["r"], [v / s for v in p[q]], style, ms=4, mfc="none", color="C%d" % j,
                         label="%s, R_j = %g m" % (m, mesh[0]))
             ax.axvline(mesh[0], color="C%d" % j, lw=0.8, ls=":")
-        ax.set_xlabel("r [m]")
-        ax.set_ylabel(label)
-        ax.set_title("drum, t = %g s; dotted lines: the interface" % t)
-        ax.grid(True, alpha=0.3)
-        ax.legend(fontsize=8)
-        fig.tight_layout()
         out = os.path.join(args.work_dir, "interface-study-%s.png" % q)
-        fig.savefig(out, dpi=110)
-        plt.close(fig)
+        compare.save_radial_figure(fig, ax, label, out, "drum, t = %g s; dotted lines: the interface" % t)
         print("wrote", out)
 
 
