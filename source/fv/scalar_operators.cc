@@ -1,5 +1,5 @@
 #include <deal.II/base/symmetric_tensor.h>
-#include <deal.II/lac/dynamic_sparsity_pattern.h>
+#include <deal.II/lac/trilinos_sparsity_pattern.h>
 
 #include <Epetra_CrsMatrix.h>
 
@@ -259,11 +259,11 @@ namespace gyre
         });
       }
     // (The address alone could be a new matrix in the place of an old one.)
-    if (std::find(structured.begin(), structured.end(), &matrix) != structured.end() &&
-        matrix.m() == space.n_global() &&
-        matrix.n_nonzero_elements() == pattern->n_nonzero_elements())
-      matrix = 0.;
-    else
+    // A matrix that has the pattern keeps its values: write_entries()
+    // overwrites every one of them.
+    if (!(std::find(structured.begin(), structured.end(), &matrix) != structured.end() &&
+          matrix.m() == space.n_global() &&
+          matrix.n_nonzero_elements() == pattern->n_nonzero_elements()))
       {
         matrix.reinit(*pattern);
         structured.push_back(&matrix);

@@ -72,9 +72,9 @@ namespace gyre
                       "never accuracy; each is rebuilt sooner when a solve takes more "
                       "than 1.5 times (+2) the iterations of the first solve after its "
                       "last build. "
-                      "1: rebuild every step. (Drum, first 10 s: 10 instead of 1 takes "
-                      "the pressure's time from 5.5 to 3.4 s with rotor/stator and from "
-                      "4.8 to 2.2 s with the sliding wall; the fields agree to 1e-12.)");
+                      "1: rebuild every step. (Drum, first 10 s, one core: 10 instead of 1 "
+                      "takes rotor/stator from 20.4 to 15.4 s and the sliding wall from "
+                      "17.7 to 11.5 s; the profiles agree to 6e-11.)");
     prm.leave_subsection();
   }
 

@@ -185,8 +185,8 @@ namespace gyre
     assemble_laplacian(const double coefficient, TrilinosWrappers::SparseMatrix &matrix) const;
 
   private:
-    /// Give `matrix` the sparsity of the current connectivity (values
-    /// zero) and clear the CSR image of the entries.
+    /// Give `matrix` the sparsity of the current connectivity (its values
+    /// are left for write_entries() to overwrite) and clear the CSR image.
     void
     prepare_structure(TrilinosWrappers::SparseMatrix &matrix) const;
     /// Write the CSR image into the owned rows of `matrix` (straight into
