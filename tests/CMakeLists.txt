@@ -27,13 +27,13 @@ add_test(NAME unit.agitation COMMAND unit_tests --gtest_filter=Agitation*)
 # Two-fluid: at rest, Haff through the whole step, settling.
 add_test(NAME unit.two_fluid COMMAND unit_tests --gtest_filter=TwoFluid*)
 # Transport through the spinning rotor: conservation, GCL, exactness, order.
-add_test(NAME unit.transport COMMAND unit_tests --gtest_filter=PassiveScalar*:ScalarOperators*:FiniteVolumeSpace*:ReusedPreconditioner*)
+add_test(NAME unit.transport COMMAND unit_tests --gtest_filter=PassiveScalar*:ScalarOperators*:FiniteVolumeSpace*:ReusedPreconditioner*:KrylovSolve*)
 # Incompressible flow: Couette by sliding wall and by rotor/stator.
 add_test(NAME unit.couette COMMAND unit_tests --gtest_filter=Couette*:SpinUp*)
 # The same invariants with the mesh split over two ranks.
 add_test(NAME mpi2.unit
   COMMAND ${MPIEXEC_EXECUTABLE} -np 2 $<TARGET_FILE:unit_tests>
-  --gtest_filter=CompositeMesh*:ScalarOperators*:FiniteVolumeSpace*:PassiveScalar.mass*:PassiveScalar.uniform*:PassiveScalar.short*:Agitation*)
+  --gtest_filter=CompositeMesh*:ScalarOperators*:FiniteVolumeSpace*:PassiveScalar.mass*:PassiveScalar.uniform*:PassiveScalar.short*:Agitation*:KrylovSolve*)
 
 set_tests_properties(unit.geometry unit.transport unit.couette unit.agitation unit.two_fluid mpi2.unit PROPERTIES ENVIRONMENT "${MPI_ENV}")
 

@@ -432,3 +432,41 @@ TEST(ReusedPreconditioner, rebuilds_when_old_or_slow_and_keeps_its_own_matrix)
     }
   EXPECT_EQ(every.builds(), 4u);
 }
+
+TEST(KrylovSolve, a_bicgstab_breakdown_is_solved_by_gmres)
+{
+  // Blocks [[0, 1], [-1, 0]] and b = 1 on the even rows: r·Ar = 0 for the
+  // first residual, so BiCGStab breaks down at its first step; the
+  // solution is 1 on the odd rows.
+  const unsigned int n_ranks = Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD);
+  const IndexSet     owned   = Utilities::create_evenly_distributed_partitioning(
+    Utilities::MPI::this_mpi_process(MPI_COMM_WORLD), n_ranks, 8 * n_ranks);
+  TrilinosWrappers::SparsityPattern sp(owned, MPI_COMM_WORLD, 1);
+  for (const auto i : owned)
+    sp.add(i, i % 2 == 0 ? i + 1 : i - 1);
+  sp.compress();
+  TrilinosWrappers::SparseMatrix A(sp);
+  for (const auto i : owned)
+    A.set(i, i % 2 == 0 ? i + 1 : i - 1, i % 2 == 0 ? 1. : -1.);
+  A.compress(VectorOperation::insert);
+  auto partitioner = std::make_shared<Utilities::MPI::Partitioner>(owned, MPI_COMM_WORLD);
+  DistributedVector b(partitioner), x(partitioner);
+  for (const auto i : owned)
+    b[i] = i % 2 == 0 ? 1. : 0.;
+  const TrilinosWrappers::PreconditionIdentity identity;
+  {
+    // The premise: BiCGStab alone fails on this system.
+    TrilinosWrappers::MPI::Vector xt(owned, MPI_COMM_WORLD), bt(owned, MPI_COMM_WORLD);
+    for (const auto i : owned)
+      bt[i] = b[i];
+    bt.compress(VectorOperation::insert);
+    SolverControl                  control(10, 1e-12);
+    TrilinosWrappers::SolverBicgstab bicgstab(control);
+    EXPECT_ANY_THROW(bicgstab.solve(A, xt, bt, identity));
+  }
+  const unsigned int iterations =
+    krylov_solve<TrilinosWrappers::SolverBicgstab>("skew", 1.5, A, b, x, identity, 1e-12, 10);
+  EXPECT_LE(iterations, 10u);
+  for (const auto i : owned)
+    EXPECT_NEAR(x[i], i % 2 == 0 ? 0. : 1., 1e-12) << "row " << i;
+}

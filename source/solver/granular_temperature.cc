@@ -162,7 +162,7 @@ namespace gyre
     const auto &P = new_preconditioner ? ilu.get(matrix) : ilu.current();
     q_new = q_iterate;
     const unsigned int iterations = krylov_solve<TrilinosWrappers::SolverBicgstab>(
-      "agitation (q2p)", 0., matrix, rhs, q_new, P, tolerance, 1000);
+      "agitation (q2p)", state.time, matrix, rhs, q_new, P, tolerance, 1000);
     if (new_preconditioner)
       ilu.record(iterations);
     return iterations;

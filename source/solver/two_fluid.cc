@@ -1133,6 +1133,7 @@ namespace gyre
           state.velocity         = &velocity[solid];
           state.flux             = &rel;
           state.inverse_tau_drag = &inverse_tau;
+          state.time             = t + dt;
           const auto report = temperature.advance(state, dt, previous_dt, q2p, q2p_old,
                                                   parameters.gas.solver_tolerance);
           agitation_iterations += report.picard_iterations;

@@ -3,12 +3,14 @@
  * A Trilinos Krylov solve of a system whose vectors are the FV space's
  * distributed vectors; non-convergence becomes a message that names the
  * system and the time. Returns the number of iterations. The target
- * residual is tolerance × max(|b|, reference_norm).
+ * residual is tolerance × max(|b|, reference_norm). A solver other than
+ * GMRES that breaks down is retried once with GMRES.
  */
 #ifndef gyre_fv_linear_solve_h
 #define gyre_fv_linear_solve_h
 
 #include <deal.II/lac/solver_control.h>
+#include <deal.II/lac/trilinos_solver.h>
 #include <deal.II/lac/trilinos_sparse_matrix.h>
 #include <deal.II/lac/trilinos_vector.h>
 
@@ -16,6 +18,7 @@
 
 #include <algorithm>
 #include <string>
+#include <type_traits>
 
 namespace gyre
 {
@@ -47,26 +50,50 @@ namespace gyre
     // flux), which keeps the target above round-off.
     SolverControl control(max_iterations,
                           std::max(tolerance * std::max(b.l2_norm(), reference_norm), 1e-300));
-    Solver        solver(control);
+    const TrilinosWrappers::MPI::Vector x0 = x;
+    auto no_convergence = [&](const SolverControl::NoConvergence &e) {
+      return ExcMessage("the " + what + " solve did not converge at t = " + std::to_string(t) +
+                        " s: residual " + std::to_string(e.last_residual) + " after " +
+                        std::to_string(e.last_step) + " iterations");
+    };
     try
       {
+        Solver solver(control);
         solver.solve(matrix, x, b, preconditioner);
       }
     catch (const SolverControl::NoConvergence &e)
       {
-        AssertThrow(false,
-                    ExcMessage("the " + what + " solve did not converge at t = " +
-                               std::to_string(t) + " s: residual " +
-                               std::to_string(e.last_residual) + " after " +
-                               std::to_string(e.last_step) + " iterations"));
+        AssertThrow(false, no_convergence(e));
       }
     catch (const dealii::ExceptionBase &e)
       {
-        // A Krylov breakdown (AztecOO's "loss of precision", ...).
-        AssertThrow(false,
-                    ExcMessage("the " + what + " solve failed at t = " + std::to_string(t) +
-                               " s after " + std::to_string(control.last_step()) +
-                               " iterations: " + e.get_exc_name()));
+        // A Krylov breakdown (AztecOO's "numerical breakdown" or "loss of
+        // precision"). BiCGStab can break down on a regular system when its
+        // shadow residual happens to become orthogonal to the residual
+        // (seen at the first q2p solve of a drum whose interface faces
+        // match one to one); GMRES cannot, so it is tried once from the
+        // same start before giving up.
+        const std::string first = e.get_exc_name();
+        if (std::is_same<Solver, TrilinosWrappers::SolverGMRES>::value)
+          AssertThrow(false,
+                      ExcMessage("the " + what + " solve failed at t = " + std::to_string(t) +
+                                 " s: " + first));
+        x = x0;
+        try
+          {
+            TrilinosWrappers::SolverGMRES gmres(control);
+            gmres.solve(matrix, x, b, preconditioner);
+          }
+        catch (const SolverControl::NoConvergence &e)
+          {
+            AssertThrow(false, no_convergence(e));
+          }
+        catch (const dealii::ExceptionBase &e2)
+          {
+            AssertThrow(false,
+                        ExcMessage("the " + what + " solve failed at t = " + std::to_string(t) +
+                                   " s: " + first + ", then with GMRES " + e2.get_exc_name()));
+          }
       }
     for (unsigned int i = 0; i < part.locally_owned_size(); ++i)
       solution.local_element(i) = x[part.local_to_global(i)];

@@ -49,6 +49,8 @@ namespace gyre
     const FaceFluxes *flux = nullptr;
     /// 1/τ^F_gp per local cell [1/s] (empty: no gas).
     const std::vector<double> *inverse_tau_drag = nullptr;
+    /// t_{n+1} [s], for messages.
+    double time = 0;
   };
 
   /// What one step of q2p did.
