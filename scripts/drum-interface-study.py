@@ -26,6 +26,13 @@ draws interface-study-alpha_p.png / -u_theta.png (the last time).
 mid-side, close to the crown's 4e-3, so that the packed layer's front sees
 about the same radial spacing on whichever side of the interface it lies
 (5840, 5888 and 5968 cells).
+--same-cells keeps every cell of the mesh and moves only the interface: the
+core's square block (48 cells a side) and its O-grid ring (--core-ring-cells
+layers) end at r = 0.092 m, and seven circular layers 0.004 m thick with 192
+cells around fill 0.092 < r < 0.12 m. The interface sits after 0, 2 or 4 of
+them (Mesh/Core polar layers), so the crown has 7, 5 or 3 layers and all
+three meshes are the same 5952 cells (with 12 ring layers). The sliding
+wall's runs then differ only in where the interface's faces are.
 """
 import argparse
 import math
@@ -61,10 +68,16 @@ def command(args, method, mesh):
         "Mesh/Core square cells": square,
         "Mesh/Rotor radial cells": layers,
         "Mesh/Core ring cells": args.core_ring_cells,
+    }
+    if args.same_cells:
+        sets["Mesh/Core square cells"] = 48
+        sets["Mesh/Core polar layers"] = 7 - layers
+        sets["Mesh/Rotor cells around"] = 4 * 48
+    sets.update({
         "Time/End time": args.end_time,
         "Output/Directory": run_dir(args.work_dir, method, rj),
         "Output/Interval": args.end_time,
-    }
+    })
     cmd = [os.path.join(args.build, "gyre")]
     for k, v in sets.items():
         cmd += ["--set", "%s=%s" % (k, v)]
@@ -81,6 +94,8 @@ def main():
     parser.add_argument("--core-ring-cells", type=int, default=8,
                         help="layers of the core's O-grid ring (the case file's 8; 12 makes them "
                              "about as thick as the crown's near the interface)")
+    parser.add_argument("--same-cells", action="store_true",
+                        help="one mesh of 5952 cells for all three radii: only the interface moves")
     parser.add_argument("--omega", type=float, default=1.21)
     parser.add_argument("--radius", type=float, default=0.12)
     args = parser.parse_args()

@@ -2,7 +2,10 @@
 
 #include <gyre/mesh/composite_mesh.h>
 
+#include <algorithm>
+#include <array>
 #include <cctype>
+#include <cmath>
 #include <fstream>
 
 using namespace gyre;
@@ -168,4 +171,58 @@ TEST(CompositeMesh, short_rotor_cylinder_has_a_cylinder_and_two_discs)
   p.rotor_top = 0.1;
   EXPECT_NE(collapse(build_error<3>(p)).find("strictly inside the stator"), std::string::npos);
   EXPECT_NE(collapse(build_error<2>(p)).find("three-dimensional"), std::string::npos);
+}
+
+TEST(CompositeMesh, core_polar_layers_move_the_interface_and_keep_every_cell)
+{
+  // A drum whose crown has as many cells around as the core's rim: moving
+  // the interface out by k crown layers (k core polar layers, k fewer crown
+  // layers) must leave every cell where it was and only relabel it.
+  auto centres = [](const unsigned int k, unsigned int &n_rotor) {
+    MeshParameters p;
+    p.core_square_cells  = 6;
+    p.core_ring_cells    = 2;
+    p.rotor_cells_around = 24;
+    p.rotor_radial_cells = 4 - k;
+    p.core_polar_layers  = k;
+    p.interface_radius   = 0.08 + 0.01 * k; // crown layers 0.01 m thick
+    CompositeMesh<2> mesh(MPI_COMM_WORLD);
+    build_composite_mesh(p, mesh);
+    std::vector<std::array<double, 3>> c; // (x, y, measure)
+    n_rotor = 0;
+    for (const Part part : mesh.parts())
+      for (const auto &cell : mesh.part(part).active_cell_iterators())
+        if (cell->is_locally_owned())
+          {
+            c.push_back({{cell->center()[0], cell->center()[1], cell->measure()}});
+            n_rotor += part == Part::rotor;
+            if (part == Part::rotor)
+              EXPECT_GT(cell->center().norm(), p.interface_radius);
+            else
+              EXPECT_LT(cell->center().norm(), p.interface_radius);
+          }
+    // Sort on rounded positions: equal coordinates may differ in the last bit.
+    auto key = [](const std::array<double, 3> &a) {
+      return std::make_pair(std::lround(a[0] * 1e9), std::lround(a[1] * 1e9));
+    };
+    std::sort(c.begin(), c.end(), [&](const auto &a, const auto &b) { return key(a) < key(b); });
+    return c;
+  };
+  unsigned int n0, n2;
+  const auto   c0 = centres(0, n0);
+  const auto   c2 = centres(2, n2);
+  if (Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD) == 1)
+    {
+      EXPECT_EQ(n0, 24u * 4u);
+      EXPECT_EQ(n2, 24u * 2u);
+      ASSERT_EQ(c0.size(), 36u + 24u * 2u + 24u * 4u);
+      ASSERT_EQ(c2.size(), c0.size());
+      for (unsigned int i = 0; i < c0.size(); ++i)
+        for (unsigned int d = 0; d < 3; ++d)
+          EXPECT_NEAR(c0[i][d], c2[i][d], 1e-14) << "cell " << i;
+    }
+  // Layers that do not fit inside the interface are refused.
+  MeshParameters p;
+  p.core_polar_layers = 30; // 30 x 0.004 m > 0.1 m
+  EXPECT_NE(collapse(build_error<2>(p)).find("do not fit inside"), std::string::npos);
 }

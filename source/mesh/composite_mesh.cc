@@ -64,6 +64,17 @@ namespace gyre
                       Patterns::Integer(1),
                       "drum: radial cells of the O-grid ring between the "
                       "square block and the interface.");
+    prm.declare_entry("Core polar layers",
+                      "0",
+                      Patterns::Integer(0),
+                      "drum: circular cell layers of the core between its O-grid "
+                      "ring and the interface, each as thick as the crown's "
+                      "layers, (Outer radius - Interface radius)/(Rotor radial "
+                      "cells), with 4 x (Core square cells) cells around. With "
+                      "'Rotor cells around' = 4 x (Core square cells), moving "
+                      "the interface by k layers while adding k here and taking "
+                      "k from 'Rotor radial cells' keeps every cell of the mesh "
+                      "and moves only the interface.");
     prm.declare_entry("Stator cells around",
                       "192",
                       Patterns::Integer(3),
@@ -145,6 +156,7 @@ namespace gyre
     rotor_outside       = prm.get("Rotor position") == "outside";
     core_square_cells   = prm.get_integer("Core square cells");
     core_ring_cells     = prm.get_integer("Core ring cells");
+    core_polar_layers   = prm.get_integer("Core polar layers");
     stator_cells_around = prm.get_integer("Stator cells around");
     stator_radial_cells = prm.get_integer("Stator radial cells");
     rotor_cells_around  = prm.get_integer("Rotor cells around");
@@ -616,9 +628,22 @@ namespace gyre
           build_short_rotor_cylinder(p, stator, rotor);
         else if (p.type == "drum")
           {
-            s_stator = square_core_disk(p.interface_radius,
+            // The O-grid ends k crown layers inside the interface; k polar
+            // layers of the same thickness fill the rest of the core.
+            const double layer = (p.outer_radius - p.interface_radius) / p.rotor_radial_cells;
+            const double r_ogrid = p.interface_radius - p.core_polar_layers * layer;
+            AssertThrow(r_ogrid > 0,
+                        ExcMessage("'Core polar layers' = " + std::to_string(p.core_polar_layers) +
+                                   " crown layers of " + std::to_string(layer) +
+                                   " m do not fit inside 'Interface radius'"));
+            std::vector<unsigned int> rim;
+            s_stator = square_core_disk(r_ogrid,
                                         p.core_square_cells * scale,
-                                        p.core_ring_cells * scale);
+                                        p.core_ring_cells * scale,
+                                        &rim);
+            if (p.core_polar_layers > 0)
+              append_ring(s_stator, rim, r_ogrid, p.interface_radius, 1.25 * numbers::PI,
+                          p.core_polar_layers * scale);
             s_rotor  = polar_ring(p.interface_radius,
                                  p.outer_radius,
                                  p.rotor_cells_around * scale,

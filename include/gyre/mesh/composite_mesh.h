@@ -46,6 +46,7 @@ namespace gyre
     bool         rotor_outside    = true;
     unsigned int core_square_cells   = 48;
     unsigned int core_ring_cells     = 8;
+    unsigned int core_polar_layers   = 0;
     unsigned int stator_cells_around = 192;
     unsigned int stator_radial_cells = 4;
     unsigned int rotor_cells_around  = 256;
