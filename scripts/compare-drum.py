@@ -23,6 +23,8 @@ import glob
 import math
 import os
 import re
+import subprocess
+import time
 
 import matplotlib
 
@@ -51,6 +53,37 @@ def save_radial_figure(fig, ax, ylabel, path, title=None):
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
+
+
+def run_cases(cases, jobs):
+    """Run cases [(label, command, directory)], at most `jobs` at a time,
+    each writing its output to directory/run.log; stop naming the cases that
+    failed."""
+    queue = list(cases)
+    running = []
+    failed = []
+    while queue or running:
+        while queue and len(running) < jobs:
+            label, cmd, d = queue.pop(0)
+            os.makedirs(d, exist_ok=True)
+            log = open(os.path.join(d, "run.log"), "w")
+            print("running %s ..." % label, flush=True)
+            running.append((subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT), label, log))
+        finished = None
+        while finished is None:
+            for item in running:
+                if item[0].poll() is not None:
+                    finished = item
+                    break
+            else:
+                time.sleep(1)
+        p, label, log = finished
+        log.close()
+        running.remove(finished)
+        if p.returncode != 0:
+            failed.append("%s (see %s)" % (label, log.name))
+    if failed:
+        raise SystemExit("failed: " + "; ".join(failed))
 
 
 def relative_l2(a, b, w):

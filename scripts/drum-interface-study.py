@@ -37,7 +37,6 @@ wall's runs then differ only in where the interface's faces are.
 import argparse
 import math
 import os
-import subprocess
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -104,35 +103,13 @@ def main():
     os.makedirs(args.work_dir, exist_ok=True)
 
     last = "profile-t%.3f.csv" % args.end_time
-    queue = []
+    cases = []
     for method in METHODS:
         for mesh in MESHES:
             d = run_dir(args.work_dir, method, mesh[0])
-            if args.reuse and os.path.exists(os.path.join(d, last)):
-                continue
-            queue.append((method, mesh, d))
-    running = []
-    failed = []
-    while queue or running:
-        while queue and len(running) < args.jobs:
-            method, mesh, d = queue.pop(0)
-            os.makedirs(d, exist_ok=True)
-            log = open(os.path.join(d, "run.log"), "w")
-            print("running %s, R_j = %g m ..." % (method, mesh[0]), flush=True)
-            running.append((subprocess.Popen(command(args, method, mesh), stdout=log, stderr=subprocess.STDOUT),
-                            method, mesh, log))
-        p, method, mesh, log = running[0]
-        for item in running:
-            if item[0].poll() is not None:
-                p, method, mesh, log = item
-                break
-        p.wait()
-        log.close()
-        running = [r for r in running if r[0] is not p]
-        if p.returncode != 0:
-            failed.append("%s R_j = %g (see %s)" % (method, mesh[0], log.name))
-    if failed:
-        raise SystemExit("failed: " + "; ".join(failed))
+            if not (args.reuse and os.path.exists(os.path.join(d, last))):
+                cases.append(("%s, R_j = %g m" % (method, mesh[0]), command(args, method, mesh), d))
+    compare.run_cases(cases, args.jobs)
 
     prof = {(m, mesh[0]): compare.read_profiles(run_dir(args.work_dir, m, mesh[0]))
             for m in METHODS for mesh in MESHES}
