@@ -147,14 +147,20 @@ check_linear_fields_exact(const MeshParameters &m)
       space.initialize_vector(u);
       for (unsigned int i = 0; i < space.n_local(); ++i)
         u.local_element(i) = 2. + a * space.centroid[i];
-      ops.compute_gradients(u, false);
-      double worst = 0;
-      for (unsigned int i = 0; i < space.n_owned(); ++i)
-        worst = std::max(worst, (ops.gradients()[i] - a).norm() / a.norm());
-      // Including the ghosts, which come from their owners.
-      for (unsigned int i = space.n_owned(); i < space.n_local(); ++i)
-        worst = std::max(worst, (ops.gradients()[i] - a).norm() / a.norm());
-      EXPECT_LE(worst, 1e-9) << dim << "D, theta = " << theta;
+      // With the mortar neighbours in every interface cell's fit, and (the
+      // default) only where a cell's own part does not span the space.
+      for (const bool always : {true, false})
+        {
+          ops.set_mortar_gradients(always);
+          ops.compute_gradients(u, false);
+          double worst = 0;
+          for (unsigned int i = 0; i < space.n_owned(); ++i)
+            worst = std::max(worst, (ops.gradients()[i] - a).norm() / a.norm());
+          // Including the ghosts, which come from their owners.
+          for (unsigned int i = space.n_owned(); i < space.n_local(); ++i)
+            worst = std::max(worst, (ops.gradients()[i] - a).norm() / a.norm());
+          EXPECT_LE(worst, 1e-9) << dim << "D, theta = " << theta << ", always " << always;
+        }
 
       // Two-point flux + correction is exact for a linear field: the net
       // diffusive outflow of a cell is −κ a·ΣS over its inner faces,
@@ -183,6 +189,61 @@ TEST(ScalarOperators, gradient_and_diffusion_exact_for_linear_fields_across_mort
   m.core_ring_cells    = 2;
   m.rotor_cells_around = 32;
   check_linear_fields_exact<3>(m);
+}
+
+TEST(ScalarOperators, gradient_next_to_the_interface_does_not_depend_on_the_other_side)
+{
+  // An annulus whose stator (48 cells around) meets a rotor of 48 (matching
+  // faces) or 64 (non-matching) cells around. The least-squares gradient of
+  // a quadratic field in the stator's cells is, by default, fitted to the
+  // stator's own neighbours, so it must come out the same on both meshes;
+  // with every mortar neighbour in the fit it differs (the irregular
+  // stencil that cost the convective Couette flow its order).
+  if (Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD) > 1)
+    GTEST_SKIP() << "compares cells of two meshes in serial";
+  auto stator_gradients = [](const unsigned int rotor_around, const bool always) {
+    MeshParameters m;
+    m.type                = "annulus";
+    m.rotor_outside       = false;
+    m.interface_radius    = 0.075;
+    m.stator_cells_around = 48;
+    m.stator_radial_cells = 4;
+    m.rotor_cells_around  = rotor_around;
+    m.rotor_radial_cells  = 4;
+    CompositeMesh<2> mesh(MPI_COMM_WORLD);
+    build_composite_mesh(m, mesh);
+    FiniteVolumeSpace<2> space(mesh, MPI_COMM_WORLD);
+    space.setup();
+    ScalarOperators<2> ops(space);
+    ops.reinit();
+    ops.set_mortar_gradients(always);
+    DistributedVector u;
+    space.initialize_vector(u);
+    for (unsigned int i = 0; i < space.n_local(); ++i)
+      {
+        const Point<2> &x = space.centroid[i];
+        u.local_element(i) = 100. * (x[0] * x[0] + 3. * x[0] * x[1]);
+      }
+    ops.compute_gradients(u, false);
+    std::vector<Tensor<1, 2>> g;
+    for (unsigned int i = 0; i < space.n_owned(); ++i)
+      if (!space.on_rotor[i])
+        g.push_back(ops.gradients()[i]);
+    return g;
+  };
+  for (const bool always : {false, true})
+    {
+      const auto   matching = stator_gradients(48, always);
+      const auto   other    = stator_gradients(64, always);
+      double       largest  = 0;
+      ASSERT_EQ(matching.size(), other.size());
+      for (unsigned int i = 0; i < matching.size(); ++i)
+        largest = std::max(largest, (matching[i] - other[i]).norm());
+      if (always)
+        EXPECT_GT(largest, 1e-3) << "the premise: the other side's mesh changes the fit";
+      else
+        EXPECT_LE(largest, 1e-12);
+    }
 }
 
 TEST(PassiveScalar, blob_converges_at_second_order_through_spinning_rotor)

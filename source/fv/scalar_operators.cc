@@ -48,14 +48,14 @@ namespace gyre
         rhs[i]           = Tensor<1, dim>();
         u_min[i] = u_max[i] = u.local_element(i);
       }
-    for_each_inner_face([&](const FvFace<dim> &face, int, unsigned int) {
+    auto add_face = [&](const FvFace<dim> &face, const bool fit_l, const bool fit_r) {
       const unsigned int   l = face.cell[0], r = face.cell[1];
       const Tensor<1, dim> d  = space.centroid[r] - space.centroid[l];
       const double         w  = 1. / d.norm_square();
       const double         du = u.local_element(r) - u.local_element(l);
       const SymmetricTensor<2, dim> dd = w * symmetrize(outer_product(d, d));
       for (const unsigned int c : {l, r})
-        if (c < n_owned)
+        if (c < n_owned && (c == l ? fit_l : fit_r))
           {
             normal_matrix[c] += dd;
             rhs[c] += (w * du) * d;
@@ -70,15 +70,31 @@ namespace gyre
           u_min[r] = std::min(u_min[r], u.local_element(l));
           u_max[r] = std::max(u_max[r], u.local_element(l));
         }
-    });
+    };
+    // A cell's neighbours span the space when their normal matrix is
+    // regular relative to its size.
+    auto spans = [&](const unsigned int i) {
+      return std::abs(determinant(normal_matrix[i])) > 1e-12 * std::pow(trace(normal_matrix[i]), dim);
+    };
+    for (const auto &face : space.interior_faces)
+      add_face(face, true, true);
+    // Its own part's neighbours suffice when they span the space well:
+    // det / (trace/dim)^dim, 1 for neighbours all round, above 0.05 (an
+    // eigenvalue ratio above about 1/80).
+    own_part_spans.resize(n_owned);
     for (unsigned int i = 0; i < n_owned; ++i)
+      own_part_spans[i] = determinant(normal_matrix[i]) >
+                          0.05 * std::pow(trace(normal_matrix[i]) / dim, dim);
+    for (const auto &face : space.mortar_faces)
       {
-        const double det = determinant(normal_matrix[i]);
-        // A cell whose neighbours do not span the space keeps a zero slope.
-        gradient[i] = std::abs(det) > 1e-12 * std::pow(trace(normal_matrix[i]), dim) ?
-                        invert(normal_matrix[i]) * rhs[i] :
-                        Tensor<1, dim>();
+        const unsigned int l = face.cell[0], r = face.cell[1];
+        add_face(face,
+                 mortar_always || (l < n_owned && !own_part_spans[l]),
+                 mortar_always || (r < n_owned && !own_part_spans[r]));
       }
+    for (unsigned int i = 0; i < n_owned; ++i)
+      // A cell whose neighbours do not span the space keeps a zero slope.
+      gradient[i] = spans(i) ? invert(normal_matrix[i]) * rhs[i] : Tensor<1, dim>();
 
     if (limit)
       {

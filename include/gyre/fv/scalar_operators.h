@@ -108,9 +108,28 @@ namespace gyre
     /**
      * Least-squares gradient of u (ghost values up to date) on every owned
      * cell, weights 1/|d|², then limited if asked and sent to the ghosts.
+     *
+     * A cell next to the sliding interface fits its gradient to the
+     * neighbours of its own part only, unless they do not span the space
+     * (then the mortar neighbours are added), or unless
+     * set_mortar_gradients(true) asks for them always. The neighbours
+     * across a non-matching interface form a stencil that differs from cell
+     * to cell along it; the gradient's O(h) error then varies irregularly
+     * along the interface, does not cancel between a cell's faces in the
+     * SOLU convective flux, and degraded the convective Couette flow
+     * (Re 162) to order 1.5. A cell's own part is a regular stencil there.
+     * The limiter's bounds always include every neighbour.
      */
     void
     compute_gradients(const DistributedVector &u, const bool limit);
+
+    /// Whether every mortar neighbour enters the least-squares gradients
+    /// (default false: only where a cell's own part does not span the space).
+    void
+    set_mortar_gradients(const bool always)
+    {
+      mortar_always = always;
+    }
 
     const std::vector<Tensor<1, dim>> &
     gradients() const
@@ -203,6 +222,8 @@ namespace gyre
     std::vector<SymmetricTensor<2, dim>> normal_matrix;
     std::vector<Tensor<1, dim>>          rhs;
     std::vector<double>                  u_min, u_max, limiter;
+    bool                                 mortar_always = false;
+    std::vector<char>                    own_part_spans;
     mutable std::array<DistributedVector, dim> exchange;
 
     /// The sparsity of the current connectivity, and the matrices that
