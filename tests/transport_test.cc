@@ -11,6 +11,7 @@
 #include <gyre/fv/scalar_operators.h>
 #include <gyre/solver/passive_scalar.h>
 
+#include <array>
 #include <cmath>
 #include <iomanip>
 #include <iostream>
@@ -246,67 +247,96 @@ TEST(ScalarOperators, gradient_next_to_the_interface_does_not_depend_on_the_othe
     }
 }
 
+namespace
+{
+  /// The blob case p on mesh m at refinement levels 1 to 3, with the rotor
+  /// still and turning at `rotor_omega`: L1 errors [still, spinning] per
+  /// level, after printing the table with the observed orders.
+  std::array<std::vector<double>, 2>
+  blob_convergence(MeshParameters m, PassiveScalarParameters p, const double rotor_omega)
+  {
+    p.end_time          = 2.;
+    p.write_vtu         = false;
+    p.progress_interval = 1e9;
+    std::array<std::vector<double>, 2> error;
+    std::vector<unsigned int>          cells, n_steps[2];
+    for (unsigned int level = 1; level <= 3; ++level)
+      {
+        m.refinements = level;
+        for (const int spinning : {0, 1})
+          {
+            p.rotor_omega      = spinning ? std::to_string(rotor_omega) : "0";
+            p.output_directory = "output-convergence";
+            const auto s       = run<2>(m, p);
+            error[spinning].push_back(s.l1_error);
+            n_steps[spinning].push_back(s.n_steps);
+            if (spinning)
+              cells.push_back(s.n_cells);
+          }
+      }
+    if (root())
+      {
+        std::cout << "\n  cells | still: steps   L1 error  order | spinning: steps   L1 error  order"
+                     " | spinning/still\n";
+        for (unsigned int k = 0; k < cells.size(); ++k)
+          {
+            std::cout << std::setw(7) << cells[k];
+            for (const int s : {0, 1})
+              {
+                std::cout << " | " << std::setw(13) << n_steps[s][k] << std::setw(11)
+                          << std::setprecision(4) << error[s][k] << std::setw(7);
+                if (k > 0)
+                  std::cout << std::setprecision(3) << std::log2(error[s][k - 1] / error[s][k]);
+                else
+                  std::cout << "-";
+              }
+            std::cout << " | " << std::setprecision(4) << error[1][k] / error[0][k] << "\n";
+          }
+        std::cout << std::endl;
+      }
+    for (unsigned int k = 1; k < cells.size(); ++k)
+      for (const int s : {0, 1})
+        EXPECT_GE(std::log2(error[s][k - 1] / error[s][k]), 1.8)
+          << (s ? "spinning" : "still") << ", level " << k + 1;
+    return error;
+  }
+} // namespace
+
 TEST(PassiveScalar, blob_converges_at_second_order_through_spinning_rotor)
 {
   // One revolution of the fluid (Ω = π rad/s, 2 s) with the blob on the
   // interface, unlimited SOLU + Heun, Δt from CFL 0.5 and the rotation
   // limit. The rotor turns at 2Ω, so that the blob moves over the rotor's
   // cells as fast as over a still mesh, only the other way: any difference
-  // to the still mesh comes from the interface sliding by 2Ω.
-  MeshParameters m = small_drum();
+  // to the still mesh comes from the interface sliding by 2Ω. The flow is
+  // tangential to the interface, so nothing crosses it (see the next test).
   PassiveScalarParameters p;
-  p.fluid_omega       = M_PI;
-  p.blob_centre       = Point<3>(0.1, 0., 0.);
-  p.blob_width        = 0.03;
-  p.end_time          = 2.;
-  p.write_vtu         = false;
-  p.progress_interval = 1e9;
-  std::vector<double> error[2];
-  std::vector<unsigned int> cells, n_steps[2];
-  for (unsigned int level = 1; level <= 3; ++level)
-    {
-      m.refinements = level;
-      for (const int spinning : {0, 1})
-        {
-          p.rotor_omega      = spinning ? std::to_string(2 * M_PI) : "0";
-          p.output_directory = "output-convergence";
-          const auto s       = run<2>(m, p);
-          error[spinning].push_back(s.l1_error);
-          n_steps[spinning].push_back(s.n_steps);
-          if (spinning)
-            cells.push_back(s.n_cells);
-        }
-    }
-  if (root())
-    {
-      std::cout << "\n  cells | still: steps   L1 error  order | spinning: steps   L1 error  order"
-                   " | spinning/still\n";
-      for (unsigned int k = 0; k < cells.size(); ++k)
-        {
-          std::cout << std::setw(7) << cells[k];
-          for (const int s : {0, 1})
-            {
-              std::cout << " | " << std::setw(13) << n_steps[s][k] << std::setw(11)
-                        << std::setprecision(4) << error[s][k] << std::setw(7);
-              if (k > 0)
-                std::cout << std::setprecision(3) << std::log2(error[s][k - 1] / error[s][k]);
-              else
-                std::cout << "-";
-            }
-          std::cout << " | " << std::setprecision(4) << error[1][k] / error[0][k] << "\n";
-        }
-      std::cout << std::endl;
-    }
-  for (unsigned int k = 0; k < cells.size(); ++k)
-    {
-      EXPECT_NEAR(error[1][k] / error[0][k], 1., 0.1) << "level " << k + 1;
-      if (k > 0)
-        {
-          for (const int s : {0, 1})
-            EXPECT_GE(std::log2(error[s][k - 1] / error[s][k]), 1.8)
-              << (s ? "spinning" : "still") << ", level " << k + 1;
-        }
-    }
+  p.fluid_omega = M_PI;
+  p.blob_centre = Point<3>(0.1, 0., 0.);
+  p.blob_width  = 0.03;
+  const auto error = blob_convergence(small_drum(), p, 2 * M_PI);
+  for (unsigned int k = 0; k < error[0].size(); ++k)
+    EXPECT_NEAR(error[1][k] / error[0][k], 1., 0.1) << "level " << k + 1;
+}
+
+TEST(PassiveScalar, blob_crossing_the_spinning_interface_converges_at_second_order)
+{
+  // The fluid turns about c = (0.02, 0) m, off the drum's axis: the blob
+  // (σ = 0.012 m, starting at r = 0.07 m) crosses the interface, moved in
+  // to r = 0.05 m, twice in its revolution, and stays clear of the wall.
+  // Still rotor against a rotor turning at 2Ω: both converge at second
+  // order, and the sliding interface costs at most 10 % of the error.
+  MeshParameters m     = small_drum();
+  m.interface_radius   = 0.05;
+  m.rotor_radial_cells = 7;
+  PassiveScalarParameters p;
+  p.fluid_omega     = M_PI;
+  p.rotation_centre = Point<3>(0.02, 0., 0.);
+  p.blob_centre     = Point<3>(0.07, 0., 0.);
+  p.blob_width      = 0.012;
+  const auto error  = blob_convergence(m, p, 2 * M_PI);
+  for (unsigned int k = 0; k < error[0].size(); ++k)
+    EXPECT_LE(error[1][k] / error[0][k], 1.1) << "level " << k + 1;
 }
 
 namespace
