@@ -118,7 +118,12 @@ namespace gyre
      * along the interface, does not cancel between a cell's faces in the
      * SOLU convective flux, and degraded the convective Couette flow
      * (Re 162) to order 1.5. A cell's own part is a regular stencil there.
-     * The limiter's bounds always include every neighbour.
+     * The same holds for the pressure gradient: fitted across the interface
+     * it alone brought that flow back to order 1.64. The one-sided fit has
+     * its own, smooth O(h) error along the interface: with matching
+     * interface faces the same flow's error at 1792 cells changes by up to
+     * 18 % with the interface's radius. The limiter's bounds always include
+     * every neighbour.
      */
     void
     compute_gradients(const DistributedVector &u, const bool limit);
