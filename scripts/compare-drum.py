@@ -55,6 +55,21 @@ def save_radial_figure(fig, ax, ylabel, path, title=None):
     plt.close(fig)
 
 
+def study_arguments(doc, work_dir):
+    """The command-line options the drum studies share: --build, --end-time,
+    --jobs, --work-dir, --reuse, --omega, --radius."""
+    parser = argparse.ArgumentParser(description=doc, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--build", default="build")
+    parser.add_argument("--end-time", type=float, default=40.0)
+    parser.add_argument("--jobs", type=int, default=2)
+    parser.add_argument("--work-dir", default=work_dir)
+    parser.add_argument("--reuse", action="store_true",
+                        help="skip runs whose output directory already holds the last profile")
+    parser.add_argument("--omega", type=float, default=1.21, help="drum angular velocity [rad/s]")
+    parser.add_argument("--radius", type=float, default=0.12, help="drum radius R [m]")
+    return parser
+
+
 def run_cases(cases, jobs):
     """Run cases [(label, command, directory)], at most `jobs` at a time,
     each writing its output to directory/run.log; stop naming the cases that

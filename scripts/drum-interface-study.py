@@ -34,7 +34,6 @@ them (Mesh/Core polar layers), so the crown has 7, 5 or 3 layers and all
 three meshes are the same 5952 cells (with 12 ring layers). The sliding
 wall's runs then differ only in where the interface's faces are.
 """
-import argparse
 import math
 import os
 import sys
@@ -84,19 +83,12 @@ def command(args, method, mesh):
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--build", default="build")
-    parser.add_argument("--end-time", type=float, default=40.0)
-    parser.add_argument("--jobs", type=int, default=2)
-    parser.add_argument("--work-dir", default="interface-study")
-    parser.add_argument("--reuse", action="store_true")
+    parser = compare.study_arguments(__doc__, "interface-study")
     parser.add_argument("--core-ring-cells", type=int, default=8,
                         help="layers of the core's O-grid ring (the case file's 8; 12 makes them "
                              "about as thick as the crown's near the interface)")
     parser.add_argument("--same-cells", action="store_true",
                         help="one mesh of 5952 cells for all three radii: only the interface moves")
-    parser.add_argument("--omega", type=float, default=1.21)
-    parser.add_argument("--radius", type=float, default=0.12)
     args = parser.parse_args()
     args.work_dir = os.path.abspath(args.work_dir)
     args.build = os.path.abspath(args.build)

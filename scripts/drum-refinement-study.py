@@ -12,7 +12,6 @@ refinement-study-alpha_p.png and -u_theta.png at the last time. --reuse
 skips runs whose output directory already holds the last profile. The fine
 runs take about 20 minutes each on one core to 40 s.
 """
-import argparse
 import os
 import sys
 
@@ -33,15 +32,7 @@ def cells(level):
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--build", default="build")
-    parser.add_argument("--end-time", type=float, default=40.0)
-    parser.add_argument("--jobs", type=int, default=2)
-    parser.add_argument("--work-dir", default="refinement-study")
-    parser.add_argument("--reuse", action="store_true")
-    parser.add_argument("--omega", type=float, default=1.21)
-    parser.add_argument("--radius", type=float, default=0.12)
-    args = parser.parse_args()
+    args = compare.study_arguments(__doc__, "refinement-study").parse_args()
     work = os.path.abspath(args.work_dir)
     build = os.path.abspath(args.build)
     root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
