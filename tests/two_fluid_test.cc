@@ -259,7 +259,8 @@ TEST(TwoFluid, settling_in_a_box_packs_to_the_static_balance)
   const double weight = (2500 - 1.2) * 9.81;
   double       worst  = 0;
   std::cout << "V4 settling box, " << s.n_steps << " steps (" << cfl_steps
-            << " CFL-limited, the others at the 0.01 s maximum); alpha_p in [" << s.min_alpha
+            << " CFL-limited, the others shortened to land on an output or the end); alpha_p in ["
+            << s.min_alpha
             << ", " << s.max_alpha << "], mass change particles " << s.particle_mass_change
             << ", gas " << s.gas_mass_change << "\nbed surface y_s = " << y_s
             << " m; layer, alpha_p, static balance, difference:\n";
@@ -285,6 +286,13 @@ TEST(TwoFluid, settling_in_a_box_packs_to_the_static_balance)
   EXPECT_LE(s.particle_mass_change, 1e-12);
   EXPECT_LE(s.gas_mass_change, 1e-12);
   EXPECT_LE(worst, 0.005);
+  // V4: the time step stays CFL-limited (the case file sets no cap); only
+  // steps shortened to land on an output or the end time may differ.
+  unsigned int other = 0;
+  for (const auto &h : s.dt_history)
+    other += h[2] != 1 && h[2] != 3 && h[2] != 4;
+  EXPECT_EQ(other, 0u) << "steps set by neither the CFL bound nor an output";
+  EXPECT_GE(cfl_steps, s.n_steps - 10);
 }
 
 namespace

@@ -31,7 +31,10 @@ namespace gyre
     prm.declare_entry("CFL",
                       "0.5",
                       Patterns::Double(0),
-                      "Largest Courant number Δt Σ_out F/V on the mesh-relative fluxes.");
+                      "Largest Courant number Δt Σ_out F/V on the mesh-relative fluxes. "
+                      "The two-fluid case also counts the velocity the particles may gain "
+                      "from buoyant gravity within the step: Δt (Σ_out F/V + a Δt/h) ≤ CFL, "
+                      "a = |g| (1 − ρ_g/ρ_p), 1/h the largest Σ|S|/(2V) of a cell.");
     prm.declare_entry("Rotation limit",
                       "1",
                       Patterns::Double(0),

@@ -169,9 +169,21 @@ namespace gyre
     rate      = Utilities::MPI::max(rate, comm);
     double dt = parameters.gas.max_dt;
     binding   = 0;
-    if (rate > 0 && parameters.gas.cfl / rate < dt)
+    // The particles may gain up to a Δt of buoyant gravity in the step:
+    // Δt (rate + a Δt / h) ≤ CFL with a = |g| (1 − ρ_g/ρ_p) and 1/h the
+    // largest Σ_f |S_f| / (2V) (for any direction of the gain). A bed at
+    // rest then takes √(CFL h / a), and the first step from rest no longer
+    // overfills the cells the beads land in.
+    const double a = gravity.norm() * std::max(0., 1. - density[gas] / density[solid]);
+    double       cfl_dt = rate > 0 ? parameters.gas.cfl / rate : std::numeric_limits<double>::max();
+    if (a > 0)
       {
-        dt      = parameters.gas.cfl / rate;
+        const double b = a * inverse_cell_size;
+        cfl_dt = 2 * parameters.gas.cfl / (rate + std::sqrt(rate * rate + 4 * b * parameters.gas.cfl));
+      }
+    if (cfl_dt < dt)
+      {
+        dt      = cfl_dt;
         binding = 1;
       }
     const double dt_rot = walls.rotation_time_step(space, t, std::min(dt, parameters.gas.end_time),
@@ -975,6 +987,19 @@ namespace gyre
       alpha_ilu.set_max_age(parameters.preconditioner_reuse);
       for (auto &p : momentum_ilu)
         p.set_max_age(parameters.preconditioner_reuse);
+      // 1/h of the time step's gravity bound: the largest Σ_f |S_f| / (2V).
+      std::vector<double> surface(space.n_local(), 0.);
+      for (const auto *faces : {&space.interior_faces, &space.mortar_faces, &space.boundary_faces})
+        for (const auto &face : *faces)
+          {
+            surface[face.cell[0]] += face.area_vector.norm();
+            if (faces != &space.boundary_faces)
+              surface[face.cell[1]] += face.area_vector.norm();
+          }
+      inverse_cell_size = 0;
+      for (unsigned int i = 0; i < space.n_owned(); ++i)
+        inverse_cell_size = std::max(inverse_cell_size, surface[i] / (2 * space.volume[i]));
+      inverse_cell_size = Utilities::MPI::max(inverse_cell_size, comm);
     }
     for (const auto &face : space.boundary_faces)
       boundary_type(face.boundary_id);

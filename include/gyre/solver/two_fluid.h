@@ -200,6 +200,8 @@ namespace gyre
     GranularTemperature<dim>            temperature;
     Tensor<1, dim>                      gravity;
     std::array<double, 2>               density;
+    /// Largest Σ_f |S_f| / (2V) of a cell (the time step's gravity bound).
+    double                              inverse_cell_size = 0;
 
     DistributedVector alpha_p, alpha_p_old, pressure, q2p, q2p_old;
     std::array<std::array<DistributedVector, dim>, 2> velocity; ///< U_k
