@@ -37,20 +37,21 @@ namespace gyre
     const auto                   &part = *solution.get_partitioner();
     TrilinosWrappers::MPI::Vector x(part.locally_owned_range(), part.get_mpi_communicator()),
       b(part.locally_owned_range(), part.get_mpi_communicator());
-    for (unsigned int i = 0; i < part.locally_owned_size(); ++i)
-      {
-        x[part.local_to_global(i)] = solution.local_element(i);
-        b[part.local_to_global(i)] = rhs.local_element(i);
-      }
-    x.compress(VectorOperation::insert);
-    b.compress(VectorOperation::insert);
+    // The start is the caller's solution, which stays untouched until the
+    // end (so a retry can start from it again).
+    auto load = [&](TrilinosWrappers::MPI::Vector &v, const DistributedVector &from) {
+      for (unsigned int i = 0; i < part.locally_owned_size(); ++i)
+        v[part.local_to_global(i)] = from.local_element(i);
+      v.compress(VectorOperation::insert);
+    };
+    load(x, solution);
+    load(b, rhs);
     // The residual is reduced to `tolerance` times the larger of |b| and
     // `reference_norm`: a caller whose b may vanish (a divergence in a
     // steady state) passes the scale against which it is small (the gross
     // flux), which keeps the target above round-off.
     SolverControl control(max_iterations,
                           std::max(tolerance * std::max(b.l2_norm(), reference_norm), 1e-300));
-    const TrilinosWrappers::MPI::Vector x0 = x;
     auto no_convergence = [&](const SolverControl::NoConvergence &e) {
       return ExcMessage("the " + what + " solve did not converge at t = " + std::to_string(t) +
                         " s: residual " + std::to_string(e.last_residual) + " after " +
@@ -78,7 +79,7 @@ namespace gyre
           AssertThrow(false,
                       ExcMessage("the " + what + " solve failed at t = " + std::to_string(t) +
                                  " s: " + first));
-        x = x0;
+        load(x, solution);
         try
           {
             TrilinosWrappers::SolverGMRES gmres(control);
