@@ -212,6 +212,8 @@ namespace gyre
   void
   TwoFluidProblem<dim>::evaluate_closures()
   {
+    if (!parameters.with_particles)
+      return; // K, μ_p, Π stay 0
     const auto  &pp = parameters.particles;
     const double cap = pp.alpha_max * (1 - 1e-10);
     // The friction viscosity is evaluated with S_p:S_p = 0, i.e. with the
@@ -334,15 +336,25 @@ namespace gyre
       for (auto &c : faces)
         c.ll = c.rr = 0;
     operators.assemble_matrix(diagonal, coupling[0], coupling[1], matrix);
+    // a_k of the pressure–velocity coupling: the time and drag parts of
+    // the diagonal, a0 ρ_k α_k/Δt + K. With the forces of t_n in the
+    // prediction (below) Ũ_k responds to them as A⁻¹ V f, which for a smooth
+    // f is f/a_k with this a_k, not with the whole diagonal: taking the
+    // whole diagonal would put back f/(a_k + convection + viscosity)
+    // instead, and the pressure would amplify the difference every step.
     diagonal_per_volume[k].resize(n_local);
-    {
-      DistributedVector r(space.get_partitioner());
-      for (unsigned int i = 0; i < n_owned; ++i)
-        r.local_element(i) = diagonal[i] / space.volume[i];
-      r.update_ghost_values();
+    if (k == gas)
       for (unsigned int i = 0; i < n_local; ++i)
-        diagonal_per_volume[k][i] = r.local_element(i);
-    }
+        diagonal_per_volume[k][i] = a0 * density[k] * alpha[i] / dt + drag_coefficient[i];
+    else
+      {
+        DistributedVector r(space.get_partitioner());
+        for (unsigned int i = 0; i < n_owned; ++i)
+          r.local_element(i) = diagonal[i] / space.volume[i];
+        r.update_ghost_values();
+        for (unsigned int i = 0; i < n_local; ++i)
+          diagonal_per_volume[k][i] = r.local_element(i);
+      }
     const auto &ilu = momentum_ilu[k].get(
       matrix, TrilinosWrappers::PreconditionILU::AdditionalData(parameters.momentum_ilu_fill));
     // The stress is μ (∇U + ∇Uᵀ): the matrix holds ∇·(μ ∇U); the ∇·(μ ∇Uᵀ)
@@ -417,27 +429,56 @@ namespace gyre
     std::vector<double> bulk(n_local);
     for (unsigned int i = 0; i < n_local; ++i)
       bulk[i] = (k == solid ? particle_bulk_viscosity[i] : 0.) - 2. / 3. * mu[i];
+    // The explicit rest of the stress, in a form that vanishes for a
+    // uniform μ and a divergence-free phase flux (a single incompressible
+    // phase), as its continuous counterpart does:
+    //   ∇·(μ ∇Uᵀ) + ∇(b ∇·U) = ∇μ·∇Uᵀ + μ ∇(∇·U) + ∇(b ∇·U),
+    // with ∇μ·∇Uᵀ from the faces' differences μ_f − μ_c and ∇·U the cell's
+    // net volume flux Σ_f φ_k/V (mean over the face's two cells). Taking
+    // ∇·(μ ∇Uᵀ) with the cells' least-squares gradients instead leaves an
+    // O(1) residue wherever those are one-sided (walls, the interface): the
+    // single-phase Couette flow then converged at order 1.6.
+    // Plus the non-orthogonal part μ_f ∇U_f·k of the viscous flux, k = S − a d.
+    std::vector<double> divergence_of(n_local, 0.);
+    {
+      std::vector<double> net;
+      cell_flux_sums(space, flux[k], &net);
+      DistributedVector dv(space.get_partitioner());
+      for (unsigned int i = 0; i < n_owned; ++i)
+        dv.local_element(i) = net[i] / space.volume[i];
+      dv.update_ghost_values();
+      for (unsigned int i = 0; i < n_local; ++i)
+        divergence_of[i] = dv.local_element(i);
+    }
     std::vector<Tensor<1, dim>> transpose_force(n_owned);
     for (const auto *faces : {&space.interior_faces, &space.mortar_faces})
       for (const FvFace<dim> &face : *faces)
         {
           const unsigned int l = face.cell[0], r = face.cell[1];
-          // (μ ∇Uᵀ)·S, component d: μ Σ_e ∂U_e/∂x_d S_e; plus b (∇·U) S.
-          const Tensor<2, dim> g = 0.5 * (grad_u[l] + grad_u[r]);
-          const Tensor<1, dim> t = 0.5 * (mu[l] + mu[r]) * (face.area_vector * g) +
-                                   0.5 * (bulk[l] + bulk[r]) * trace(g) * face.area_vector;
+          const Tensor<2, dim> g    = 0.5 * (grad_u[l] + grad_u[r]);
+          const double         mu_f = 0.5 * (mu[l] + mu[r]);
+          const double D_f = 0.5 * (divergence_of[l] + divergence_of[r]);
+          const double b_f = 0.5 * (bulk[l] * divergence_of[l] + bulk[r] * divergence_of[r]);
+          const Tensor<1, dim> k_vec =
+            face.area_vector -
+            two_point(face, space.centroid[l], space.centroid[r]) *
+              (space.centroid[r] - space.centroid[l]);
+          // (μ ∇Uᵀ)·S, component d: μ Σ_e ∂U_e/∂x_d S_e.
+          const Tensor<1, dim> transposed = face.area_vector * g;
+          const Tensor<1, dim> common     = mu_f * (g * k_vec) + b_f * face.area_vector;
           if (l < n_owned)
-            transpose_force[l] += t;
+            transpose_force[l] +=
+              common + (mu_f - mu[l]) * transposed + mu[l] * D_f * face.area_vector;
           if (r < n_owned)
-            transpose_force[r] -= t;
+            transpose_force[r] -=
+              common + (mu_f - mu[r]) * transposed + mu[r] * D_f * face.area_vector;
         }
     for (const FvFace<dim> &face : space.boundary_faces)
       {
-        const FlowBoundary type = boundary_type(face.boundary_id);
-        const unsigned int i    = face.cell[0];
-        if (type == FlowBoundary::wall || type == FlowBoundary::moving_wall)
-          transpose_force[i] += mu[i] * (face.area_vector * grad_u[i]) +
-                                bulk[i] * trace(grad_u[i]) * face.area_vector;
+        // Every boundary face closes the cell's Σ_f S_f of the gradient
+        // terms with the cell's own values (μ_f = μ_c there).
+        const unsigned int i = face.cell[0];
+        transpose_force[i] += (mu[i] + bulk[i]) * divergence_of[i] * face.area_vector;
       }
     unsigned int most = 0; // GMRES iterations, the most over the components
     for (unsigned int d = 0; d < dim; ++d)
@@ -448,7 +489,8 @@ namespace gyre
             space.volume[i] *
               (-density[k] * alpha[i] / dt *
                  (a1 * velocity[k][d].local_element(i) + a2 * velocity_old[k][d].local_element(i)) +
-               drag_coefficient[i] * velocity[other][d].local_element(i)) +
+               drag_coefficient[i] * velocity[other][d].local_element(i) +
+               (k == gas ? cell_force(gas, i)[d] : 0.)) +
             transpose_force[i][d] -
             (convective_correction[d].empty() ? 0. : convective_correction[d][i]);
         for (unsigned int f = 0; f < space.boundary_faces.size(); ++f)
@@ -548,7 +590,48 @@ namespace gyre
             eliminated[gas][d][i]   = (ap * bg + K * bp) / det;
             eliminated[solid][d][i] = (K * bg + ag * bp) / det;
           }
+        // The prediction saw the forces of t_n as cells see them; their
+        // response (linear in them) comes off, so that Ū_k is force-free
+        // and the faces put back the forces as they see them.
+        const Tensor<1, dim> f = cell_force(gas, i);
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            eliminated[gas][d][i] -= ap * f[d] / det;
+            eliminated[solid][d][i] -= K * f[d] / det;
+          }
       }
+  }
+
+  template <int dim>
+  Tensor<1, dim>
+  TwoFluidProblem<dim>::cell_force(const unsigned int k, const unsigned int i) const
+  {
+    const double a  = alpha_p.local_element(i);
+    const double ak = k == solid ? a : 1 - a;
+    Tensor<1, dim> f = density[k] * ak * gravity - ak * pressure_gradient[i];
+    if (k == solid)
+      f -= particle_pressure_gradient[i];
+    return f;
+  }
+
+  template <int dim>
+  void
+  TwoFluidProblem<dim>::compute_force_gradients()
+  {
+    // Least-squares cell gradients of p and Π at t_n.
+    operators.compute_gradients(pressure, false);
+    pressure_gradient = operators.gradients();
+    if (!parameters.with_particles)
+      {
+        particle_pressure_gradient.assign(space.n_local(), Tensor<1, dim>());
+        return;
+      }
+    DistributedVector pi(space.get_partitioner());
+    for (unsigned int i = 0; i < space.n_owned(); ++i)
+      pi.local_element(i) = particle_pressure[i];
+    pi.update_ghost_values();
+    operators.compute_gradients(pi, false);
+    particle_pressure_gradient = operators.gradients();
   }
 
   template <int dim>
@@ -560,17 +643,8 @@ namespace gyre
     // φ_k = φ̂_k − r_k,f α_k,f a_f (p_r − p_l), Σ_k α_k,f φ_k = 0.
     const unsigned int n_owned = space.n_owned();
     const auto        &part    = *space.get_partitioner();
-    operators.compute_gradients(pressure, false);
-    const std::vector<Tensor<1, dim>> grad_p = operators.gradients();
-    std::vector<Tensor<1, dim>>       grad_pi;
-    {
-      DistributedVector pi(space.get_partitioner());
-      for (unsigned int i = 0; i < n_owned; ++i)
-        pi.local_element(i) = particle_pressure[i];
-      pi.update_ghost_values();
-      operators.compute_gradients(pi, false);
-      grad_pi = operators.gradients();
-    }
+    const std::vector<Tensor<1, dim>> &grad_p  = pressure_gradient;
+    const std::vector<Tensor<1, dim>> &grad_pi = particle_pressure_gradient;
     std::array<FaceFluxes, 2> hat;
     std::vector<double>       coefficient_interior(space.interior_faces.size()),
       coefficient_mortar(space.mortar_faces.size());
@@ -629,20 +703,47 @@ namespace gyre
     inner(space.mortar_faces, 1);
     for (unsigned int k = 0; k < 2; ++k)
       hat[k].boundary.assign(space.boundary_faces.size(), 0.);
+    // Outlets (p = 0 outside): φ_k = Ū_k·S + G_k g·S + c_k a_b p_c with the
+    // cell's coefficients; walls and symmetry planes carry the wall's flux.
+    std::vector<double> outlet_coefficient(space.boundary_faces.size(), 0.);
+    bool                has_outlet = false;
     for (unsigned int f = 0; f < space.boundary_faces.size(); ++f)
       {
         const FvFace<dim> &face = space.boundary_faces[f];
+        const FlowBoundary type = boundary_type(face.boundary_id);
+        const unsigned int i    = face.cell[0];
         const double       w    = wall_omega(face, t) * face.axial_moment;
+        double             volume = 0;
+        const FaceCoefficients fc = face_coefficients(i, i);
         for (unsigned int k = 0; k < 2; ++k)
-          hat[k].boundary[f] = boundary_type(face.boundary_id) == FlowBoundary::symmetry ? 0. : w;
-        divergence[face.cell[0]] += hat[gas].boundary[f];
-        gross[face.cell[0]] += std::abs(hat[gas].boundary[f]);
+          {
+            if (type == FlowBoundary::outlet)
+              {
+                Tensor<1, dim> u;
+                for (unsigned int d = 0; d < dim; ++d)
+                  u[d] = eliminated[k][d][i];
+                hat[k].boundary[f] =
+                  u * face.area_vector + fc.gravity[k] * (gravity * face.area_vector);
+                outlet_coefficient[f] +=
+                  fc.alpha[k] * fc.pressure[k] * two_point(face, space.centroid[i], face.centroid);
+              }
+            else
+              hat[k].boundary[f] = type == FlowBoundary::symmetry ? 0. : w;
+            volume += fc.alpha[k] * hat[k].boundary[f];
+          }
+        has_outlet |= type == FlowBoundary::outlet;
+        divergence[i] += volume;
+        gross[i] += std::abs(volume);
       }
+    has_outlet = Utilities::MPI::logical_or(has_outlet, comm);
 
-    // The Laplacian of the face coefficients (symmetric), one cell pinned.
+    // The Laplacian of the face coefficients (symmetric); without an outlet
+    // one cell pinned.
     {
       std::array<std::vector<Coupling<dim>>, 2> coupling;
       std::vector<double>                       diagonal(n_owned, 0.);
+      for (unsigned int f = 0; f < space.boundary_faces.size(); ++f)
+        diagonal[space.boundary_faces[f].cell[0]] += outlet_coefficient[f];
       for (unsigned int kind = 0; kind < 2; ++kind)
         {
           const auto &faces = kind == 0 ? space.interior_faces : space.mortar_faces;
@@ -653,7 +754,7 @@ namespace gyre
         }
       operators.assemble_matrix(diagonal, coupling[0], coupling[1], matrix);
     }
-    if (part.in_local_range(0))
+    if (!has_outlet && part.in_local_range(0))
       matrix.add(0, 0, matrix.diag_element(0));
     matrix.compress(VectorOperation::add);
 
@@ -666,14 +767,17 @@ namespace gyre
     TrilinosWrappers::PreconditionAMG::AdditionalData data;
     data.elliptic = true;
     const auto &amg = pressure_amg.get(matrix, data);
-    // The divergence is made small against the cells' gross volume flux
-    // Σ_f |Σ_k α_k φ_k|: in a steady state the predicted fluxes are nearly
-    // divergence-free already, and a target relative to their tiny
-    // divergence alone would lie below round-off.
+    // The divergence is made small against the largest gross volume flux
+    // of a cell, max Σ_f |Σ_k α_k φ_k|: in a steady state the predicted
+    // fluxes are nearly divergence-free already, and a target relative to
+    // their tiny divergence alone would lie below round-off. The residual's
+    // 2-norm bounds every cell's divergence, so then none exceeds the
+    // tolerance times that flux (an L2 norm of the gross fluxes as the
+    // scale let cells of a 7168-cell Couette flow keep 1e-11 of it).
     double gross_norm = 0;
     for (unsigned int i = 0; i < n_owned; ++i)
-      gross_norm += gross[i] * gross[i];
-    gross_norm = std::sqrt(Utilities::MPI::sum(gross_norm, comm));
+      gross_norm = std::max(gross_norm, gross[i]);
+    gross_norm = Utilities::MPI::max(gross_norm, comm);
     const unsigned int iterations =
       krylov_solve<TrilinosWrappers::SolverCG>("pressure", t, matrix, rhs, p_new, amg,
                                                parameters.gas.pressure_tolerance,
@@ -700,9 +804,36 @@ namespace gyre
     correct(space.interior_faces, 0);
     correct(space.mortar_faces, 1);
     for (unsigned int k = 0; k < 2; ++k)
-      flux[k].boundary = hat[k].boundary;
+      {
+        flux[k].boundary = hat[k].boundary;
+        for (unsigned int f = 0; f < space.boundary_faces.size(); ++f)
+          if (outlet_coefficient[f] != 0)
+            {
+              const unsigned int i = space.boundary_faces[f].cell[0];
+              flux[k].boundary[f] += face_coefficients(i, i).pressure[k] *
+                                     two_point(space.boundary_faces[f], space.centroid[i],
+                                               space.boundary_faces[f].centroid) *
+                                     p_new.local_element(i);
+            }
+      }
     pressure = p_new;
     pressure.update_ghost_values();
+    // The divergence left in the cells (the gas's, without particles; else
+    // the volumetric one), relative to the largest gross flux of a cell.
+    if (!parameters.with_particles)
+      {
+        std::vector<double> net, gross_flux;
+        cell_flux_sums(space, flux[gas], &net, &gross_flux);
+        double worst = 0, scale = 0;
+        for (unsigned int i = 0; i < n_owned; ++i)
+          {
+            worst = std::max(worst, std::abs(net[i]));
+            scale = std::max(scale, gross_flux[i]);
+          }
+        worst               = Utilities::MPI::max(worst, comm);
+        scale               = Utilities::MPI::max(scale, comm);
+        last_max_divergence = scale > 0 ? worst / scale : 0;
+      }
   }
 
   template <int dim>
@@ -788,7 +919,7 @@ namespace gyre
     // bed of the drum.
     const unsigned int n_owned = space.n_owned();
     velocity_old = velocity; // U^n becomes U^{n−1} of the next step
-    for (unsigned int k = 0; k < 2; ++k)
+    for (unsigned int k = 0; k < (parameters.with_particles ? 2u : 1u); ++k)
       {
         std::vector<SymmetricTensor<2, dim>> M(n_owned);
         std::vector<Tensor<1, dim>>          b(n_owned);
@@ -857,6 +988,212 @@ namespace gyre
     const unsigned int owner =
       Utilities::MPI::max(hi == global_hi ? Utilities::MPI::this_mpi_process(comm) : 0u, comm);
     AssertThrow(false, ExcMessage(Utilities::MPI::broadcast(comm, what.str(), owner)));
+  }
+
+  template <int dim>
+  void
+  TwoFluidProblem<dim>::measure_flow(const double               t,
+                                     const double               dt,
+                                     const std::vector<double> &u_previous)
+  {
+    FlowSummary &s = flow;
+    s.torque.clear();
+    const double mu = parameters.gas.viscosity;
+    const auto  &velocity = this->velocity[gas];
+    const auto  &flux     = this->flux[gas];
+    // Wall torques: force on the wall ρν α_w (U_c − U_w) at the face centroid.
+    for (const auto &[id, type] : parameters.gas.boundaries)
+      if (type == FlowBoundary::wall || type == FlowBoundary::moving_wall)
+        s.torque[id] = 0;
+    for (const FvFace<dim> &face : space.boundary_faces)
+      {
+        const FlowBoundary type = boundary_type(face.boundary_id);
+        if (type != FlowBoundary::wall && type != FlowBoundary::moving_wall)
+          continue;
+        const unsigned int   i = face.cell[0];
+        const Tensor<1, dim> d = face.centroid - space.centroid[i];
+        const double alpha = mu * face.area_vector.norm_square() / (face.area_vector * d);
+        // Rigid rotation carries no stress, so the traction is that of the
+        // velocity relative to the wall's rigid rotation, which vanishes on
+        // the wall: take that rotation at the cell's centroid.
+        const Tensor<1, dim> w = walls.wall_velocity(face, t, space.centroid[i]);
+        Tensor<1, dim>       force;
+        for (unsigned int e = 0; e < dim; ++e)
+          force[e] = alpha * (velocity[e].local_element(i) - w[e]);
+        s.torque[face.boundary_id] += face.centroid[0] * force[1] - face.centroid[1] * force[0];
+      }
+    for (auto &[id, torque] : s.torque)
+      torque = Utilities::MPI::sum(torque, comm);
+
+    // Couette: u_θ = A r + B/r between the walls r = R1 (id 1) and R2 (id 0).
+    double       reference_speed = 0;
+    const double R1 = mesh_parameters.inner_radius, R2 = mesh_parameters.outer_radius;
+    if (parameters.gas.exact_solution == "couette")
+      {
+        auto omega_of_wall = [&](const types::boundary_id id, const bool on_rotor) {
+          const FlowBoundary type = boundary_type(id);
+          if (type == FlowBoundary::moving_wall)
+            return walls.moving_wall_omega(id, t);
+          if (type == FlowBoundary::wall && on_rotor)
+            return mesh_omega(t);
+          return 0.;
+        };
+        const bool   rotor_out = mesh_parameters.rotor_outside;
+        const double w1 = omega_of_wall(BoundaryIds::inner_wall, !rotor_out);
+        const double w2 = omega_of_wall(BoundaryIds::outer_wall, rotor_out);
+        double A = (w2 * R2 * R2 - w1 * R1 * R1) / (R2 * R2 - R1 * R1);
+        double B = (w1 - w2) * R1 * R1 * R2 * R2 / (R2 * R2 - R1 * R1);
+        // An outlet as the outer boundary: zero normal gradient of the
+        // velocity, u_θ'(R2) = A − B/R2² = 0.
+        if (boundary_type(BoundaryIds::outer_wall) == FlowBoundary::outlet)
+          {
+            B = w1 * R1 * R1 * R2 * R2 / (R1 * R1 + R2 * R2);
+            A = B / (R2 * R2);
+          }
+        reference_speed = std::max(std::abs(w1) * R1, std::abs(w2) * R2);
+        double e = 0, v = 0;
+        for (unsigned int i = 0; i < space.n_owned(); ++i)
+          {
+            const Point<dim> &x = space.centroid[i];
+            const double      r = std::hypot(x[0], x[1]);
+            const double u_theta = (-x[1] * velocity[0].local_element(i) +
+                                    x[0] * velocity[1].local_element(i)) / r;
+            e += space.volume[i] * std::pow(u_theta - (A * r + B / r), 2);
+            v += space.volume[i];
+          }
+        e = Utilities::MPI::sum(e, comm);
+        v = Utilities::MPI::sum(v, comm);
+        s.u_theta_error = std::sqrt(e / v) / std::max(reference_speed, 1e-300);
+        s.exact_torque  = 4 * numbers::PI * mu * std::abs(B) * (dim == 3 ? mesh_parameters.height : 1.);
+      }
+    if (reference_speed == 0)
+      reference_speed = std::max(std::abs(motion.omega(t)) * mesh_parameters.outer_radius, 1e-300);
+    // Steadiness in polar components (u_r, u_θ, rest): a rotor cell moving
+    // through a steady field sees its Cartesian components turn.
+    double change = 0;
+    auto   polar  = [&](const unsigned int i, const auto &component) {
+      const Point<dim> &x = space.centroid[i];
+      const double      r = std::max(std::hypot(x[0], x[1]), 1e-300);
+      Tensor<1, dim>    p;
+      p[0] = (x[0] * component(0) + x[1] * component(1)) / r;
+      p[1] = (-x[1] * component(0) + x[0] * component(1)) / r;
+      for (unsigned int d = 2; d < dim; ++d)
+        p[d] = component(d);
+      return p;
+    };
+    for (unsigned int i = 0; i < space.n_owned(); ++i)
+      {
+        const Tensor<1, dim> now =
+          polar(i, [&](const unsigned int d) { return velocity[d].local_element(i); });
+        Tensor<1, dim> before;
+        for (unsigned int d = 0; d < dim; ++d)
+          before[d] = u_previous[d * space.n_owned() + i];
+        change = std::max(change, (now - before).norm());
+      }
+    s.steadiness = dt > 0 ? Utilities::MPI::max(change, comm) / (dt * reference_speed) : 0;
+
+    double net = 0, gross = 0;
+    for (unsigned int f = 0; f < space.mortar_faces.size(); ++f)
+      if (space.mortar_faces[f].cell[0] < space.n_owned())
+        {
+          net += flux.mortar[f];
+          gross += std::abs(flux.mortar[f]);
+        }
+    net   = Utilities::MPI::sum(net, comm);
+    gross = Utilities::MPI::sum(gross, comm);
+    s.interface_net_flux = gross > 0 ? std::abs(net) / gross : 0;
+    s.max_divergence     = last_max_divergence;
+  }
+
+  template <int dim>
+  void
+  TwoFluidProblem<dim>::check_flow(const unsigned int step,
+                                   const double       t,
+                                   const double       reference_speed) const
+  {
+    // A speed far beyond every wall's (or a field that is not finite) means
+    // the run is diverging: say which field, where and when, and stop
+    // before anything of this step is written.
+    const double speed_scale =
+      std::max({std::abs(motion.omega(t)) * mesh_parameters.outer_radius, reference_speed, 1e-300});
+    double       worst = 0;
+    unsigned int where = 0;
+    std::string  field = "velocity";
+    for (unsigned int i = 0; i < space.n_owned(); ++i)
+      {
+        double u2 = 0;
+        for (unsigned int d = 0; d < dim; ++d)
+          u2 += std::pow(velocity[gas][d].local_element(i), 2);
+        const bool   finite_p = std::isfinite(pressure.local_element(i));
+        const double bad      = std::isfinite(u2) && finite_p ? std::sqrt(u2) / speed_scale :
+                                                                std::numeric_limits<double>::max();
+        if (bad > worst)
+          {
+            worst = bad;
+            where = i;
+            field = std::isfinite(u2) && !finite_p ? "pressure" : "velocity";
+          }
+      }
+    const double global_worst = Utilities::MPI::max(worst, comm);
+    if (global_worst <= 1e3)
+      return;
+    std::ostringstream what;
+    if (worst == global_worst)
+      what << "the " << field << " diverges at step " << step << ", t = " << t
+           << " s, in the cell at (" << space.centroid[where] << ") m of the "
+           << (space.on_rotor[where] ? "rotor" : "stator") << " (|U| = " << worst * speed_scale
+           << " m/s); the last good output is in " << parameters.gas.output_directory;
+    // The rank that saw it tells the others.
+    const unsigned int owner = Utilities::MPI::max(
+      worst == global_worst ? Utilities::MPI::this_mpi_process(comm) : 0u, comm);
+    AssertThrow(false, ExcMessage(Utilities::MPI::broadcast(comm, what.str(), owner)));
+  }
+
+  template <int dim>
+  void
+  TwoFluidProblem<dim>::write_flow_profile(const double t)
+  {
+    // Volume-weighted averages over rings of equal width between the
+    // smallest and largest radius of the domain.
+    const unsigned int n        = parameters.gas.profile_bins;
+    const auto        &velocity = this->velocity[gas];
+    const double r0 = mesh_parameters.type == "annulus" ? mesh_parameters.inner_radius : 0.;
+    const double r1 = mesh_parameters.outer_radius;
+    std::vector<double> volume(n, 0.), rm(n, 0.), ut(n, 0.), ur(n, 0.), p(n, 0.);
+    for (unsigned int i = 0; i < space.n_owned(); ++i)
+      {
+        const Point<dim> &x = space.centroid[i];
+        const double      r = std::hypot(x[0], x[1]);
+        const unsigned int k =
+          std::min<unsigned int>(n - 1, static_cast<unsigned int>((r - r0) / (r1 - r0) * n));
+        const double ux = velocity[0].local_element(i), uy = velocity[1].local_element(i);
+        const double v  = space.volume[i];
+        volume[k] += v;
+        rm[k] += v * r;
+        ut[k] += v * (-x[1] * ux + x[0] * uy) / std::max(r, 1e-300);
+        ur[k] += v * (x[0] * ux + x[1] * uy) / std::max(r, 1e-300);
+        p[k] += v * pressure.local_element(i);
+      }
+    for (auto *a : {&volume, &rm, &ut, &ur, &p})
+      Utilities::MPI::sum(*a, comm, *a);
+    std::vector<double> mean(n, 0.);
+    for (unsigned int k = 0; k < n; ++k)
+      mean[k] = volume[k] > 0 ? ut[k] / volume[k] : 0.;
+    flow.profiles.emplace_back(t, mean);
+    if (Utilities::MPI::this_mpi_process(comm) != 0)
+      return;
+    std::ostringstream name;
+    name << parameters.gas.output_directory << "/profile-t" << std::fixed << std::setprecision(3) << t
+         << ".csv";
+    std::ofstream out(name.str());
+    // r: the volume-weighted mean radius of the cells in the ring (cells
+    // may be larger than a ring, so its mid-radius would misplace them).
+    out << "r,u_theta,u_r,pressure,volume,ring_mid_radius\n" << std::setprecision(12);
+    for (unsigned int k = 0; k < n; ++k)
+      if (volume[k] > 0)
+        out << rm[k] / volume[k] << ',' << ut[k] / volume[k] << ',' << ur[k] / volume[k] << ','
+            << p[k] / volume[k] << ',' << volume[k] << ',' << r0 + (k + 0.5) * (r1 - r0) / n
+            << '\n';
   }
 
   template <int dim>
@@ -953,6 +1290,37 @@ namespace gyre
   TwoFluidProblem<dim>::write_output(const double t)
   {
     std::vector<CellField> fields;
+    if (!parameters.with_particles)
+      {
+        // The gas alone: velocity, pressure, u_θ and the vorticity.
+        std::array<std::vector<Tensor<1, dim>>, 2> grad;
+        for (unsigned int d = 0; d < 2; ++d)
+          {
+            operators.compute_gradients(velocity[gas][d], false);
+            grad[d] = operators.gradients();
+          }
+        const char *names[] = {"u_x", "u_y", "u_z"};
+        for (unsigned int d = 0; d < dim; ++d)
+          fields.emplace_back(names[d], [this, d](const unsigned int i) {
+            return velocity[gas][d].local_element(i);
+          });
+        fields.emplace_back("pressure",
+                            [this](const unsigned int i) { return pressure.local_element(i); });
+        fields.emplace_back("u_theta", [this](const unsigned int i) {
+          const Point<dim> &x = space.centroid[i];
+          return (-x[1] * velocity[gas][0].local_element(i) +
+                  x[0] * velocity[gas][1].local_element(i)) /
+                 std::max(std::hypot(x[0], x[1]), 1e-300);
+        });
+        fields.emplace_back("vorticity_z", [grad](const unsigned int i) {
+          return grad[1][i][0] - grad[0][i][1];
+        });
+        const std::string dir   = parameters.gas.output_directory + "/";
+        const auto        files = write_composite_vtu(space, fields, dir, output_count, t);
+        on_root_collectively(comm, [&]() { pvd.add(t, files, dir + "solution.pvd"); });
+        ++output_count;
+        return;
+      }
     fields.emplace_back("alpha_p", [this](const unsigned int i) { return alpha_p.local_element(i); });
     fields.emplace_back("pressure", [this](const unsigned int i) { return pressure.local_element(i); });
     fields.emplace_back("q2p", [this](const unsigned int i) { return q2p.local_element(i); });
@@ -1016,11 +1384,15 @@ namespace gyre
     for (auto &phase : eliminated)
       for (auto &v : phase)
         v.assign(space.n_local(), 0.);
-    for (unsigned int i = 0; i < space.n_local(); ++i)
-      {
-        alpha_p.local_element(i) = parameters.particles.initial_alpha;
-        q2p.local_element(i)     = 1.5 * parameters.particles.initial_temperature;
-      }
+    const bool particles = parameters.with_particles;
+    if (particles)
+      for (unsigned int i = 0; i < space.n_local(); ++i)
+        {
+          alpha_p.local_element(i) = parameters.particles.initial_alpha;
+          q2p.local_element(i)     = 1.5 * parameters.particles.initial_temperature;
+        }
+    else // no particle phase: any positive a_p decouples it (K = 0)
+      diagonal_per_volume[solid].assign(space.n_local(), 1.);
     alpha_p_old = alpha_p;
     q2p_old     = q2p;
     for (auto &f : flux)
@@ -1035,15 +1407,41 @@ namespace gyre
                     &particle_stiffness, &kinetic_stiffness, &friction_pressure})
       v->assign(n_local, 0.);
 
-    CsvMonitor monitor;
-    open_run_directory(comm, parameters.gas.output_directory, echo,
-                       {"step", "time", "dt", "binding", "particle_mass", "gas_mass",
-                        "min_alpha_p", "max_alpha_p", "max_q2p", "max_u_g", "max_u_p",
-                        "max_u_p_packed"},
-                       monitor);
-    pcout << "Gyre two-fluid (" << parameters.gas.method << "), " << dim
-          << "D: " << space.n_global() << " cells, " << Utilities::MPI::n_mpi_processes(comm)
-          << " rank(s)\n";
+    CsvMonitor               monitor;
+    std::vector<std::string> columns = {"step", "time", "dt", "binding", "particle_mass",
+                                        "gas_mass", "min_alpha_p", "max_alpha_p", "max_q2p",
+                                        "max_u_g", "max_u_p", "max_u_p_packed"};
+    if (!particles)
+      {
+        columns = {"step", "time", "dt", "binding", "max_divergence", "interface_net_flux",
+                   "steadiness"};
+        for (const auto &[id, type] : parameters.gas.boundaries)
+          if (type == FlowBoundary::wall || type == FlowBoundary::moving_wall)
+            columns.push_back("torque_" + std::to_string(id));
+        if (parameters.gas.exact_solution == "couette")
+          columns.push_back("u_theta_error");
+      }
+    open_run_directory(comm, parameters.gas.output_directory, echo, columns, monitor);
+    if (particles)
+      pcout << "Gyre two-fluid (" << parameters.gas.method << "), " << dim
+            << "D: " << space.n_global() << " cells, " << Utilities::MPI::n_mpi_processes(comm)
+            << " rank(s)\n";
+    else
+      pcout << "Gyre incompressible flow (" << parameters.gas.method << "), " << dim
+            << "D: " << mesh.stator.n_global_active_cells() << " stator + "
+            << mesh.rotor.n_global_active_cells() << " rotor cells, "
+            << Utilities::MPI::n_mpi_processes(comm) << " rank(s)\n";
+    flow = FlowSummary();
+    // The speed that says a flow run diverges, and the polar components of
+    // the gas velocity before each step (its steadiness).
+    double reference_speed = 0;
+    for (const FvFace<dim> &face : space.boundary_faces)
+      reference_speed = std::max(reference_speed,
+                                 std::abs(motion.max_abs_omega(0, parameters.gas.end_time)) *
+                                   std::hypot(face.centroid[0], face.centroid[1]));
+    reference_speed = Utilities::MPI::max(reference_speed, comm);
+    double              max_rotation_ratio = 0, dt_sum = 0;
+    std::vector<double> previous(dim * space.n_owned());
     if (parameters.gas.write_vtu)
       write_output(0.);
 
@@ -1069,6 +1467,22 @@ namespace gyre
         const double dt      = choose_time_step(t, binding);
         AssertThrow(dt > 0 && std::isfinite(dt),
                     ExcMessage("no positive time step at t = " + std::to_string(t) + " s"));
+        if (parameters.gas.method == "rotor-stator")
+          max_rotation_ratio =
+            std::max(max_rotation_ratio, motion.max_abs_omega(t, t + dt) * space.interface_radius() *
+                                           dt / space.min_interface_tangential_size());
+        if (!particles)
+          for (unsigned int i = 0; i < space.n_owned(); ++i)
+            {
+              const Point<dim> &x  = space.centroid[i];
+              const double      r  = std::max(std::hypot(x[0], x[1]), 1e-300);
+              const double      ux = velocity[gas][0].local_element(i),
+                           uy      = velocity[gas][1].local_element(i);
+              previous[i]                   = (x[0] * ux + x[1] * uy) / r;
+              previous[space.n_owned() + i] = (-x[1] * ux + x[0] * uy) / r;
+              for (unsigned int d = 2; d < dim; ++d)
+                previous[d * space.n_owned() + i] = velocity[gas][d].local_element(i);
+            }
         {
           TimerOutput::Scope scope(timer, "rotation + interface rebuild");
           const double theta_old = motion.angle();
@@ -1079,7 +1493,7 @@ namespace gyre
               step_rotation = theta - theta_old;
               // Fluxes of the faces that moved, from the cells' velocities
               // turned with the rotor.
-              for (unsigned int k = 0; k < 2; ++k)
+              for (unsigned int k = 0; k < (particles ? 2u : 1u); ++k)
                 {
                   auto face_flux = [&](const FvFace<dim> &face) {
                     const unsigned int l = face.cell[0], r = face.cell[1];
@@ -1109,22 +1523,26 @@ namespace gyre
         {
           TimerOutput::Scope scope(timer, "closures");
           evaluate_closures();
+          compute_force_gradients();
         }
         {
           TimerOutput::Scope scope(timer, "momentum prediction");
           predict(gas, t + dt, dt);
-          predict(solid, t + dt, dt);
+          if (particles)
+            predict(solid, t + dt, dt);
           eliminate_drag();
         }
         {
           TimerOutput::Scope scope(timer, "pressure");
           solve_pressure(t + dt, dt);
         }
+        if (particles)
         {
           TimerOutput::Scope scope(timer, "volume fraction");
           transport_alpha(t + dt, dt);
         }
         // α_p must be in [0, α_max) before the closures see it again.
+        if (particles)
         {
           double       lo = 1e300, hi = -1e300;
           unsigned int where = 0;
@@ -1149,6 +1567,7 @@ namespace gyre
             }
         }
         correct_velocities();
+        if (particles)
         {
           TimerOutput::Scope scope(timer, "agitation q2p");
           FaceFluxes rel;
@@ -1167,6 +1586,42 @@ namespace gyre
         t = motion.time();
         previous_dt = dt;
         ++step;
+        dt_sum += dt;
+        if (!particles)
+          {
+            measure_flow(t, dt, previous);
+            check_flow(step, t, reference_speed);
+            summary.dt_history.push_back({{t, dt, double(binding)}});
+            std::vector<double> row = {double(step), t, dt, double(binding), flow.max_divergence,
+                                       flow.interface_net_flux, flow.steadiness};
+            for (const auto &[id, torque] : flow.torque)
+              row.push_back(torque);
+            if (parameters.gas.exact_solution == "couette")
+              row.push_back(flow.u_theta_error);
+            monitor.row(row);
+            for (const double tp : parameters.gas.profile_times)
+              if (std::abs(t - tp) <= 1e-9 * std::max(1., tp))
+                write_flow_profile(t);
+            if (schedule.output_due(t, step))
+              {
+                TimerOutput::Scope scope(timer, "output");
+                write_output(t);
+              }
+            if (schedule.progress_due(t, step))
+              {
+                pcout << schedule.progress_line(step, t, dt,
+                                                binding == 0 ? "maximum" :
+                                                binding == 1 ? "cfl" :
+                                                binding == 2 ? "rotation" :
+                                                binding == 3 ? "profile" : "end")
+                      << std::setprecision(3) << "  div " << flow.max_divergence << "  steady "
+                      << flow.steadiness;
+                if (flow.u_theta_error >= 0)
+                  pcout << "  u_theta error " << flow.u_theta_error;
+                pcout << std::setprecision(6) << std::endl;
+              }
+            continue;
+          }
 
         // Monitor; stop on a field that is not finite or an α_p out of
         // [0, α_max).
@@ -1245,6 +1700,30 @@ namespace gyre
       }
     summary.n_steps = step;
     summary.time    = t;
+    if (!particles)
+      {
+        flow.n_steps            = step;
+        flow.time               = t;
+        flow.mean_dt            = step ? dt_sum / step : 0;
+        flow.n_cells            = space.n_global();
+        flow.max_rotation_ratio = max_rotation_ratio;
+        flow.amg_builds         = pressure_amg.builds();
+        pcout << "pressure: " << std::setprecision(3)
+              << (step ? double(pressure_iterations) / step : 0.) << " CG iterations per step, "
+              << pressure_amg.builds() << " AMG builds; momentum: "
+              << (step ? double(momentum_iterations[gas]) / (dim * step) : 0.)
+              << std::setprecision(6) << " GMRES iterations per component and step\n";
+        for (const auto &[id, torque] : flow.torque)
+          pcout << "torque on boundary " << id << ": " << torque << " N m"
+                << (dim == 2 ? "/m" : "")
+                << (flow.exact_torque > 0 ?
+                      " (exact " + std::to_string(flow.exact_torque) + ", relative error " +
+                        std::to_string(std::abs(std::abs(torque) - flow.exact_torque) /
+                                       flow.exact_torque) + ")" :
+                      std::string())
+                << "\n";
+        return summary;
+      }
     pcout << "q2p: " << std::setprecision(3) << (step ? double(agitation_iterations) / step : 0.)
           << " Newton iterations per step, "
           << (agitation_iterations ? double(agitation_linear) / agitation_iterations : 0.)

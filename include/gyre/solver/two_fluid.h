@@ -42,7 +42,7 @@
 #include <gyre/mesh/rotor_motion.h>
 #include <gyre/physics/particle_parameters.h>
 #include <gyre/solver/granular_temperature.h>
-#include <gyre/solver/incompressible_flow.h>
+#include <gyre/solver/flow_parameters.h>
 
 #include <array>
 #include <functional>
@@ -63,6 +63,10 @@ namespace gyre
     unsigned int       preconditioner_reuse = 10;
     /// Fill level of the momentum ILUs (Two-fluid/Momentum ILU fill).
     unsigned int       momentum_ilu_fill = 1;
+    /// false: the gas alone (volume fraction 1, no particle equations):
+    /// the incompressible flow of Case = incompressible-flow, with its
+    /// measures (FlowSummary) and outlets.
+    bool               with_particles = true;
 
     /// Declares subsection Two-fluid only.
     static void
@@ -98,6 +102,14 @@ namespace gyre
 
     TwoFluidSummary
     run(const ParameterHandler *echo = nullptr);
+
+    /// The flow measures of the last step (without particles: valid after
+    /// run()).
+    const FlowSummary &
+    flow_summary() const
+    {
+      return flow;
+    }
 
     /// The fields, for tests (valid after run()).
     const DistributedVector &
@@ -148,6 +160,13 @@ namespace gyre
     face_coefficients(const unsigned int l, const unsigned int r) const;
     void
     eliminate_drag();
+    /// Cell gradients of p and Π at t_n (pressure_gradient, …).
+    void
+    compute_force_gradients();
+    /// Phase k's force per volume in cell i as cells see it at t_n:
+    /// ρ_k α_k g − α_k ∇p [− ∇Π for the particles].
+    Tensor<1, dim>
+    cell_force(const unsigned int k, const unsigned int i) const;
     void
     solve_pressure(const double t, const double dt);
     void
@@ -156,6 +175,17 @@ namespace gyre
     correct_velocities();
     void
     write_output(const double t);
+    /// Without particles: torques, the Couette error, steadiness, the
+    /// interface's net flux (u_previous: polar components before the step).
+    void
+    measure_flow(const double t, const double dt, const std::vector<double> &u_previous);
+    /// Without particles: stop on a speed far beyond every wall's or a
+    /// field that is not finite, naming the field, the cell and the time.
+    void
+    check_flow(const unsigned int step, const double t, const double reference_speed) const;
+    /// Without particles: ring averages of u_θ, u_r and p.
+    void
+    write_flow_profile(const double t);
     /// Stop the run with a message naming the step's α_p range and the
     /// cell of its largest value (lo, global_hi over all ranks; hi, where
     /// this rank's own).
@@ -212,6 +242,8 @@ namespace gyre
     /// the partially eliminated velocities Ū_k (see eliminate_drag());
     /// drag K, particle viscosity, Π, ∂Π/∂α_p.
     std::array<std::vector<double>, 2> diagonal_per_volume;
+    /// Least-squares cell gradients of p and Π at t_n (local cells).
+    std::vector<Tensor<1, dim>> pressure_gradient, particle_pressure_gradient;
     std::array<std::array<std::vector<double>, dim>, 2> eliminated;
     std::vector<double> drag_coefficient, inverse_tau, particle_viscosity, particle_bulk_viscosity,
       particle_pressure,
@@ -230,6 +262,9 @@ namespace gyre
     Reconstruction                 reconstruction;
     unsigned int                   output_count  = 0;
     PvdWriter                      pvd;
+    FlowSummary                    flow;
+    /// Largest |Σ_f φ_f| of a cell after the correction over the largest Σ_f |φ_f|.
+    double                         last_max_divergence = 0;
   };
 } // namespace gyre
 

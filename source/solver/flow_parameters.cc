@@ -1,0 +1,146 @@
+#include <deal.II/base/utilities.h>
+
+#include <gyre/solver/flow_parameters.h>
+
+namespace gyre
+{
+  namespace
+  {
+    FlowBoundary
+    boundary_from_name(const std::string &name)
+    {
+      if (name == "wall")
+        return FlowBoundary::wall;
+      if (name == "moving-wall")
+        return FlowBoundary::moving_wall;
+      if (name == "symmetry")
+        return FlowBoundary::symmetry;
+      if (name == "outlet")
+        return FlowBoundary::outlet;
+      AssertThrow(false,
+                  ExcMessage("unknown boundary type '" + name +
+                             "' in Flow/Boundary conditions: use wall, moving-wall, "
+                             "symmetry or outlet"));
+      return FlowBoundary::wall;
+    }
+
+  } // namespace
+
+  void
+  FlowParameters::declare(ParameterHandler &prm)
+  {
+    prm.enter_subsection("Flow");
+    prm.declare_entry("Rotation method",
+                      "rotor-stator",
+                      Patterns::Selection("rotor-stator|sliding-wall"),
+                      "rotor-stator: the rotor mesh turns at the rotor's angular "
+                      "velocity and its walls with it. sliding-wall: no mesh "
+                      "moves; boundaries of type moving-wall have the tangential "
+                      "velocity ω e_z × x. (The rotating frame comes later.)");
+    prm.declare_entry("Density", "1.2", Patterns::Double(0), "ρ [kg/m³].");
+    prm.declare_entry("Viscosity", "1.85e-5", Patterns::Double(0), "μ [Pa s].");
+    prm.declare_entry("Boundary conditions",
+                      "0: wall, 1: wall, 2: wall, 3: wall",
+                      Patterns::Map(Patterns::Integer(0, 255),
+                                    Patterns::Selection("wall|moving-wall|symmetry|outlet")),
+                      "Type of each boundary id: wall (no slip relative to the part "
+                      "it belongs to), moving-wall (tangential velocity ω e_z × x "
+                      "with the rotor's ω: the sliding wall), symmetry, outlet "
+                      "(pressure 0). Built-in meshes: 0 outer wall, 1 inner wall, "
+                      "2 bottom, 3 top.");
+    prm.declare_entry("Wall velocities",
+                      "",
+                      Patterns::Map(Patterns::Integer(0, 255),
+                                    Patterns::List(Patterns::Double(), 2, 3, " ")),
+                      "A translation velocity added to the walls of these boundary "
+                      "ids, as 'id: ux uy[ uz]' pairs separated by commas, e.g. "
+                      "'2: -0.1 0, 3: 0.1 0' (bottom and top of a box moving in "
+                      "opposite directions: plane shear). Only for wall and "
+                      "moving-wall ids, and tangential to every face of the id.");
+    prm.declare_entry("Wall angular velocities",
+                      "",
+                      Patterns::Map(Patterns::Integer(0, 255), Patterns::Double()),
+                      "ω [rad/s] of the moving-wall ids listed, as 'id: ω' pairs, "
+                      "e.g. '1: -0.1, 0: 0.1' (the walls of an annulus turning in "
+                      "opposite directions); a moving-wall id not listed turns "
+                      "with the rotor's Angular velocity.");
+    prm.declare_entry("Reconstruction",
+                      "solu",
+                      Patterns::Selection("first-order|solu|solu-limited"),
+                      "Face values of the velocity in the convective flux.");
+    prm.declare_entry("Pressure tolerance",
+                      "1e-12",
+                      Patterns::Double(0),
+                      "Relative residual of the pressure solve (CG + AMG): the "
+                      "discrete divergence of every cell is below it.");
+    prm.declare_entry("Profile times",
+                      "",
+                      Patterns::List(Patterns::Double(0)),
+                      "Times [s] at which angle-averaged radial profiles (u_θ, u_r, "
+                      "pressure) are written to profile-t<time>.csv; the time step "
+                      "is shortened to land on them.");
+    prm.declare_entry("Profile bins",
+                      "40",
+                      Patterns::Integer(1),
+                      "Rings of equal width between the smallest and largest radius "
+                      "over which the profiles average.");
+    prm.declare_entry("Exact solution",
+                      "none",
+                      Patterns::Selection("none|couette"),
+                      "couette: report the error of u_θ against A r + B/r between "
+                      "the annulus walls, and the exact wall torque 4πμB.");
+    prm.leave_subsection();
+  }
+
+  void
+  FlowParameters::parse(ParameterHandler &prm)
+  {
+    RunParameters::parse(prm);
+    prm.enter_subsection("Flow");
+    method         = prm.get("Rotation method");
+    density        = prm.get_double("Density");
+    viscosity      = prm.get_double("Viscosity");
+    reconstruction = prm.get("Reconstruction");
+    pressure_tolerance = prm.get_double("Pressure tolerance");
+    exact_solution     = prm.get("Exact solution");
+    profile_times      = Utilities::string_to_double(
+      Utilities::split_string_list(prm.get("Profile times"), ','));
+    profile_bins = prm.get_integer("Profile bins");
+    boundaries.clear();
+    for (const std::string &pair : Utilities::split_string_list(prm.get("Boundary conditions"), ','))
+      {
+        const auto parts = Utilities::split_string_list(pair, ':');
+        boundaries[Utilities::string_to_int(parts[0])] = boundary_from_name(parts[1]);
+      }
+    wall_angular_velocities.clear();
+    for (const std::string &pair :
+         Utilities::split_string_list(prm.get("Wall angular velocities"), ','))
+      {
+        const auto parts = Utilities::split_string_list(pair, ':');
+        const int  id    = Utilities::string_to_int(parts[0]);
+        const auto it    = boundaries.find(id);
+        AssertThrow(it != boundaries.end() && it->second == FlowBoundary::moving_wall,
+                    ExcMessage("Flow/Wall angular velocities gives an angular velocity to "
+                               "boundary id " + std::to_string(id) +
+                               ", which is not a moving-wall in Flow/Boundary conditions"));
+        wall_angular_velocities[id] = Utilities::string_to_double(parts[1]);
+      }
+    wall_velocities.clear();
+    for (const std::string &pair : Utilities::split_string_list(prm.get("Wall velocities"), ','))
+      {
+        const auto parts = Utilities::split_string_list(pair, ':');
+        const int  id    = Utilities::string_to_int(parts[0]);
+        const auto it    = boundaries.find(id);
+        AssertThrow(it != boundaries.end() &&
+                      (it->second == FlowBoundary::wall || it->second == FlowBoundary::moving_wall),
+                    ExcMessage("Flow/Wall velocities gives a velocity to boundary id " +
+                               std::to_string(id) +
+                               ", which is not a wall or moving-wall in Flow/Boundary conditions"));
+        wall_velocities[id] = Utilities::string_to_double(Utilities::split_string_list(parts[1], ' '));
+      }
+    prm.leave_subsection();
+    AssertThrow(density > 0 && viscosity > 0,
+                ExcMessage("Flow/Density and Flow/Viscosity must be positive"));
+  }
+
+} // namespace gyre
