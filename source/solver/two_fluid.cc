@@ -1566,7 +1566,10 @@ namespace gyre
                          parameters.gas.output_directory);
             }
         }
-        correct_velocities();
+        {
+          TimerOutput::Scope scope(timer, "velocity correction");
+          correct_velocities();
+        }
         if (particles)
         {
           TimerOutput::Scope scope(timer, "agitation q2p");
@@ -1714,14 +1717,14 @@ namespace gyre
               << (step ? double(momentum_iterations[gas]) / (dim * step) : 0.)
               << std::setprecision(6) << " GMRES iterations per component and step\n";
         for (const auto &[id, torque] : flow.torque)
-          pcout << "torque on boundary " << id << ": " << torque << " N m"
-                << (dim == 2 ? "/m" : "")
-                << (flow.exact_torque > 0 ?
-                      " (exact " + std::to_string(flow.exact_torque) + ", relative error " +
-                        std::to_string(std::abs(std::abs(torque) - flow.exact_torque) /
-                                       flow.exact_torque) + ")" :
-                      std::string())
-                << "\n";
+          {
+            pcout << "torque on boundary " << id << ": " << torque << " N m"
+                  << (dim == 2 ? "/m" : "");
+            if (flow.exact_torque > 0)
+              pcout << " (exact " << flow.exact_torque << ", relative error "
+                    << std::abs(std::abs(torque) - flow.exact_torque) / flow.exact_torque << ")";
+            pcout << "\n";
+          }
         return summary;
       }
     pcout << "q2p: " << std::setprecision(3) << (step ? double(agitation_iterations) / step : 0.)
