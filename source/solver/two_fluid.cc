@@ -603,6 +603,84 @@ namespace gyre
   }
 
   template <int dim>
+  void
+  TwoFluidProblem<dim>::refresh_moved_fluxes()
+  {
+    // The rotor turned by step_rotation. Its interior faces turned with
+    // their cells, and so did the cells' velocities (a flow steady in
+    // either frame carries its velocity with the turning cell): U·S is the
+    // same through them, and their fluxes are kept as they are. The mortar
+    // faces are new: their fluxes are those the correction would give them
+    // with the current fields, the interpolated velocity (each rotor cell's
+    // turned with it) with the momentum interpolation's pressure part
+    //   φ_k = U_k,f·S + c_k,f [∇p_f·S − (a Δp + ∇p_f·k)]
+    //             + π_k,f [∇Π_f·S − (∂Π/∂α a Δα + ∇Π_f·k)],
+    // with the coefficients of the last step. (Plain interpolation, and
+    // rotor faces re-evaluated by it, doubled the air Couette flow's error
+    // by rotor/stator against the sliding wall.)
+    const bool rhie_chow = !diagonal_per_volume[gas].empty();
+    std::vector<Tensor<1, dim>> grad_p, grad_pi;
+    if (rhie_chow)
+      {
+        operators.compute_gradients(pressure, false);
+        grad_p = operators.gradients();
+        if (parameters.with_particles)
+          {
+            DistributedVector pi(space.get_partitioner());
+            for (unsigned int i = 0; i < space.n_owned(); ++i)
+              pi.local_element(i) = particle_pressure[i];
+            pi.update_ghost_values();
+            operators.compute_gradients(pi, false);
+            grad_pi = operators.gradients();
+          }
+        else
+          grad_pi.assign(space.n_local(), Tensor<1, dim>());
+      }
+    const unsigned int n_phases = parameters.with_particles ? 2 : 1;
+    for (unsigned int k = 0; k < n_phases; ++k)
+      {
+        flux[k].mortar.resize(space.mortar_faces.size());
+        for (unsigned int f = 0; f < space.mortar_faces.size(); ++f)
+          {
+            const FvFace<dim> &face = space.mortar_faces[f];
+            const unsigned int l = face.cell[0], r = face.cell[1];
+            const double       dl = (face.centroid - space.centroid[l]).norm();
+            const double       dr = (face.centroid - space.centroid[r]).norm();
+            const double       wl = dr / (dl + dr);
+            Tensor<1, dim>     u;
+            for (const unsigned int c : {l, r})
+              {
+                Tensor<1, dim> uc;
+                for (unsigned int d = 0; d < dim; ++d)
+                  uc[d] = velocity[k][d].local_element(c);
+                if (space.on_rotor[c])
+                  uc = RotorMotion::rotate<dim>(uc, step_rotation);
+                u += (c == l ? wl : 1 - wl) * uc;
+              }
+            double phi = u * face.area_vector;
+            if (rhie_chow)
+              {
+                const FaceCoefficients fc = face_coefficients(l, r);
+                const double           a  = two_point(face, space.centroid[l], space.centroid[r]);
+                const Tensor<1, dim>   kvec =
+                  face.area_vector - a * (space.centroid[r] - space.centroid[l]);
+                const Tensor<1, dim> gp  = wl * grad_p[l] + (1 - wl) * grad_p[r];
+                const Tensor<1, dim> gpi = wl * grad_pi[l] + (1 - wl) * grad_pi[r];
+                phi += fc.pressure[k] *
+                       (gp * face.area_vector -
+                        (a * (pressure.local_element(r) - pressure.local_element(l)) +
+                         0.5 * (grad_p[l] + grad_p[r]) * kvec));
+                phi += fc.particle_pressure[k] *
+                       (gpi * face.area_vector -
+                        (fc.stiffness * a * (alpha_p.local_element(r) - alpha_p.local_element(l)) +
+                         0.5 * (grad_pi[l] + grad_pi[r]) * kvec));
+              }
+            flux[k].mortar[f] = phi;
+          }
+      }
+  }
+
+  template <int dim>
   Tensor<1, dim>
   TwoFluidProblem<dim>::cell_force(const unsigned int k, const unsigned int i) const
   {
@@ -1491,33 +1569,7 @@ namespace gyre
             {
               space.set_rotor_angle(theta);
               step_rotation = theta - theta_old;
-              // Fluxes of the faces that moved, from the cells' velocities
-              // turned with the rotor.
-              for (unsigned int k = 0; k < (particles ? 2u : 1u); ++k)
-                {
-                  auto face_flux = [&](const FvFace<dim> &face) {
-                    const unsigned int l = face.cell[0], r = face.cell[1];
-                    const double dl = (face.centroid - space.centroid[l]).norm();
-                    const double dr = (face.centroid - space.centroid[r]).norm();
-                    Tensor<1, dim> u;
-                    for (const unsigned int c : {l, r})
-                      {
-                        Tensor<1, dim> uc;
-                        for (unsigned int d = 0; d < dim; ++d)
-                          uc[d] = velocity[k][d].local_element(c);
-                        if (space.on_rotor[c])
-                          uc = RotorMotion::rotate<dim>(uc, step_rotation);
-                        u += (c == l ? dr : dl) / (dl + dr) * uc;
-                      }
-                    return u * face.area_vector;
-                  };
-                  for (unsigned int f = 0; f < space.interior_faces.size(); ++f)
-                    if (space.interior_faces[f].on_rotor)
-                      flux[k].interior[f] = face_flux(space.interior_faces[f]);
-                  flux[k].mortar.resize(space.mortar_faces.size());
-                  for (unsigned int f = 0; f < space.mortar_faces.size(); ++f)
-                    flux[k].mortar[f] = face_flux(space.mortar_faces[f]);
-                }
+              refresh_moved_fluxes();
             }
         }
         {
@@ -1590,6 +1642,7 @@ namespace gyre
         previous_dt = dt;
         ++step;
         dt_sum += dt;
+        std::ostringstream progress; // the progress line's tail
         if (!particles)
           {
             measure_flow(t, dt, previous);
@@ -1602,90 +1655,85 @@ namespace gyre
             if (parameters.gas.exact_solution == "couette")
               row.push_back(flow.u_theta_error);
             monitor.row(row);
-            for (const double tp : parameters.gas.profile_times)
-              if (std::abs(t - tp) <= 1e-9 * std::max(1., tp))
-                write_flow_profile(t);
-            if (schedule.output_due(t, step))
-              {
-                TimerOutput::Scope scope(timer, "output");
-                write_output(t);
-              }
             if (schedule.progress_due(t, step))
               {
-                pcout << schedule.progress_line(step, t, dt,
-                                                binding == 0 ? "maximum" :
-                                                binding == 1 ? "cfl" :
-                                                binding == 2 ? "rotation" :
-                                                binding == 3 ? "profile" : "end")
-                      << std::setprecision(3) << "  div " << flow.max_divergence << "  steady "
-                      << flow.steadiness;
+                progress << std::setprecision(3) << "  div " << flow.max_divergence
+                         << "  steady " << flow.steadiness;
                 if (flow.u_theta_error >= 0)
-                  pcout << "  u_theta error " << flow.u_theta_error;
-                pcout << std::setprecision(6) << std::endl;
+                  progress << "  u_theta error " << flow.u_theta_error;
               }
-            continue;
           }
-
-        // Monitor; stop on a field that is not finite or an α_p out of
-        // [0, α_max).
-        const auto [mp, mg] = masses();
-        double lo = 1e300, hi = -1e300, qmax = 0, qmin = 1e300, umax[2] = {0, 0}, upacked = 0;
-        unsigned int where = 0;
-        bool         finite = true;
-        for (unsigned int i = 0; i < space.n_owned(); ++i)
+        else
           {
-            const double a = alpha_p.local_element(i);
-            if (a > hi)
-              where = i;
-            lo   = std::min(lo, a);
-            hi   = std::max(hi, a);
-            qmax = std::max(qmax, q2p.local_element(i));
-            qmin = std::min(qmin, q2p.local_element(i));
-            for (unsigned int k = 0; k < 2; ++k)
+            // Monitor; stop on a field that is not finite or an α_p out of
+            // [0, α_max).
+            const auto [mp, mg] = masses();
+            double lo = 1e300, hi = -1e300, qmax = 0, qmin = 1e300, umax[2] = {0, 0}, upacked = 0;
+            unsigned int where = 0;
+            bool         finite = true;
+            for (unsigned int i = 0; i < space.n_owned(); ++i)
               {
-                double u2 = 0;
-                for (unsigned int d = 0; d < dim; ++d)
-                  u2 += std::pow(velocity[k][d].local_element(i), 2);
-                finite &= std::isfinite(u2);
-                umax[k] = std::max(umax[k], std::sqrt(u2));
-                if (k == solid && a >= parameters.particles.alpha_min)
-                  upacked = std::max(upacked, std::sqrt(u2));
+                const double a = alpha_p.local_element(i);
+                if (a > hi)
+                  where = i;
+                lo   = std::min(lo, a);
+                hi   = std::max(hi, a);
+                qmax = std::max(qmax, q2p.local_element(i));
+                qmin = std::min(qmin, q2p.local_element(i));
+                for (unsigned int k = 0; k < 2; ++k)
+                  {
+                    double u2 = 0;
+                    for (unsigned int d = 0; d < dim; ++d)
+                      u2 += std::pow(velocity[k][d].local_element(i), 2);
+                    finite &= std::isfinite(u2);
+                    umax[k] = std::max(umax[k], std::sqrt(u2));
+                    if (k == solid && a >= parameters.particles.alpha_min)
+                      upacked = std::max(upacked, std::sqrt(u2));
+                  }
+                finite &= std::isfinite(a) && std::isfinite(q2p.local_element(i)) &&
+                          std::isfinite(pressure.local_element(i));
               }
-            finite &= std::isfinite(a) && std::isfinite(q2p.local_element(i)) &&
-                      std::isfinite(pressure.local_element(i));
+            const double global_hi = Utilities::MPI::max(hi, comm);
+            lo      = Utilities::MPI::min(lo, comm);
+            qmax    = Utilities::MPI::max(qmax, comm);
+            qmin    = Utilities::MPI::min(qmin, comm);
+            umax[0] = Utilities::MPI::max(umax[0], comm);
+            umax[1] = Utilities::MPI::max(umax[1], comm);
+            upacked = Utilities::MPI::max(upacked, comm);
+            finite  = !Utilities::MPI::logical_or(!finite, comm);
+            summary.particle_mass_change =
+              std::max(summary.particle_mass_change, std::abs(mp - mp0) / mp0);
+            summary.gas_mass_change = std::max(summary.gas_mass_change, std::abs(mg - mg0) / mg0);
+            summary.min_alpha = std::min(summary.min_alpha, lo);
+            summary.max_alpha = std::max(summary.max_alpha, global_hi);
+            summary.dt_history.push_back({{t, dt, double(binding)}});
+            monitor.row({double(step), t, dt, double(binding), mp, mg, lo, global_hi, qmax, umax[0],
+                         umax[1], upacked});
+            if (!finite || global_hi >= parameters.particles.alpha_max || lo < -1e-10)
+              {
+                std::ostringstream head;
+                head << (finite ? "the particle volume fraction left [0, α_max)" :
+                                  "a field is not finite")
+                     << " at step " << step << ", t = " << t << " s";
+                stop_run(head.str(), lo, hi, global_hi, where,
+                         "the last good output is in " + parameters.gas.output_directory);
+              }
+            summary.max_speed        = std::max(umax[0], umax[1]);
+            summary.max_packed_speed = upacked;
+            summary.max_q2p   = qmax;
+            summary.min_q2p   = qmin;
+            if (schedule.progress_due(t, step))
+              progress << std::setprecision(4) << "  alpha_p [" << lo << ", " << global_hi
+                       << "]  max q2p " << qmax << "  max |U_p| " << umax[1];
           }
-        const double global_hi = Utilities::MPI::max(hi, comm);
-        lo      = Utilities::MPI::min(lo, comm);
-        qmax    = Utilities::MPI::max(qmax, comm);
-        qmin    = Utilities::MPI::min(qmin, comm);
-        umax[0] = Utilities::MPI::max(umax[0], comm);
-        umax[1] = Utilities::MPI::max(umax[1], comm);
-        upacked = Utilities::MPI::max(upacked, comm);
-        finite  = !Utilities::MPI::logical_or(!finite, comm);
-        summary.particle_mass_change =
-          std::max(summary.particle_mass_change, std::abs(mp - mp0) / mp0);
-        summary.gas_mass_change = std::max(summary.gas_mass_change, std::abs(mg - mg0) / mg0);
-        summary.min_alpha = std::min(summary.min_alpha, lo);
-        summary.max_alpha = std::max(summary.max_alpha, global_hi);
-        summary.dt_history.push_back({{t, dt, double(binding)}});
-        monitor.row({double(step), t, dt, double(binding), mp, mg, lo, global_hi, qmax, umax[0],
-                     umax[1], upacked});
-        if (!finite || global_hi >= parameters.particles.alpha_max || lo < -1e-10)
-          {
-            std::ostringstream head;
-            head << (finite ? "the particle volume fraction left [0, α_max)" :
-                              "a field is not finite")
-                 << " at step " << step << ", t = " << t << " s";
-            stop_run(head.str(), lo, hi, global_hi, where,
-                     "the last good output is in " + parameters.gas.output_directory);
-          }
-        summary.max_speed        = std::max(umax[0], umax[1]);
-        summary.max_packed_speed = upacked;
-        summary.max_q2p   = qmax;
-        summary.min_q2p   = qmin;
         for (const double tp : parameters.gas.profile_times)
           if (std::abs(t - tp) <= 1e-9 * std::max(1., tp))
-            write_profile(t);
+            {
+              if (particles)
+                write_profile(t);
+              else
+                write_flow_profile(t);
+            }
         if (schedule.output_due(t, step))
           {
             TimerOutput::Scope scope(timer, "output");
@@ -1697,9 +1745,7 @@ namespace gyre
                                           binding == 1 ? "cfl" :
                                           binding == 2 ? "rotation" :
                                           binding == 3 ? "profile" : "end")
-                << std::setprecision(4) << "  alpha_p [" << lo << ", " << global_hi
-                << "]  max q2p " << qmax << "  max |U_p| " << umax[1] << std::setprecision(6)
-                << std::endl;
+                << progress.str() << std::endl;
       }
     summary.n_steps = step;
     summary.time    = t;

@@ -160,6 +160,10 @@ namespace gyre
     face_coefficients(const unsigned int l, const unsigned int r) const;
     void
     eliminate_drag();
+    /// The fluxes of the mortar faces after the rotor turned (its
+    /// interior faces keep theirs).
+    void
+    refresh_moved_fluxes();
     /// Cell gradients of p and Π at t_n (pressure_gradient, …).
     void
     compute_force_gradients();
