@@ -625,14 +625,7 @@ namespace gyre
         operators.compute_gradients(pressure, false);
         grad_p = operators.gradients();
         if (parameters.with_particles)
-          {
-            DistributedVector pi(space.get_partitioner());
-            for (unsigned int i = 0; i < space.n_owned(); ++i)
-              pi.local_element(i) = particle_pressure[i];
-            pi.update_ghost_values();
-            operators.compute_gradients(pi, false);
-            grad_pi = operators.gradients();
-          }
+          grad_pi = particle_pressure_gradient_now();
         else
           grad_pi.assign(space.n_local(), Tensor<1, dim>());
       }
@@ -704,12 +697,19 @@ namespace gyre
         particle_pressure_gradient.assign(space.n_local(), Tensor<1, dim>());
         return;
       }
+    particle_pressure_gradient = particle_pressure_gradient_now();
+  }
+
+  template <int dim>
+  std::vector<Tensor<1, dim>>
+  TwoFluidProblem<dim>::particle_pressure_gradient_now()
+  {
     DistributedVector pi(space.get_partitioner());
     for (unsigned int i = 0; i < space.n_owned(); ++i)
       pi.local_element(i) = particle_pressure[i];
     pi.update_ghost_values();
     operators.compute_gradients(pi, false);
-    particle_pressure_gradient = operators.gradients();
+    return operators.gradients();
   }
 
   template <int dim>

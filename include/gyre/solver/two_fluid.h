@@ -164,6 +164,9 @@ namespace gyre
     /// interior faces keep theirs).
     void
     refresh_moved_fluxes();
+    /// The least-squares cell gradient of the current Π (particle_pressure).
+    std::vector<Tensor<1, dim>>
+    particle_pressure_gradient_now();
     /// Cell gradients of p and Π at t_n (pressure_gradient, …).
     void
     compute_force_gradients();
