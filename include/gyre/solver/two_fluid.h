@@ -7,17 +7,21 @@
  *
  * One step:
  *  1. Δt from the CFL limit on both phases and the rotation limit; the
- *     rotor is turned and the fluxes through the faces that moved are
- *     re-evaluated there.
+ *     rotor is turned: its own faces keep their fluxes, the new mortar
+ *     faces get the interpolated velocity with the momentum
+ *     interpolation's pressure part (refresh_moved_fluxes()).
  *  2. Closures at t_n: drag K = α_p ρ_p/τ^F, μ_p, the particle pressure
  *     Π = P_p + p_c and its stiffness ∂Π/∂α_p, the friction viscosity.
- *  3. Prediction of each phase's velocity Ũ_k without pressure, gravity or
- *     particle pressure (implicit convection of the mesh-relative mass
- *     flux, viscous stress, drag on the own velocity; the other phase's
- *     velocity of t_n in the drag).
- *  4. Face fluxes φ_k = Ũ_k,f·S + r_k,f (ρ_k α_k g·S − α_k ∇p·S
- *     [− ∂Π/∂α ∇α_p·S for the particles]), r_k = V/A_k with A_k the
- *     diagonal of phase k's matrix; the pressure equation is volumetric
+ *  3. Prediction of each phase's velocity Ũ_k (implicit convection of the
+ *     mesh-relative mass flux, viscous stress, drag on the own velocity;
+ *     the other phase's velocity of t_n in the drag). The gas predicts with
+ *     its forces of t_n (ρ_g α_g g − α_g ∇p, cell gradients), the particles
+ *     without forces. The drag's partial elimination then gives force-free
+ *     velocities Ū_k (the gas's response to its forces taken off again).
+ *  4. Face fluxes φ_k = Ū_k,f·S + r_k,f (ρ_k α_k g·S − α_k ∇p·S
+ *     [− ∂Π/∂α ∇α_p·S for the particles]), r_k = 1/a_k with a_k = a0 ρ_g
+ *     α_g/Δt + K for the gas and the whole diagonal of its matrix per
+ *     volume for the particles; the pressure equation is volumetric
  *     continuity Σ_k α_k,f φ_k = 0 (CG + AMG).
  *  5. α_p transport with the corrected particle flux, the particle-pressure
  *     part of that flux made implicit: as α_p → α_max its stiffness grows
@@ -25,8 +29,12 @@
  *     below α_max. The particle mass fluxes are antisymmetric per face:
  *     particle mass is conserved to solver tolerance, and α_g = 1 − α_p
  *     conserves the gas in a closed domain.
- *  6. Cell velocities U_k = Ũ_k + r_k (ρ_k α_k g − α_k ∇p − ∇Π), then q2p
- *     (GranularTemperature).
+ *  6. Cell velocities U_k = Ū_k plus the vector that best fits the faces'
+ *     force fluxes φ_k − Ū_k,f·S, then q2p (GranularTemperature).
+ *
+ * Without particles (TwoFluidParameters::with_particles = false) the same
+ * step runs for the gas alone at volume fraction 1: the incompressible
+ * flow of IncompressibleFlowProblem.
  */
 #ifndef gyre_solver_two_fluid_h
 #define gyre_solver_two_fluid_h
@@ -245,7 +253,9 @@ namespace gyre
     std::array<std::array<DistributedVector, dim>, 2> velocity_old; ///< U_k^{n−1} (BDF2)
     std::array<std::array<DistributedVector, dim>, 2> predicted; ///< Ũ_k
     std::array<FaceFluxes, 2>                         flux;      ///< absolute U_k·S
-    /// Per local cell: a_k, the diagonal of phase k's matrix per volume;
+    /// Per local cell: a_k of the pressure–velocity coupling (the gas: time
+    /// and drag parts of its diagonal; the particles: the whole diagonal of
+    /// their matrix per volume);
     /// the partially eliminated velocities Ū_k (see eliminate_drag());
     /// drag K, particle viscosity, Π, ∂Π/∂α_p.
     std::array<std::vector<double>, 2> diagonal_per_volume;
