@@ -5,6 +5,10 @@
 #include <gyre/solver/incompressible_flow.h>
 
 #include <cmath>
+#include <fstream>
+#include <iterator>
+#include <regex>
+#include <sstream>
 #include <iomanip>
 #include <iostream>
 
@@ -259,4 +263,119 @@ TEST(Couette, outlet_as_outer_boundary_gives_the_zero_gradient_solution)
     }
   EXPECT_GE(std::log2(runs[0].u_theta_error / runs[1].u_theta_error), 1.8);
   EXPECT_LE(torque_error(runs[1], BoundaryIds::inner_wall), 0.01);
+}
+
+TEST(Couette, a_diverging_run_stops_with_where_and_when_and_keeps_its_last_good_output)
+{
+  // A run whose gas speed passes the divergence bound must stop, naming the
+  // field, step, time and cell, and leave the output as of its last good
+  // step. The inner wall's angular velocity ramps up, ω = t rad/s, so the
+  // largest wall speed of the run is ω(5 s) R2 = 0.5 m/s; the bound is 0.2
+  // of it, 0.1 m/s, which the fluid next to the inner wall (about 0.046 ω
+  // m/s) passes near t = 2.2 s.
+  FlowParameters p         = couette("sliding-wall", 1.);
+  p.rotor_omega            = "t";
+  p.exact_solution         = "none";
+  p.end_time               = 5;
+  p.write_vtu              = true;
+  p.output_interval        = 0.25;
+  p.output_directory       = "output-couette-diverging";
+  p.diverging_speed_factor = 0.2;
+  IncompressibleFlowProblem<2> problem(annulus(0), p, MPI_COMM_WORLD);
+  std::string message;
+  try
+    {
+      problem.run();
+    }
+  catch (const std::exception &e)
+    {
+      message = e.what();
+    }
+  message = std::regex_replace(message, std::regex("\\s+"), " "); // unwrap the lines
+  const std::regex head("the velocity diverges at step ([0-9]+), t = ([0-9.e+-]+) s, in the cell "
+                        "at \\(([-0-9.e+]+) ([-0-9.e+]+)\\) m of the (rotor|stator) \\(\\|U\\| = ([0-9.e+-]+) "
+                        "m/s\\); the last good output is in output-couette-diverging");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(message, m, head)) << message;
+  std::cout << m[0] << std::endl;
+  const double t_fail = std::stod(m[2]);
+  const double r      = std::hypot(std::stod(m[3]), std::stod(m[4]));
+  EXPECT_GT(std::stod(m[6]), 0.1);
+  EXPECT_LT(std::stod(m[6]), 0.11); // passed within the step
+  EXPECT_GT(r, 0.05);               // the fastest fluid is next to the turning wall
+  EXPECT_LT(r, 0.0563);
+  EXPECT_GT(t_fail, 1.5);
+  EXPECT_LT(t_fail, 3.);
+
+  // The PVD lists only outputs from before the failing step, each present.
+  std::ifstream      pvd("output-couette-diverging/solution.pvd");
+  ASSERT_TRUE(pvd.good());
+  const std::string  text((std::istreambuf_iterator<char>(pvd)), std::istreambuf_iterator<char>());
+  const std::regex   entry("timestep=\"([0-9.e+-]+)\"[^>]*file=\"([^\"]+)\"");
+  unsigned int       n_entries = 0;
+  double             last      = -1;
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), entry); it != std::sregex_iterator();
+       ++it)
+    {
+      ++n_entries;
+      last = std::max(last, std::stod((*it)[1]));
+      EXPECT_TRUE(std::ifstream("output-couette-diverging/" + (*it)[2].str()).good())
+        << (*it)[2].str();
+    }
+  EXPECT_GE(n_entries, 3u);
+  EXPECT_LT(last, t_fail);
+  EXPECT_GT(last, t_fail - 0.25 - 1e-9); // the last output due before the failure
+
+  // The monitor's last row is the last good step.
+  std::ifstream monitor("output-couette-diverging/monitor.csv");
+  ASSERT_TRUE(monitor.good());
+  std::string line, last_line;
+  while (std::getline(monitor, line))
+    if (!line.empty())
+      last_line = line;
+  const double t_last = std::stod(last_line.substr(last_line.find(',') + 1));
+  EXPECT_LT(t_last, t_fail);
+  EXPECT_EQ(std::stoul(last_line.substr(0, last_line.find(','))) + 1, std::stoul(m[1]));
+}
+
+TEST(Couette, a_wall_speeding_up_is_not_outrun_by_the_time_step)
+{
+  // Sliding wall, inner wall at ω = 5t rad/s from rest. The CFL bound must
+  // hold with the wall's speed at the end of each step, not at its start
+  // (where it is 0 in the first step, which would then span the run). The
+  // cells next to the inner wall are trapezoids between r = R1 and
+  // r1 = R1 + (R_j − R1)/4 over 2π/64: the sliding rate ω r_f |S|/V has
+  // r_f = R1 cos(π/64) (the face centroid) and V/|S| = (1 + r1/R1)/2 ·
+  // (r1 − R1) cos(π/64).
+  FlowParameters p   = couette("sliding-wall", 1.);
+  p.rotor_omega      = "5 * t";
+  p.exact_solution   = "none";
+  p.end_time         = 1;
+  p.output_directory = "output-couette-ramp";
+  IncompressibleFlowProblem<2> problem(annulus(0), p, MPI_COMM_WORLD);
+  problem.run();
+  std::ifstream monitor("output-couette-ramp/monitor.csv");
+  ASSERT_TRUE(monitor.good());
+  std::string line;
+  std::getline(monitor, line); // header
+  double       worst = 0, first_dt = 0;
+  unsigned int steps = 0;
+  while (std::getline(monitor, line))
+    {
+      std::stringstream row(line);
+      std::string       cell;
+      std::vector<double> v;
+      while (std::getline(row, cell, ','))
+        v.push_back(std::stod(cell));
+      const double t = v[1], dt = v[2];
+      if (steps++ == 0)
+        first_dt = dt;
+      const double c = std::cos(M_PI / 64), r1 = 0.05 + 0.025 / 4;
+      worst = std::max(worst, dt * 5 * t * 0.05 * c / (0.5 * (1 + r1 / 0.05) * (r1 - 0.05) * c));
+    }
+  std::cout << steps << " steps; first step " << first_dt
+            << " s; largest dt omega(t + dt) r_f |S| / V " << worst << std::endl;
+  EXPECT_LE(worst, 1.0 + 1e-6);
+  EXPECT_GT(worst, 0.5); // the sliding wall, not something else, binds
+  EXPECT_GT(steps, 10u);
 }

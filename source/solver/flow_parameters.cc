@@ -89,6 +89,14 @@ namespace gyre
                       Patterns::Selection("none|couette"),
                       "couette: report the error of u_θ against A r + B/r between "
                       "the annulus walls, and the exact wall torque 4πμB.");
+    prm.declare_entry("Diverging speed factor",
+                      "1000",
+                      Patterns::Double(0),
+                      "A flow run stops as diverging, saying which cell, step and "
+                      "time, as soon as a gas speed exceeds this many times the "
+                      "largest wall speed ω r of the run (or a field is not "
+                      "finite). Nothing of the failing step is written, so the "
+                      "last output is the last good one.");
     prm.leave_subsection();
   }
 
@@ -103,6 +111,7 @@ namespace gyre
     reconstruction = prm.get("Reconstruction");
     pressure_tolerance = prm.get_double("Pressure tolerance");
     exact_solution     = prm.get("Exact solution");
+    diverging_speed_factor = prm.get_double("Diverging speed factor");
     profile_times      = Utilities::string_to_double(
       Utilities::split_string_list(prm.get("Profile times"), ','));
     profile_bins = prm.get_integer("Profile bins");
@@ -141,6 +150,8 @@ namespace gyre
     prm.leave_subsection();
     AssertThrow(density > 0 && viscosity > 0,
                 ExcMessage("Flow/Density and Flow/Viscosity must be positive"));
+    AssertThrow(diverging_speed_factor > 0,
+                ExcMessage("Flow/Diverging speed factor must be positive"));
   }
 
 } // namespace gyre

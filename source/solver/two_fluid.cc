@@ -155,32 +155,60 @@ namespace gyre
   double
   TwoFluidProblem<dim>::choose_time_step(const double t, int &binding) const
   {
-    double rate = 0;
+    // Each cell's largest outflow rate Σ_f max(φ_f, 0)/V of either phase.
+    std::vector<double> flux_rate(space.n_owned(), 0.);
     for (unsigned int k = 0; k < 2; ++k)
       {
         FaceFluxes rel;
         relative_fluxes(k, t, rel);
         std::vector<double> out;
         cell_flux_sums(space, rel, nullptr, nullptr, &out);
-        walls.add_wall_sliding(space, t, out);
         for (unsigned int i = 0; i < space.n_owned(); ++i)
-          rate = std::max(rate, out[i] / space.volume[i]);
+          flux_rate[i] = std::max(flux_rate[i], out[i] / space.volume[i]);
       }
-    rate      = Utilities::MPI::max(rate, comm);
-    double dt = parameters.gas.max_dt;
-    binding   = 0;
     // The particles may gain up to a Δt of buoyant gravity in the step:
     // Δt (rate + a Δt / h) ≤ CFL with a = |g| (1 − ρ_g/ρ_p) and 1/h the
     // largest Σ_f |S_f| / (2V) (for any direction of the gain). A bed at
     // rest then takes √(CFL h / a), and the first step from rest no longer
     // overfills the cells the beads land in.
     const double a = gravity.norm() * std::max(0., 1. - density[gas] / density[solid]);
-    double       cfl_dt = rate > 0 ? parameters.gas.cfl / rate : std::numeric_limits<double>::max();
-    if (a > 0)
+    const double b = a * inverse_cell_size;
+    // The CFL step when the walls slide at their fastest over [t, t_end]
+    // (a moving wall drags its cells along at its own speed).
+    auto cfl_step = [&](const double t_end) {
+      std::vector<double> sliding(space.n_owned(), 0.);
+      walls.add_wall_sliding(space, t, sliding, t_end);
+      double rate = 0;
+      for (unsigned int i = 0; i < space.n_owned(); ++i)
+        rate = std::max(rate, std::max(flux_rate[i], sliding[i] / space.volume[i]));
+      rate = Utilities::MPI::max(rate, comm);
+      if (b > 0)
+        return 2 * parameters.gas.cfl / (rate + std::sqrt(rate * rate + 4 * b * parameters.gas.cfl));
+      return rate > 0 ? parameters.gas.cfl / rate : std::numeric_limits<double>::max();
+    };
+    // A wall speeding up must not be outrun: a step c is admissible when
+    // the walls' fastest sliding over [t, t + c] allows it. The step the
+    // present speeds allow is the longest candidate; if it is not
+    // admissible, the step its window allows is (that window lies inside),
+    // and a few bisections (in log Δt) between the two find a longer one.
+    const double remaining = parameters.gas.end_time - t;
+    auto admissible = [&](const double c) { return cfl_step(t + std::min(c, remaining)) >= c; };
+    double hi     = std::min(cfl_step(t), parameters.gas.max_dt);
+    double cfl_dt = hi;
+    if (!admissible(hi))
       {
-        const double b = a * inverse_cell_size;
-        cfl_dt = 2 * parameters.gas.cfl / (rate + std::sqrt(rate * rate + 4 * b * parameters.gas.cfl));
+        cfl_dt = cfl_step(t + std::min(hi, remaining));
+        for (unsigned int k = 0; k < 6; ++k)
+          {
+            const double c = std::sqrt(cfl_dt * std::min(hi, 1e3 * cfl_dt));
+            if (admissible(c))
+              cfl_dt = c;
+            else
+              hi = c;
+          }
       }
+    double dt = parameters.gas.max_dt;
+    binding   = 0;
     if (cfl_dt < dt)
       {
         dt      = cfl_dt;
@@ -1213,7 +1241,7 @@ namespace gyre
           }
       }
     const double global_worst = Utilities::MPI::max(worst, comm);
-    if (global_worst <= 1e3)
+    if (global_worst <= parameters.gas.diverging_speed_factor)
       return;
     std::ostringstream what;
     if (worst == global_worst)
@@ -1512,11 +1540,23 @@ namespace gyre
     flow = FlowSummary();
     // The speed that says a flow run diverges, and the polar components of
     // the gas velocity before each step (its steadiness).
+    // The largest wall speed of the run: ω r with the fastest angular
+    // velocity, plus a wall's own translation.
     double reference_speed = 0;
+    double omega_max       = std::abs(motion.max_abs_omega(0, parameters.gas.end_time));
+    for (const auto &[id, w] : parameters.gas.wall_angular_velocities)
+      omega_max = std::max(omega_max, std::abs(w));
     for (const FvFace<dim> &face : space.boundary_faces)
-      reference_speed = std::max(reference_speed,
-                                 std::abs(motion.max_abs_omega(0, parameters.gas.end_time)) *
-                                   std::hypot(face.centroid[0], face.centroid[1]));
+      {
+        double translation = 0;
+        if (const auto it = parameters.gas.wall_velocities.find(face.boundary_id);
+            it != parameters.gas.wall_velocities.end())
+          for (const double v : it->second)
+            translation += v * v;
+        reference_speed =
+          std::max(reference_speed,
+                   omega_max * std::hypot(face.centroid[0], face.centroid[1]) + std::sqrt(translation));
+      }
     reference_speed = Utilities::MPI::max(reference_speed, comm);
     double              max_rotation_ratio = 0, dt_sum = 0;
     std::vector<double> previous(dim * space.n_owned());

@@ -34,6 +34,9 @@ namespace gyre
     double                                       pressure_tolerance = 1e-12;
     std::string                                  exact_solution = "none";
     std::vector<double>                          profile_times;
+    /// A run stops as diverging once a gas speed exceeds this many times
+    /// the largest wall speed (or a field is not finite).
+    double diverging_speed_factor = 1e3;
     unsigned int                                 profile_bins = 40;
 
     /// Declares subsection Flow only.

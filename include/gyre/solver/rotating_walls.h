@@ -180,17 +180,26 @@ namespace gyre
     void
     add_wall_sliding(const FiniteVolumeSpace<dim> &space,
                      const double                  t,
-                     std::vector<double>          &outflow) const
+                     std::vector<double>          &outflow,
+                     const double                  t_end = -1) const
     {
+      // The sliding over [t, t_end] is its largest at 9 instants (the wall
+      // speeds may change with time).
+      const unsigned int n_samples = t_end > t ? 9 : 1;
       for (const FvFace<dim> &face : space.boundary_faces)
         {
           const FlowBoundary type = this->type(face.boundary_id);
           if (type != FlowBoundary::wall && type != FlowBoundary::moving_wall)
             continue;
-          const Tensor<1, dim> w =
-            wall_velocity(face, t, face.centroid) -
-            rotation_velocity(face.on_rotor ? mesh_omega(t) : 0., face.centroid);
-          const double speed = w.norm();
+          double speed = 0;
+          for (unsigned int k = 0; k < n_samples; ++k)
+            {
+              const double   tk = n_samples > 1 ? t + (t_end - t) * k / (n_samples - 1.) : t;
+              const Tensor<1, dim> w =
+                wall_velocity(face, tk, face.centroid) -
+                rotation_velocity(face.on_rotor ? mesh_omega(tk) : 0., face.centroid);
+              speed = std::max(speed, w.norm());
+            }
           if (speed != 0)
             outflow[face.cell[0]] =
               std::max(outflow[face.cell[0]], speed * face.area_vector.norm());
