@@ -192,17 +192,26 @@ TEST(ScalarOperators, gradient_and_diffusion_exact_for_linear_fields_across_mort
   check_linear_fields_exact<3>(m);
 }
 
-TEST(ScalarOperators, gradient_next_to_the_interface_does_not_depend_on_the_other_side)
+TEST(ScalarOperators, gradient_next_to_the_interface_is_as_accurate_as_inside_whatever_the_other_side)
 {
   // An annulus whose stator (48 cells around) meets a rotor of 48 (matching
-  // faces) or 64 (non-matching) cells around. The least-squares gradient of
-  // a quadratic field in the stator's cells is, by default, fitted to the
-  // stator's own neighbours, so it must come out the same on both meshes;
-  // with every mortar neighbour in the fit it differs (the irregular
-  // stencil that cost the convective Couette flow its order).
+  // faces) or 64 (non-matching) cells around, and a quadratic field. Three
+  // fits for the stator's cells next to the interface:
+  // - every mortar neighbour in the fit: an irregular stencil that changes
+  //   with the other side's mesh (it cost the convective Couette flow its
+  //   order);
+  // - the stator's own neighbours alone: independent of the other side but
+  //   one-sided across the interface, an O(h) error;
+  // - own neighbours plus virtual neighbours mirrored across the interface
+  //   (the default): regular, and as accurate as in the stator's interior.
   if (Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD) > 1)
     GTEST_SKIP() << "compares cells of two meshes in serial";
-  auto stator_gradients = [](const unsigned int rotor_around, const bool always) {
+  struct Errors
+  {
+    double interface = 0, inside = 0;
+    std::vector<Tensor<1, 2>> at_interface;
+  };
+  auto stator_gradients = [](const unsigned int rotor_around, const int mode) {
     MeshParameters m;
     m.type                = "annulus";
     m.rotor_outside       = false;
@@ -217,7 +226,8 @@ TEST(ScalarOperators, gradient_next_to_the_interface_does_not_depend_on_the_othe
     space.setup();
     ScalarOperators<2> ops(space);
     ops.reinit();
-    ops.set_mortar_gradients(always);
+    ops.set_mortar_gradients(mode == 0);
+    ops.set_mirror_neighbours(mode == 2);
     DistributedVector u;
     space.initialize_vector(u);
     for (unsigned int i = 0; i < space.n_local(); ++i)
@@ -226,25 +236,67 @@ TEST(ScalarOperators, gradient_next_to_the_interface_does_not_depend_on_the_othe
         u.local_element(i) = 100. * (x[0] * x[0] + 3. * x[0] * x[1]);
       }
     ops.compute_gradients(u, false);
-    std::vector<Tensor<1, 2>> g;
+    std::vector<bool> at_interface(space.n_local(), false), at_wall(space.n_local(), false);
+    for (const auto &f : space.mortar_faces)
+      at_interface[f.cell[0]] = at_interface[f.cell[1]] = true;
+    for (const auto &f : space.boundary_faces)
+      at_wall[f.cell[0]] = true;
+    Errors e;
     for (unsigned int i = 0; i < space.n_owned(); ++i)
-      if (!space.on_rotor[i])
-        g.push_back(ops.gradients()[i]);
-    return g;
+      if (!space.on_rotor[i] && !at_wall[i])
+        {
+          const Point<2> &x = space.centroid[i];
+          Tensor<1, 2>    exact;
+          exact[0]            = 100. * (2 * x[0] + 3 * x[1]);
+          exact[1]            = 100. * 3 * x[0];
+          const double error  = (ops.gradients()[i] - exact).norm() / exact.norm();
+          double      &worst  = at_interface[i] ? e.interface : e.inside;
+          worst               = std::max(worst, error);
+          if (at_interface[i])
+            e.at_interface.push_back(ops.gradients()[i]);
+        }
+    return e;
   };
-  for (const bool always : {false, true})
+  const char *names[] = {"every mortar neighbour", "own part alone", "own part + mirrored"};
+  std::cout << "largest relative gradient error of the stator's cells (not at a wall)\n"
+            << "fit                       rotor cells  next to the interface  inside  "
+               "change with the rotor's mesh\n";
+  std::array<std::array<Errors, 2>, 3> e;
+  double                               e0_change = 0;
+  for (int mode = 0; mode < 3; ++mode)
     {
-      const auto   matching = stator_gradients(48, always);
-      const auto   other    = stator_gradients(64, always);
-      double       largest  = 0;
-      ASSERT_EQ(matching.size(), other.size());
-      for (unsigned int i = 0; i < matching.size(); ++i)
-        largest = std::max(largest, (matching[i] - other[i]).norm());
-      if (always)
-        EXPECT_GT(largest, 1e-3) << "the premise: the other side's mesh changes the fit";
-      else
-        EXPECT_LE(largest, 1e-12);
+      e[mode] = {{stator_gradients(48, mode), stator_gradients(64, mode)}};
+      ASSERT_EQ(e[mode][0].at_interface.size(), e[mode][1].at_interface.size());
+      double change = 0;
+      for (unsigned int i = 0; i < e[mode][0].at_interface.size(); ++i)
+        change = std::max(change, (e[mode][0].at_interface[i] - e[mode][1].at_interface[i]).norm() /
+                                    e[mode][0].at_interface[i].norm());
+      for (int k = 0; k < 2; ++k)
+        std::cout << std::left << std::setw(26) << names[mode] << std::setw(13) << (k ? 64 : 48)
+                  << std::setw(23) << e[mode][k].interface << std::setw(12) << e[mode][k].inside
+                  << (k ? std::to_string(change) : "") << "\n";
+      if (mode == 0)
+        {
+          EXPECT_GT(change, 1e-3) << "the premise: the other side's mesh changes the fit";
+          e0_change = change;
+        }
+      if (mode == 1)
+        {
+          EXPECT_LE(change, 1e-12);
+        }
+      if (mode == 2)
+        {
+          // The other side's mesh changes it by less than the fit's own
+          // error inside, and by less than half as much as the irregular
+          // stencil's.
+          EXPECT_LE(change, e[2][0].inside);
+          EXPECT_LE(change, 0.5 * e0_change);
+          for (int k = 0; k < 2; ++k)
+            EXPECT_LE(e[mode][k].interface, 1.5 * e[mode][k].inside) << k;
+        }
     }
+  // The one-sided fit is the less accurate next to the interface.
+  EXPECT_GT(e[1][0].interface, 2 * e[1][0].inside);
 }
 
 namespace

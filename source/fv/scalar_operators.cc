@@ -5,6 +5,8 @@
 
 #include <gyre/fv/scalar_operators.h>
 
+#include <algorithm>
+
 namespace gyre
 {
   template <int dim>
@@ -96,6 +98,67 @@ namespace gyre
       // A cell whose neighbours do not span the space keeps a zero slope.
       gradient[i] = spans(i) ? invert(normal_matrix[i]) * rhs[i] : Tensor<1, dim>();
 
+    if (mirror_neighbours && !mortar_always && !space.mortar_faces.empty())
+      {
+        // A cell next to the interface fitted to its own part alone has a
+        // one-sided stencil across it. Complete it with a virtual
+        // neighbour: its own centroid mirrored across each interface
+        // sub-face, x* = x_c + 2((x_f − x_c)·n) n, valued by the linear
+        // extrapolation of the other side's cell, u_m + g_m·(x* − x_m),
+        // and weighted by the sub-face's share of that face of the cell.
+        // The sub-faces of one cell face share its plane, hence x*: the
+        // virtual neighbour sits where a neighbour across a matching face
+        // would, in every cell of the ring, however the other side's
+        // cells lie.
+        // The other side's values come from the first fit's gradients,
+        // the same on every rank whichever cells it has refitted already.
+        exchange_gradients();
+        first_fit = gradient;
+        // (cell, mortar face) for each owned cell whose own part spans the
+        // space, grouped by cell.
+        interface_sides.clear();
+        for (unsigned int f = 0; f < space.mortar_faces.size(); ++f)
+          for (unsigned int side = 0; side < 2; ++side)
+            {
+              const unsigned int c = space.mortar_faces[f].cell[side];
+              if (c < n_owned && own_part_spans[c])
+                interface_sides.emplace_back(c, f);
+            }
+        std::sort(interface_sides.begin(), interface_sides.end());
+        for (std::size_t begin = 0; begin < interface_sides.size();)
+          {
+            const unsigned int c   = interface_sides[begin].first;
+            std::size_t        end = begin;
+            while (end < interface_sides.size() && interface_sides[end].first == c)
+              ++end;
+            for (std::size_t j = begin; j < end; ++j)
+              {
+                const FvFace<dim>   &face = space.mortar_faces[interface_sides[j].second];
+                const unsigned int   m    = face.cell[0] == c ? face.cell[1] : face.cell[0];
+                const double         area = face.area_vector.norm();
+                const Tensor<1, dim> n    = face.area_vector / area;
+                // The area of the cell face this sub-face belongs to: the
+                // cell's sub-faces whose normals agree within about 25°.
+                double group = 0;
+                for (std::size_t g = begin; g < end; ++g)
+                  {
+                    const Tensor<1, dim> &sg =
+                      space.mortar_faces[interface_sides[g].second].area_vector;
+                    if (std::abs(sg * n) > 0.9 * sg.norm())
+                      group += sg.norm();
+                  }
+                const Tensor<1, dim> d  = 2 * ((face.centroid - space.centroid[c]) * n) * n;
+                const Point<dim>     xs = space.centroid[c] + d;
+                const double us = u.local_element(m) + first_fit[m] * (xs - space.centroid[m]);
+                const double w  = area / group / d.norm_square();
+                normal_matrix[c] += w * symmetrize(outer_product(d, d));
+                rhs[c] += (w * (us - u.local_element(c))) * d;
+              }
+            gradient[c] = invert(normal_matrix[c]) * rhs[c];
+            begin       = end;
+          }
+      }
+
     if (limit)
       {
         // Barth–Jespersen: the reconstruction at every face stays within
@@ -121,6 +184,14 @@ namespace gyre
           gradient[i] *= limiter[i];
       }
 
+    exchange_gradients();
+  }
+
+  template <int dim>
+  void
+  ScalarOperators<dim>::exchange_gradients()
+  {
+    const unsigned int n_owned = space.n_owned();
     for (unsigned int d = 0; d < dim; ++d)
       {
         for (unsigned int i = 0; i < n_owned; ++i)

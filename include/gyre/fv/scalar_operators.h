@@ -136,6 +136,15 @@ namespace gyre
       mortar_always = always;
     }
 
+    /// Whether a cell next to the interface completes its own part's
+    /// stencil with virtual neighbours mirrored across the interface
+    /// (default true; see compute_gradients()).
+    void
+    set_mirror_neighbours(const bool on)
+    {
+      mirror_neighbours = on;
+    }
+
     const std::vector<Tensor<1, dim>> &
     gradients() const
     {
@@ -222,13 +231,19 @@ namespace gyre
     void
     for_each_inner_face(Visitor &&visit) const;
 
+    /// Copy the owned cells' gradients to the ghosts.
+    void
+    exchange_gradients();
+
     const FiniteVolumeSpace<dim>        &space;
-    std::vector<Tensor<1, dim>>          gradient;
+    std::vector<Tensor<1, dim>>          gradient, first_fit;
     std::vector<SymmetricTensor<2, dim>> normal_matrix;
     std::vector<Tensor<1, dim>>          rhs;
     std::vector<double>                  u_min, u_max, limiter;
     bool                                 mortar_always = false;
+    bool                                 mirror_neighbours = true;
     std::vector<char>                    own_part_spans;
+    std::vector<std::pair<unsigned int, unsigned int>> interface_sides;
     mutable std::array<DistributedVector, dim> exchange;
 
     /// The sparsity of the current connectivity, and the matrices that
