@@ -110,20 +110,27 @@ namespace gyre
      * cell, weights 1/|d|², then limited if asked and sent to the ghosts.
      *
      * A cell next to the sliding interface fits its gradient to the
-     * neighbours of its own part only, unless they do not span the space
-     * (then the mortar neighbours are added), or unless
-     * set_mortar_gradients(true) asks for them always. The neighbours
-     * across a non-matching interface form a stencil that differs from cell
-     * to cell along it; the gradient's O(h) error then varies irregularly
-     * along the interface, does not cancel between a cell's faces in the
-     * SOLU convective flux, and degraded the convective Couette flow
-     * (Re 162) to order 1.5. A cell's own part is a regular stencil there.
-     * The same holds for the pressure gradient: fitted across the interface
-     * it alone brought that flow back to order 1.64. The one-sided fit has
-     * its own, smooth O(h) error along the interface: with matching
-     * interface faces the same flow's error at 1792 cells changes by up to
-     * 18 % with the interface's radius. The limiter's bounds always include
-     * every neighbour.
+     * neighbours of its own part, unless they do not span the space (then
+     * the mortar neighbours are added), or unless set_mortar_gradients(true)
+     * asks for those always. The neighbours across a non-matching interface
+     * form a stencil that differs from cell to cell along it; the
+     * gradient's O(h) error then varies irregularly along the interface,
+     * does not cancel between a cell's faces in the SOLU convective flux,
+     * and degraded the convective Couette flow (Re 162) to order 1.5.
+     *
+     * The own part alone is one-sided across the interface: an O(h) error
+     * of its own (8.5 % on a quadratic field where the interior has 0.93 %),
+     * smooth along the interface but moving with it. So (unless
+     * set_mirror_neighbours(false)) a second pass completes that stencil:
+     * each interface sub-face of the cell adds a virtual neighbour at the
+     * cell's centroid mirrored across the sub-face, valued by the other
+     * side's cell extrapolated with its first-pass gradient, and weighted
+     * by the sub-face's share of the cell face it lies on. A cell face's
+     * sub-faces share its plane and so one mirror point: the cell sees the
+     * neighbour a matching face would give it, wherever the other side's
+     * cells lie. The error next to the interface is then that of the
+     * interior (0.93 %), and exact for linear fields. The limiter's bounds
+     * always include every neighbour.
      */
     void
     compute_gradients(const DistributedVector &u, const bool limit);
