@@ -379,3 +379,26 @@ TEST(Couette, a_wall_speeding_up_is_not_outrun_by_the_time_step)
   EXPECT_GT(worst, 0.5); // the sliding wall, not something else, binds
   EXPECT_GT(steps, 10u);
 }
+
+TEST(Couette, steady_state_does_not_depend_on_the_time_step)
+{
+  // The air variant (μ = 1.85e-5 Pa s, Re = 162), 448 cells, run to a
+  // steady state at CFL 1 and 0.5. With Flow/Momentum interpolation =
+  // steady the u_θ error is the same at both steps; with time-step, whose
+  // face-flux coefficient is Δt/(a0 ρ), it is not (the check that this
+  // test sees the difference).
+  auto error_at = [](const double cfl, const std::string &interpolation) {
+    FlowParameters p         = couette("sliding-wall", cfl);
+    p.viscosity              = 1.85e-5;
+    p.end_time               = 300;
+    p.momentum_interpolation = interpolation;
+    IncompressibleFlowProblem<2> problem(annulus(0), p, MPI_COMM_WORLD);
+    return problem.run().u_theta_error;
+  };
+  const double steady_1 = error_at(1., "steady"), steady_05 = error_at(0.5, "steady");
+  const double step_1 = error_at(1., "time-step"), step_05 = error_at(0.5, "time-step");
+  std::cout << "u_theta L2 error at CFL 1 / 0.5: steady " << steady_1 << " / " << steady_05
+            << ", time-step " << step_1 << " / " << step_05 << "\n";
+  EXPECT_NEAR(steady_05 / steady_1, 1., 0.005);
+  EXPECT_GT(std::abs(step_05 / step_1 - 1.), 0.05);
+}

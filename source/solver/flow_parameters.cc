@@ -97,6 +97,18 @@ namespace gyre
                       "largest wall speed ω r of the run (or a field is not "
                       "finite). Nothing of the failing step is written, so the "
                       "last output is the last good one.");
+    prm.declare_entry("Momentum interpolation",
+                      "steady",
+                      Patterns::Selection("steady|time-step"),
+                      "The pressure coefficient of the face fluxes' momentum "
+                      "interpolation (Rhie–Chow). time-step: Δt/(a0 ρ), that of the "
+                      "projection, so that a steady state moves with Δt. steady: the "
+                      "inverse of the momentum operator's convective and viscous "
+                      "diagonal (per volume, where that is below a0 ρ/Δt; at most 100 "
+                      "times Δt/(a0 ρ)), reached by carrying part of the last step's "
+                      "face-flux difference over, so that a steady state does not "
+                      "depend on Δt. Only for the gas alone; the two-fluid case "
+                      "keeps time-step.");
     prm.leave_subsection();
   }
 
@@ -112,6 +124,7 @@ namespace gyre
     pressure_tolerance = prm.get_double("Pressure tolerance");
     exact_solution     = prm.get("Exact solution");
     diverging_speed_factor = prm.get_double("Diverging speed factor");
+    momentum_interpolation = prm.get("Momentum interpolation");
     profile_times      = Utilities::string_to_double(
       Utilities::split_string_list(prm.get("Profile times"), ','));
     profile_bins = prm.get_integer("Profile bins");

@@ -35,6 +35,68 @@ namespace gyre
     {
       return face.area_vector.norm_square() / (face.area_vector * (xr - xl));
     }
+
+    /// v minimising Σ_f (v·S_f − ψ_f)²/|S_f| over a cell's faces (M v = b)
+    /// subject to v·S_b = ψ_b for each row (S_b, ψ_b): the KKT system by
+    /// Gaussian elimination with partial pivoting. False if it is singular
+    /// (constraints that are not independent).
+    template <int dim>
+    bool
+    constrained_fit(const SymmetricTensor<2, dim>                        &M,
+                    const Tensor<1, dim>                                 &b,
+                    const std::vector<std::pair<Tensor<1, dim>, double>> &rows,
+                    Tensor<1, dim>                                       &v)
+    {
+      const unsigned int  n = dim + rows.size();
+      std::vector<double> A(n * n, 0.), x(n, 0.);
+      double              scale = 0;
+      for (unsigned int i = 0; i < dim; ++i)
+        {
+          for (unsigned int j = 0; j < dim; ++j)
+            A[i * n + j] = M[i][j];
+          x[i]  = b[i];
+          scale = std::max(scale, std::abs(M[i][i]));
+        }
+      for (unsigned int c = 0; c < rows.size(); ++c)
+        {
+          // Rows of unit normals, scaled like M so that the pivots compare.
+          const double area = rows[c].first.norm();
+          for (unsigned int j = 0; j < dim; ++j)
+            A[(dim + c) * n + j] = A[j * n + dim + c] = scale * rows[c].first[j] / area;
+          x[dim + c] = scale * rows[c].second / area;
+        }
+      for (unsigned int col = 0; col < n; ++col)
+        {
+          unsigned int pivot = col;
+          for (unsigned int r = col + 1; r < n; ++r)
+            if (std::abs(A[r * n + col]) > std::abs(A[pivot * n + col]))
+              pivot = r;
+          if (!(std::abs(A[pivot * n + col]) > 1e-10 * scale))
+            return false;
+          if (pivot != col)
+            {
+              for (unsigned int j = 0; j < n; ++j)
+                std::swap(A[col * n + j], A[pivot * n + j]);
+              std::swap(x[col], x[pivot]);
+            }
+          for (unsigned int r = col + 1; r < n; ++r)
+            {
+              const double m = A[r * n + col] / A[col * n + col];
+              for (unsigned int j = col; j < n; ++j)
+                A[r * n + j] -= m * A[col * n + j];
+              x[r] -= m * x[col];
+            }
+        }
+      for (int r = n - 1; r >= 0; --r)
+        {
+          for (unsigned int j = r + 1; j < n; ++j)
+            x[r] -= A[r * n + j] * x[j];
+          x[r] /= A[r * n + r];
+        }
+      for (unsigned int j = 0; j < dim; ++j)
+        v[j] = x[j];
+      return true;
+    }
   } // namespace
 
   void
@@ -372,8 +434,17 @@ namespace gyre
     // instead, and the pressure would amplify the difference every step.
     diagonal_per_volume[k].resize(n_local);
     if (k == gas)
-      for (unsigned int i = 0; i < n_local; ++i)
-        diagonal_per_volume[k][i] = a0 * density[k] * alpha[i] / dt + drag_coefficient[i];
+      {
+        for (unsigned int i = 0; i < n_local; ++i)
+          diagonal_per_volume[k][i] = a0 * density[k] * alpha[i] / dt + drag_coefficient[i];
+        DistributedVector r(space.get_partitioner());
+        for (unsigned int i = 0; i < n_owned; ++i)
+          r.local_element(i) = diagonal[i] / space.volume[i] - diagonal_per_volume[k][i];
+        r.update_ghost_values();
+        spatial_per_volume.resize(n_local);
+        for (unsigned int i = 0; i < n_local; ++i)
+          spatial_per_volume[i] = r.local_element(i);
+      }
     else
       {
         DistributedVector r(space.get_partitioner());
@@ -591,6 +662,34 @@ namespace gyre
   }
 
   template <int dim>
+  bool
+  TwoFluidProblem<dim>::steady_interpolation() const
+  {
+    return !parameters.with_particles && parameters.gas.momentum_interpolation == "steady";
+  }
+
+  template <int dim>
+  double
+  TwoFluidProblem<dim>::interpolation_memory(const unsigned int l, const unsigned int r) const
+  {
+    // The face flux after the correction is φ = Ū_f·S − c_f (compact ∇p)·S,
+    // so its difference from the interpolated cell velocities is
+    // φ − U_f·S = c_f G with G the difference between the cells' and the
+    // face's pressure gradients (O(h²) where p is smooth), c_f = 1/a_t. A
+    // steady state then depends on Δt through c_f. Carrying β (φ^n − U^n_f·S)
+    // into the next step's flux makes the steady difference c_f G/(1 − β);
+    // β = 1 − a_s/a_t gives 1/a_s. The memory decays as β^n, so over
+    // Δt/(1 − β) = a0 ρ/a_s, a time of the flow, not of the step. Where
+    // a_s ≥ a_t (large steps) β = 0 and the coefficient stays 1/a_t; β is
+    // at most 0.99 (a flow at rest without viscosity has a_s = 0).
+    if (!steady_interpolation() || spatial_per_volume.empty())
+      return 0;
+    const double at = 0.5 * (diagonal_per_volume[gas][l] + diagonal_per_volume[gas][r]);
+    const double as = 0.5 * (spatial_per_volume[l] + spatial_per_volume[r]);
+    return std::clamp(1 - as / at, 0., 0.99);
+  }
+
+  template <int dim>
   void
   TwoFluidProblem<dim>::eliminate_drag()
   {
@@ -685,9 +784,21 @@ namespace gyre
                 const double           a  = two_point(face, space.centroid[l], space.centroid[r]);
                 const Tensor<1, dim>   kvec =
                   face.area_vector - a * (space.centroid[r] - space.centroid[l]);
-                const Tensor<1, dim> gp  = wl * grad_p[l] + (1 - wl) * grad_p[r];
+                // (The gas alone with the steady interpolation: the cells'
+                // ∇p is that of their force, ρ g − f.)
+                auto cell_gradient = [&](const unsigned int c) {
+                  return k == gas && !fitted_force.empty() ?
+                           Tensor<1, dim>(density[gas] * gravity - cell_force(gas, c)) :
+                           grad_p[c];
+                };
+                const Tensor<1, dim> gp  = wl * cell_gradient(l) + (1 - wl) * cell_gradient(r);
                 const Tensor<1, dim> gpi = wl * grad_pi[l] + (1 - wl) * grad_pi[r];
-                phi += fc.pressure[k] *
+                // With the steady interpolation the coefficient is the
+                // steady one, c_f/(1 − β), that solve_pressure() gives
+                // these faces.
+                const double c =
+                  fc.pressure[k] / (k == gas && steady_interpolation() ? 1 - interpolation_memory(l, r) : 1.);
+                phi += c *
                        (gp * face.area_vector -
                         (a * (pressure.local_element(r) - pressure.local_element(l)) +
                          0.5 * (grad_p[l] + grad_p[r]) * kvec));
@@ -705,6 +816,10 @@ namespace gyre
   Tensor<1, dim>
   TwoFluidProblem<dim>::cell_force(const unsigned int k, const unsigned int i) const
   {
+    if (k == gas && !fitted_force.empty())
+      return space.on_rotor[i] && step_rotation != 0 ?
+               RotorMotion::rotate<dim>(fitted_force[i], step_rotation) :
+               fitted_force[i];
     const double a  = alpha_p.local_element(i);
     const double ak = k == solid ? a : 1 - a;
     Tensor<1, dim> f = density[k] * ak * gravity - ak * pressure_gradient[i];
@@ -755,6 +870,34 @@ namespace gyre
     std::vector<double>       coefficient_interior(space.interior_faces.size()),
       coefficient_mortar(space.mortar_faces.size());
     std::vector<double> divergence(n_owned, 0.), gross(n_owned, 0.);
+    // The gas's U^n as the cells carry it to t_n+1 (turned on the rotor),
+    // for the memory of the momentum interpolation (interpolation_memory()).
+    std::vector<Tensor<1, dim>> carried_gas;
+    const bool with_memory = !parameters.with_particles &&
+                             parameters.gas.momentum_interpolation == "steady" &&
+                             flux[gas].interior.size() == space.interior_faces.size() &&
+                             flux[gas].mortar.size() == space.mortar_faces.size();
+    memory_flux.interior.assign(space.interior_faces.size(), 0.);
+    memory_flux.mortar.assign(space.mortar_faces.size(), 0.);
+    if (with_memory)
+      {
+        carried_gas.resize(space.n_local());
+        for (unsigned int i = 0; i < space.n_local(); ++i)
+          {
+            for (unsigned int d = 0; d < dim; ++d)
+              carried_gas[i][d] = velocity[gas][d].local_element(i);
+            if (space.on_rotor[i] && step_rotation != 0)
+              carried_gas[i] = RotorMotion::rotate<dim>(carried_gas[i], step_rotation);
+          }
+      }
+    const bool moving_mortar = with_memory && parameters.gas.method == "rotor-stator";
+    // The pressure coefficient of the flux's implicit compact part.
+    auto implicit_coefficient = [&](const int kind, const unsigned int l, const unsigned int r,
+                                    const unsigned int k) {
+      const double c_f = face_coefficients(l, r).pressure[k];
+      return kind == 1 && moving_mortar && k == gas ? c_f / (1 - interpolation_memory(l, r)) :
+                                                      c_f;
+    };
     auto inner = [&](const std::vector<FvFace<dim>> &faces, const int kind) {
       auto &c = kind == 0 ? coefficient_interior : coefficient_mortar;
       for (unsigned int k = 0; k < 2; ++k)
@@ -789,9 +932,42 @@ namespace gyre
               // drops from 0.0050 to 0.0040 m/s with it.)
               phi -= P_f * (fc.stiffness * a * (alpha_p.local_element(r) - alpha_p.local_element(l)) +
                             0.5 * (grad_pi[l] + grad_pi[r]) * kvec);
+              if (k == gas && with_memory)
+                {
+                  if (kind == 1 && moving_mortar)
+                    {
+                      // The mortar faces of a turning rotor are new every
+                      // step and have no history. Their steady coefficient
+                      // c_e = c_f/(1 − β) is taken implicitly instead (the
+                      // Laplacian's below), with the explicit rest
+                      // (c_e − c_f)(∇p^n_f·S − ∇p^n_f·k) that makes
+                      // φ − U_f·S = c_e (∇p_f·S − a Δp − ∇p_f·k) when steady.
+                      // (As memory, the compact part explicit with p^n
+                      // outweighed the implicit c_f up to 9 times: the flux
+                      // oscillated from step to step where the rotor turns
+                      // by half a cell per step.)
+                      const double extra = c_f / (1 - interpolation_memory(l, r)) - c_f;
+                      const Tensor<1, dim> gp =
+                        wl * (density[gas] * gravity - cell_force(gas, l)) +
+                        (1 - wl) * (density[gas] * gravity - cell_force(gas, r));
+                      const double m = extra * (gp * face.area_vector -
+                                                0.5 * (grad_p[l] + grad_p[r]) * kvec);
+                      memory_flux.mortar[f] = m;
+                      phi += m;
+                    }
+                  else if (const double beta = interpolation_memory(l, r); beta != 0)
+                    {
+                      const Tensor<1, dim> u_old = wl * carried_gas[l] + (1 - wl) * carried_gas[r];
+                      const double phi_old =
+                        (kind == 0 ? flux[gas].interior : flux[gas].mortar)[f];
+                      const double m = beta * (phi_old - u_old * face.area_vector);
+                      (kind == 0 ? memory_flux.interior : memory_flux.mortar)[f] = m;
+                      phi += m;
+                    }
+                }
               (kind == 0 ? hat[k].interior : hat[k].mortar)[f] = phi;
               volume += alpha_f * phi;
-              c[f] += alpha_f * c_f * a;
+              c[f] += alpha_f * implicit_coefficient(kind, l, r, k) * a;
             }
           if (l < n_owned)
             {
@@ -902,8 +1078,12 @@ namespace gyre
               const FvFace<dim> &face = faces[f];
               const unsigned int l = face.cell[0], r = face.cell[1];
               const double c_f = face_coefficients(l, r).pressure[k];
-              out[f] = in[f] - c_f * two_point(face, space.centroid[l], space.centroid[r]) *
-                                 (p_new.local_element(r) - p_new.local_element(l));
+              const double c_i = implicit_coefficient(kind, l, r, k);
+              const double dp  = two_point(face, space.centroid[l], space.centroid[r]) *
+                                (p_new.local_element(r) - p_new.local_element(l));
+              out[f]           = in[f] - c_i * dp;
+              if (c_i != c_f) // the memory flux: everything beyond c_f
+                memory_flux.mortar[f] -= (c_i - c_f) * dp;
             }
         }
     };
@@ -1051,10 +1231,21 @@ namespace gyre
           for (unsigned int f = 0; f < faces->size(); ++f)
             {
               const FvFace<dim> &face = (*faces)[f];
-              const double psi = (*phi)[f] - face_velocity(face) * face.area_vector;
+              // (The gas's interpolation memory is no force: it stays out.)
+              const auto  &memory = faces == &space.interior_faces ? memory_flux.interior :
+                                                                     memory_flux.mortar;
+              const double psi    = (*phi)[f] - face_velocity(face) * face.area_vector -
+                                 (k == gas && f < memory.size() ? memory[f] : 0.);
               add(face.cell[0], face.area_vector, psi);
               add(face.cell[1], face.area_vector, psi);
             }
+        // The gas alone with the steady interpolation: a wall's or symmetry
+        // plane's flux is a constraint on the cell velocity, not a row of
+        // its least squares. As a row it is a penalty a_t (U·S_b − w) on
+        // the force the next prediction sees, which moves a steady state
+        // with Δt; its limit Δt → 0 is the constraint.
+        const bool kinematic_walls = k == gas && steady_interpolation();
+        std::vector<std::vector<std::pair<Tensor<1, dim>, double>>> walls_of(n_owned);
         for (unsigned int f = 0; f < space.boundary_faces.size(); ++f)
           {
             const FvFace<dim> &face = space.boundary_faces[f];
@@ -1062,16 +1253,50 @@ namespace gyre
             Tensor<1, dim>     u;
             for (unsigned int d = 0; d < dim; ++d)
               u[d] = eliminated[k][d][i];
-            add(i, face.area_vector, flux[k].boundary[f] - u * face.area_vector);
+            const double psi = flux[k].boundary[f] - u * face.area_vector;
+            if (kinematic_walls && i < n_owned &&
+                boundary_type(face.boundary_id) != FlowBoundary::outlet)
+              walls_of[i].emplace_back(face.area_vector, psi);
+            else
+              add(i, face.area_vector, psi);
           }
+        std::array<DistributedVector, dim> force;
+        const bool keep_force = k == gas && steady_interpolation();
+        for (unsigned int d = 0; d < dim; ++d)
+          if (keep_force)
+            force[d].reinit(space.get_partitioner());
         for (unsigned int i = 0; i < n_owned; ++i)
           {
-            const Tensor<1, dim> v = invert(M[i]) * b[i];
+            Tensor<1, dim> v;
+            if (walls_of[i].empty())
+              v = invert(M[i]) * b[i];
+            else if (!constrained_fit(M[i], b[i], walls_of[i], v))
+              {
+                // Walls not independent (a cell between two parallel
+                // walls): their rows in the least squares, as elsewhere.
+                for (const auto &[S, psi] : walls_of[i])
+                  add(i, S, psi);
+                v = invert(M[i]) * b[i];
+              }
             for (unsigned int d = 0; d < dim; ++d)
-              velocity[k][d].local_element(i) = eliminated[k][d][i] + v[d];
+              {
+                velocity[k][d].local_element(i) = eliminated[k][d][i] + v[d];
+                if (keep_force)
+                  force[d].local_element(i) = diagonal_per_volume[gas][i] * v[d];
+              }
           }
         for (unsigned int d = 0; d < dim; ++d)
           velocity[k][d].update_ghost_values();
+        if (keep_force)
+          {
+            fitted_force.resize(space.n_local());
+            for (unsigned int d = 0; d < dim; ++d)
+              {
+                force[d].update_ghost_values();
+                for (unsigned int i = 0; i < space.n_local(); ++i)
+                  fitted_force[i][d] = force[d].local_element(i);
+              }
+          }
       }
   }
 

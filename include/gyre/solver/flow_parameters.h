@@ -37,6 +37,11 @@ namespace gyre
     /// A run stops as diverging once a gas speed exceeds this many times
     /// the largest wall speed (or a field is not finite).
     double diverging_speed_factor = 1e3;
+    /// "time-step": the momentum interpolation's pressure coefficient is
+    /// Δt/(a0 ρ) (the projection's), so a steady state depends on Δt.
+    /// "steady": its steady part is that of the momentum operator without
+    /// the time term, whatever Δt (see TwoFluidProblem::interpolation_memory).
+    std::string momentum_interpolation = "steady";
     unsigned int                                 profile_bins = 40;
 
     /// Declares subsection Flow only.

@@ -166,6 +166,15 @@ namespace gyre
     };
     FaceCoefficients
     face_coefficients(const unsigned int l, const unsigned int r) const;
+    /// β_f of the gas's face flux with Flow/Momentum interpolation = steady
+    /// (0 otherwise): the solve adds β_f (φ^n − U^n_f·S), the last step's
+    /// difference between face flux and interpolated velocity, so that a
+    /// steady state has φ − U_f·S = c_f/(1 − β_f) × (pressure difference)
+    /// with c_f/(1 − β_f) = 1/a_s,f, a_s the momentum operator's
+    /// convective and viscous diagonal per volume: independent of Δt
+    /// where a_s < a_t = a0 ρ/Δt, and a_t/a_s at most 100.
+    double
+    interpolation_memory(const unsigned int l, const unsigned int r) const;
     void
     eliminate_drag();
     /// The fluxes of the mortar faces after the rotor turned (its
@@ -259,6 +268,19 @@ namespace gyre
     /// the partially eliminated velocities Ū_k (see eliminate_drag());
     /// drag K, particle viscosity, Π, ∂Π/∂α_p.
     std::array<std::vector<double>, 2> diagonal_per_volume;
+    /// Per local cell: the gas matrix's diagonal per volume less its time
+    /// and drag parts (convection and viscosity), for interpolation_memory().
+    std::vector<double> spatial_per_volume;
+    /// The gas's memory flux β_f (φ^n − U^n_f·S) of this step (not a force:
+    /// the cell velocities' reconstruction leaves it out).
+    FaceFluxes memory_flux;
+    /// The gas alone with Flow/Momentum interpolation = steady: the force
+    /// per volume that the last velocity correction applied, a_t v (local
+    /// cells, as they lay then), the next prediction's force of t_n.
+    std::vector<Tensor<1, dim>> fitted_force;
+    /// Whether the gas alone runs with the steady interpolation.
+    bool
+    steady_interpolation() const;
     /// Least-squares cell gradients of p and Π at t_n (local cells).
     std::vector<Tensor<1, dim>> pressure_gradient, particle_pressure_gradient;
     std::array<std::array<std::vector<double>, dim>, 2> eliminated;
