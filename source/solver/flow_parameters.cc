@@ -98,7 +98,7 @@ namespace gyre
                       "finite). Nothing of the failing step is written, so the "
                       "last output is the last good one.");
     prm.declare_entry("Momentum interpolation",
-                      "steady",
+                      "time-step",
                       Patterns::Selection("steady|time-step"),
                       "The pressure coefficient of the face fluxes' momentum "
                       "interpolation (Rhie–Chow). time-step: Δt/(a0 ρ), that of the "
@@ -107,8 +107,9 @@ namespace gyre
                       "diagonal (per volume, where that is below a0 ρ/Δt; at most 100 "
                       "times Δt/(a0 ρ)), reached by carrying part of the last step's "
                       "face-flux difference over, so that a steady state does not "
-                      "depend on Δt. Only for the gas alone; the two-fluid case "
-                      "keeps time-step.");
+                      "depend on Δt; walls then constrain the cell velocities' fit. "
+                      "Only for the gas alone; the two-fluid case keeps time-step. "
+                      "See doc/method/incompressible-flow.md for what each gives.");
     prm.leave_subsection();
   }
 

@@ -41,7 +41,7 @@ namespace gyre
     /// Δt/(a0 ρ) (the projection's), so a steady state depends on Δt.
     /// "steady": its steady part is that of the momentum operator without
     /// the time term, whatever Δt (see TwoFluidProblem::interpolation_memory).
-    std::string momentum_interpolation = "steady";
+    std::string momentum_interpolation = "time-step";
     unsigned int                                 profile_bins = 40;
 
     /// Declares subsection Flow only.
