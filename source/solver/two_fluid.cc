@@ -1245,7 +1245,8 @@ namespace gyre
         // the force the next prediction sees, which moves a steady state
         // with Δt; its limit Δt → 0 is the constraint.
         const bool kinematic_walls = k == gas && steady_interpolation();
-        std::vector<std::vector<std::pair<Tensor<1, dim>, double>>> walls_of(n_owned);
+        std::vector<std::vector<std::pair<Tensor<1, dim>, double>>> walls_of(
+          kinematic_walls ? n_owned : 0);
         for (unsigned int f = 0; f < space.boundary_faces.size(); ++f)
           {
             const FvFace<dim> &face = space.boundary_faces[f];
@@ -1268,7 +1269,7 @@ namespace gyre
         for (unsigned int i = 0; i < n_owned; ++i)
           {
             Tensor<1, dim> v;
-            if (walls_of[i].empty())
+            if (walls_of.empty() || walls_of[i].empty())
               v = invert(M[i]) * b[i];
             else if (!constrained_fit(M[i], b[i], walls_of[i], v))
               {
