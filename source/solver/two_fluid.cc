@@ -432,28 +432,27 @@ namespace gyre
     // f is f/a_k with this a_k, not with the whole diagonal: taking the
     // whole diagonal would put back f/(a_k + convection + viscosity)
     // instead, and the pressure would amplify the difference every step.
-    diagonal_per_volume[k].resize(n_local);
+    // The matrix's diagonal per volume less `minus` (none if empty), with
+    // the ghost cells' values.
+    auto ghosted_per_volume = [&](const std::vector<double> &minus, std::vector<double> &out) {
+      DistributedVector r(space.get_partitioner());
+      for (unsigned int i = 0; i < n_owned; ++i)
+        r.local_element(i) = diagonal[i] / space.volume[i] - (minus.empty() ? 0. : minus[i]);
+      r.update_ghost_values();
+      out.resize(n_local);
+      for (unsigned int i = 0; i < n_local; ++i)
+        out[i] = r.local_element(i);
+    };
     if (k == gas)
       {
+        diagonal_per_volume[k].resize(n_local);
         for (unsigned int i = 0; i < n_local; ++i)
           diagonal_per_volume[k][i] = a0 * density[k] * alpha[i] / dt + drag_coefficient[i];
-        DistributedVector r(space.get_partitioner());
-        for (unsigned int i = 0; i < n_owned; ++i)
-          r.local_element(i) = diagonal[i] / space.volume[i] - diagonal_per_volume[k][i];
-        r.update_ghost_values();
-        spatial_per_volume.resize(n_local);
-        for (unsigned int i = 0; i < n_local; ++i)
-          spatial_per_volume[i] = r.local_element(i);
+        if (steady_interpolation()) // convection and viscosity alone
+          ghosted_per_volume(diagonal_per_volume[k], spatial_per_volume);
       }
     else
-      {
-        DistributedVector r(space.get_partitioner());
-        for (unsigned int i = 0; i < n_owned; ++i)
-          r.local_element(i) = diagonal[i] / space.volume[i];
-        r.update_ghost_values();
-        for (unsigned int i = 0; i < n_local; ++i)
-          diagonal_per_volume[k][i] = r.local_element(i);
-      }
+      ghosted_per_volume({}, diagonal_per_volume[k]);
     const auto &ilu = momentum_ilu[k].get(
       matrix, TrilinosWrappers::PreconditionILU::AdditionalData(parameters.momentum_ilu_fill));
     // The stress is μ (∇U + ∇Uᵀ): the matrix holds ∇·(μ ∇U); the ∇·(μ ∇Uᵀ)
@@ -873,8 +872,7 @@ namespace gyre
     // The gas's U^n as the cells carry it to t_n+1 (turned on the rotor),
     // for the memory of the momentum interpolation (interpolation_memory()).
     std::vector<Tensor<1, dim>> carried_gas;
-    const bool with_memory = !parameters.with_particles &&
-                             parameters.gas.momentum_interpolation == "steady" &&
+    const bool with_memory = steady_interpolation() &&
                              flux[gas].interior.size() == space.interior_faces.size() &&
                              flux[gas].mortar.size() == space.mortar_faces.size();
     memory_flux.interior.assign(space.interior_faces.size(), 0.);
