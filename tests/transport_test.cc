@@ -192,6 +192,38 @@ TEST(ScalarOperators, gradient_and_diffusion_exact_for_linear_fields_across_mort
   check_linear_fields_exact<3>(m);
 }
 
+// A column one cell wide: each cell's neighbours lie along y only, so its
+// normal matrix is singular. The fit must still give the slope along the
+// column (it used to give no slope at all) and none across it.
+TEST(ScalarOperators, gradient_along_a_column_one_cell_wide)
+{
+  if (Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD) > 1)
+    GTEST_SKIP() << "one column of 8 cells";
+  MeshParameters m;
+  m.type        = "box";
+  m.box_width   = 0.01;
+  m.box_height  = 0.08;
+  m.box_cells_x = 1;
+  m.box_cells_y = 8;
+  CompositeMesh<2> mesh(MPI_COMM_WORLD);
+  build_composite_mesh(m, mesh);
+  FiniteVolumeSpace<2> space(mesh, MPI_COMM_WORLD);
+  space.setup();
+  ScalarOperators<2> ops(space);
+  ops.reinit();
+  DistributedVector u;
+  space.initialize_vector(u);
+  for (unsigned int i = 0; i < space.n_local(); ++i)
+    u.local_element(i) = 2. + 5. * space.centroid[i][0] - 3. * space.centroid[i][1];
+  ops.compute_gradients(u, false);
+  ASSERT_EQ(space.n_owned(), 8u);
+  for (unsigned int i = 0; i < space.n_owned(); ++i)
+    {
+      EXPECT_NEAR(ops.gradients()[i][0], 0., 1e-12) << "cell " << i;
+      EXPECT_NEAR(ops.gradients()[i][1], -3., 1e-12) << "cell " << i;
+    }
+}
+
 TEST(ScalarOperators, gradient_next_to_the_interface_is_as_accurate_as_inside_whatever_the_other_side)
 {
   // An annulus whose stator (48 cells around) meets a rotor of 48 (matching

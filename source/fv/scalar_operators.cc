@@ -9,6 +9,28 @@
 
 namespace gyre
 {
+  namespace
+  {
+    // The least-squares slope of a cell whose neighbours do not span the
+    // space (a column one cell wide, a cell of a single row): the fit in
+    // the directions they span, zero across them (the pseudo-inverse of
+    // the normal matrix). A slope of zero in every direction would hide
+    // the gradient along the column, its pressure gradient included.
+    template <int dim>
+    Tensor<1, dim>
+    spanned_fit(const SymmetricTensor<2, dim> &N, const Tensor<1, dim> &b)
+    {
+      Tensor<1, dim> g;
+      const double   size = trace(N);
+      if (!(size > 0))
+        return g;
+      for (const auto &[lambda, v] : eigenvectors(N))
+        if (lambda > 1e-6 * size)
+          g += ((v * b) / lambda) * v;
+      return g;
+    }
+  } // namespace
+
   template <int dim>
   ScalarOperators<dim>::ScalarOperators(const FiniteVolumeSpace<dim> &space)
     : space(space)
@@ -95,8 +117,8 @@ namespace gyre
                  mortar_always || (r < n_owned && !own_part_spans[r]));
       }
     for (unsigned int i = 0; i < n_owned; ++i)
-      // A cell whose neighbours do not span the space keeps a zero slope.
-      gradient[i] = spans(i) ? invert(normal_matrix[i]) * rhs[i] : Tensor<1, dim>();
+      gradient[i] = spans(i) ? invert(normal_matrix[i]) * rhs[i] :
+                               spanned_fit(normal_matrix[i], rhs[i]);
 
     if (mirror_neighbours && !mortar_always && !space.mortar_faces.empty())
       {
