@@ -20,6 +20,7 @@
 #include <functional>
 #include <map>
 #include <iostream>
+#include <sstream>
 
 using namespace gyre;
 
@@ -293,6 +294,70 @@ TEST(TwoFluid, settling_in_a_box_packs_to_the_static_balance)
     other += h[2] != 1 && h[2] != 3 && h[2] != 4;
   EXPECT_EQ(other, 0u) << "steps set by neither the CFL bound nor an output";
   EXPECT_GE(cfl_steps, s.n_steps - 10);
+}
+
+// The V4 column between symmetry planes instead of walls: nothing varies
+// across it, so ten cells across must give the one-cell column to solver
+// tolerance, and every row must stay uniform. A column one cell wide has
+// cells whose neighbours do not span the plane (their least-squares
+// gradients once had no slope at all, and α_p overshot α_max in step 3); ten
+// cells across once slid along the planes until the particle momentum solve
+// failed at 0.47 s (an explicit normal stress there), and a smaller a_p along
+// the planes packed the rows unevenly by 0.006.
+TEST(TwoFluid, settling_column_between_symmetry_planes_stays_one_dimensional)
+{
+  auto run_column = [](const unsigned int n_x, double &spread) {
+    std::map<double, std::pair<double, double>> rows; // y -> (min, max) α_p
+    std::map<double, std::pair<double, double>> layer; // y -> (Σ α V, Σ V)
+    std::ostringstream text;
+    text << "set Case = two-fluid\nsubsection Mesh\n  set Box cells x = " << n_x
+         << "\n  set Box width = " << 0.005 * n_x
+         << "\nend\nsubsection Flow\n  set Boundary conditions = 0: symmetry, 2: wall, 3: wall\n"
+            "  set Profile times =\nend\nsubsection Time\n  set End time = 1\nend\n"
+            "subsection Output\n  set Directory = output-two-fluid-test\nend\n";
+    const auto s = run_case(text.str(),
+                            std::string(GYRE_SOURCE_DIR) + "/prm/two-fluid/settling-box.prm",
+                            [&](const TwoFluidProblem<2> &problem) {
+                              const auto &space = problem.fv_space();
+                              for (unsigned int i = 0; i < space.n_owned(); ++i)
+                                {
+                                  const double y = std::round(space.centroid[i][1] * 1e6) / 1e6;
+                                  const double a = problem.alpha().local_element(i);
+                                  auto [it, fresh] = rows.try_emplace(y, a, a);
+                                  it->second.first  = std::min(it->second.first, a);
+                                  it->second.second = std::max(it->second.second, a);
+                                  layer[y].first += a * space.volume[i];
+                                  layer[y].second += space.volume[i];
+                                }
+                            });
+    EXPECT_LT(s.max_alpha, 0.64);
+    EXPECT_GE(s.min_alpha, 0.);
+    EXPECT_LE(s.particle_mass_change, 1e-12);
+    EXPECT_LE(s.gas_mass_change, 1e-12);
+    spread = 0;
+    for (const auto &[y, r] : rows)
+      spread = std::max(spread, r.second - r.first);
+    std::vector<double> a;
+    for (const auto &[y, sums] : layer)
+      a.push_back(sums.first / sums.second);
+    std::cout << n_x << " cell(s) across: " << s.n_steps << " steps to t = " << s.time
+              << " s, alpha_p in [" << s.min_alpha << ", " << s.max_alpha
+              << "], largest spread along a row " << spread << std::endl;
+    return a;
+  };
+  ASSERT_EQ(Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD), 1u);
+  double     spread_1 = 0, spread_10 = 0;
+  const auto one      = run_column(1, spread_1);
+  const auto ten      = run_column(10, spread_10);
+  ASSERT_EQ(one.size(), ten.size());
+  double worst = 0;
+  for (unsigned int j = 0; j < one.size(); ++j)
+    worst = std::max(worst, std::abs(one[j] - ten[j]));
+  std::cout << "largest difference of a row's alpha_p, 10 cells across against 1: " << worst
+            << std::endl;
+  EXPECT_LE(spread_10, 1e-9);
+  EXPECT_LE(worst, 1e-9);
+  EXPECT_GT(one.front(), 0.58); // the bed has packed at the bottom
 }
 
 namespace

@@ -452,7 +452,23 @@ namespace gyre
           ghosted_per_volume(diagonal_per_volume[k], spatial_per_volume);
       }
     else
-      ghosted_per_volume({}, diagonal_per_volume[k]);
+      {
+        // A symmetry plane is a mirror: the particles' a_p counts the
+        // coupling to the cell's mirror image, μ |S|/(2 d), as an interior
+        // face of the same shape would. Without it the cells along the plane
+        // have a smaller a_p than their neighbours, so a flow that should
+        // not vary along the plane (a settling column) does: a column ten
+        // cells wide between two such planes packed 0.006 unevenly across
+        // its rows; with the mirror it equals the column one cell wide.
+        std::vector<double> minus(n_owned, 0.);
+        for (const FvFace<dim> &face : space.boundary_faces)
+          if (boundary_type(face.boundary_id) == FlowBoundary::symmetry &&
+              face.cell[0] < n_owned)
+            minus[face.cell[0]] -= 0.5 * mu[face.cell[0]] *
+                                   two_point(face, space.centroid[face.cell[0]], face.centroid) /
+                                   space.volume[face.cell[0]];
+        ghosted_per_volume(minus, diagonal_per_volume[k]);
+      }
     const auto &ilu = momentum_ilu[k].get(
       matrix, TrilinosWrappers::PreconditionILU::AdditionalData(parameters.momentum_ilu_fill));
     // The stress is μ (∇U + ∇Uᵀ): the matrix holds ∇·(μ ∇U); the ∇·(μ ∇Uᵀ)
@@ -582,6 +598,10 @@ namespace gyre
     for (unsigned int d = 0; d < dim; ++d)
       {
         DistributedVector rhs(space.get_partitioner());
+        // The symmetry planes' normal stress on component d: its own part,
+        // D n_d² U_d, in the matrix (for this component only), the other
+        // components' part explicit.
+        std::vector<std::pair<unsigned int, double>> symmetry_diagonal;
         for (unsigned int i = 0; i < n_owned; ++i)
           rhs.local_element(i) =
             space.volume[i] *
@@ -600,23 +620,56 @@ namespace gyre
                 wall[f] * walls.wall_velocity(face, t, face.centroid)[d];
             else if (boundary_type(face.boundary_id) == FlowBoundary::symmetry)
               {
+                // No normal velocity on the plane: the viscous flux
+                // D (U·n) n, D = μ |S|/d. Explicit as a whole it is a
+                // penalty of strength 2 D against a diagonal of about 3 D
+                // where the viscosity dominates (a packed bed's friction):
+                // a sliding of a bed along such a plane then grew tenfold
+                // in 0.01 s. Implicit in U_d, it only damps.
                 const Tensor<1, dim> n = face.area_vector / face.area_vector.norm();
                 Tensor<1, dim>       u;
                 for (unsigned int e = 0; e < dim; ++e)
                   u[e] = velocity[k][e].local_element(i);
-                rhs.local_element(i) -=
-                  mu[i] * two_point(face, space.centroid[i], face.centroid) * (u * n) * n[d];
+                const double D = mu[i] * two_point(face, space.centroid[i], face.centroid);
+                rhs.local_element(i) -= D * (u * n - u[d] * n[d]) * n[d];
+                symmetry_diagonal.emplace_back(i, D * n[d] * n[d]);
               }
           }
+        const bool any_symmetry =
+          Utilities::MPI::logical_or(!symmetry_diagonal.empty(), comm); // compress() is collective
+        const auto add_symmetry_diagonal = [&](const double sign) {
+          if (!any_symmetry)
+            return;
+          for (const auto &[i, D] : symmetry_diagonal)
+            matrix.add(space.get_partitioner()->local_to_global(i),
+                       space.get_partitioner()->local_to_global(i),
+                       sign * D);
+          matrix.compress(VectorOperation::add);
+        };
+        add_symmetry_diagonal(1.);
         predicted[k][d].reinit(space.get_partitioner());
         for (unsigned int i = 0; i < n_owned; ++i)
           predicted[k][d].local_element(i) = carried[d].local_element(i); // guess
+        // The particles' target is relative to the larger of |b| and
+        // |diag(A) U_guess|, the size of the terms that cancel where a dilute
+        // phase's viscous couplings dominate its row: relative to |b| alone
+        // it fell below round-off there, and GMRES stopped with "loss of
+        // precision" (a settling column with symmetry sides, at 0.97 s).
+        double scale = 0;
+        if (k == solid)
+          {
+            for (unsigned int i = 0; i < n_owned; ++i)
+              scale += std::pow(diagonal[i] * predicted[k][d].local_element(i), 2);
+            scale = std::sqrt(Utilities::MPI::sum(scale, comm));
+          }
         const unsigned int it =
           krylov_solve<TrilinosWrappers::SolverGMRES>(k == gas ? "gas momentum" :
                                                                  "particle momentum",
                                                       t, matrix, rhs, predicted[k][d], ilu,
                                                       parameters.gas.solver_tolerance,
-                                                      parameters.gas.solver_max_iterations);
+                                                      parameters.gas.solver_max_iterations,
+                                                      scale);
+        add_symmetry_diagonal(-1.);
         momentum_iterations[k] += it;
         most = std::max(most, it);
       }
