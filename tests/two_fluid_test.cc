@@ -417,10 +417,8 @@ TEST(TwoFluid, granular_shear_core_matches_the_local_agitation_balance)
         "set Case = two-fluid\nsubsection Particles\n  set Initial volume fraction = " +
           std::to_string(alpha0) +
           "\nend\nsubsection Output\n  set Directory = output-two-fluid-test\nend\n" +
-          // At 0.55 the explicit frictional viscosity needs the smaller step
-          // (see the case file); steady from about 2 s.
-          (alpha0 > 0.5 ? "subsection Time\n  set End time = 3\n  set Maximum time step = 0.004\nend\n" :
-                          ""),
+          // Both at the CFL step of the case file; steady from about 2 s.
+          (alpha0 > 0.5 ? "subsection Time\n  set End time = 3\nend\n" : ""),
         std::string(GYRE_SOURCE_DIR) + "/prm/two-fluid/shear-annulus.prm",
         [&](const TwoFluidProblem<2> &problem) {
           const auto &space = problem.fv_space();
@@ -481,7 +479,8 @@ TEST(TwoFluid, granular_shear_core_matches_the_local_agitation_balance)
                              std::sqrt(vr2[j] + 2 * q[j])};
       const KineticTheoryOutputs         k = simonin_kinetic_theory(
         {alpha[j], rho_p, d_p, e_c, q[j], g0.evaluate(alpha[j]).g0, drag.evaluate(din).inverse_tau});
-      const FrictionOutputs f = friction.evaluate({alpha[j], 0., q[j], d_p});
+      // Simple shear: S_p:S_p = 2 γ̇².
+      const FrictionOutputs f = friction.evaluate({alpha[j], 2 * gamma * gamma, q[j], d_p});
       const double          shear  = (k.viscosity + f.viscosity) * std::abs(gamma);
       const double          normal = k.pressure + f.pressure;
       std::cout << "  largest difference " << worst << "; mid-gap shear/normal stress "
@@ -490,5 +489,13 @@ TEST(TwoFluid, granular_shear_core_matches_the_local_agitation_balance)
                 << std::sin(25 * M_PI / 180) << std::endl;
       EXPECT_LE(s.particle_mass_change, 1e-12);
       EXPECT_LE(worst, 0.01) << "alpha_p(0) = " << alpha0;
+      // The layer stays homogeneous (a wave along the flow once grew at
+      // 0.55 until α_p left [0, α_max)), and every step is a CFL step but
+      // those shortened to land on an output or the end.
+      EXPECT_LE(s.max_alpha - s.min_alpha, 0.01) << "alpha_p(0) = " << alpha0;
+      unsigned int other = 0;
+      for (const auto &h : s.dt_history)
+        other += h[2] != 1 && h[2] != 3 && h[2] != 4;
+      EXPECT_EQ(other, 0u) << "alpha_p(0) = " << alpha0;
     }
 }

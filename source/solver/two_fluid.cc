@@ -306,9 +306,35 @@ namespace gyre
       return; // K, μ_p, Π stay 0
     const auto  &pp = parameters.particles;
     const double cap = pp.alpha_max * (1 - 1e-10);
-    // The friction viscosity is evaluated with S_p:S_p = 0, i.e. with the
-    // agitation term 8 q2p/(3 d_p²) of its denominator alone (an upper
-    // bound of μ_f); the strain rate enters when the particle stress does.
+    // S_p:S_p of U_p^n for the friction viscosity, S_p = ∇U + ∇Uᵀ −
+    // (2/3)(∇·U) I, from the cells' least-squares gradients of U^n turned
+    // with the rotor (as the explicit stress sees it: unturned, a rigidly
+    // turning packed ring would show a spurious strain). Without it μ_f
+    // (with 8 q2p/(3 d_p²) alone under its root) grows without bound as
+    // the agitation decays: a sheared layer at α_p = 0.55 then needed
+    // Δt ≤ 0.004 s, a third of its CFL step, and a packed bed could hold
+    // any compaction; with it the frictional shear stress is at most
+    // sin φ p_c (times √2 |S|/√(S:S)), the Coulomb bound.
+    std::vector<double> strain(space.n_local(), 0.);
+    if (parameters.particles.friction != "none")
+      {
+        const auto                  u = turned_velocity(solid);
+        std::vector<Tensor<2, dim>> grad(space.n_local());
+        for (unsigned int e = 0; e < dim; ++e)
+          {
+            operators.compute_gradients(u[e], false);
+            for (unsigned int i = 0; i < space.n_local(); ++i)
+              grad[i][e] = operators.gradients()[i]; // grad[i][e][d] = ∂U_e/∂x_d
+          }
+        for (unsigned int i = 0; i < space.n_local(); ++i)
+          {
+            Tensor<2, dim> S   = grad[i] + transpose(grad[i]);
+            const double   div = trace(grad[i]);
+            for (unsigned int d = 0; d < dim; ++d)
+              S[d][d] -= 2. / 3. * div;
+            strain[i] = scalar_product(S, S);
+          }
+      }
     for (unsigned int i = 0; i < space.n_local(); ++i)
       {
         const double a = std::clamp(alpha_p.local_element(i), 0., cap);
@@ -338,7 +364,7 @@ namespace gyre
         const auto kt   = simonin_kinetic_theory(kin);
         FrictionInputs fin;
         fin.alpha_p     = a;
-        fin.strain_norm = 0;
+        fin.strain_norm = strain[i];
         fin.q2p         = q;
         fin.d_p         = pp.diameter;
         const auto fr   = friction->evaluate(fin);
@@ -354,6 +380,27 @@ namespace gyre
         kinetic_stiffness[i]  = dP_kin;
         friction_pressure[i]  = fr.pressure;
       }
+  }
+
+  template <int dim>
+  std::array<DistributedVector, dim>
+  TwoFluidProblem<dim>::turned_velocity(const unsigned int k) const
+  {
+    std::array<DistributedVector, dim> carried;
+    for (unsigned int e = 0; e < dim; ++e)
+      carried[e] = velocity[k][e];
+    if (step_rotation != 0)
+      for (unsigned int i = 0; i < space.n_local(); ++i)
+        if (space.on_rotor[i])
+          {
+            Tensor<1, dim> u;
+            for (unsigned int e = 0; e < dim; ++e)
+              u[e] = carried[e].local_element(i);
+            u = RotorMotion::rotate<dim>(u, step_rotation);
+            for (unsigned int e = 0; e < dim; ++e)
+              carried[e].local_element(i) = u[e];
+          }
+    return carried;
   }
 
   template <int dim>
@@ -480,20 +527,7 @@ namespace gyre
     // faces' fluxes). Unturned, a rigid rotation would show the rotor cells
     // a gradient with a symmetric part ω sin(ω Δt), a spurious strain that
     // the large frictional viscosity of a packed bed turns into a stress.
-    std::array<DistributedVector, dim> carried;
-    for (unsigned int e = 0; e < dim; ++e)
-      carried[e] = velocity[k][e];
-    if (step_rotation != 0)
-      for (unsigned int i = 0; i < n_local; ++i)
-        if (space.on_rotor[i])
-          {
-            Tensor<1, dim> u;
-            for (unsigned int e = 0; e < dim; ++e)
-              u[e] = carried[e].local_element(i);
-            u = RotorMotion::rotate<dim>(u, step_rotation);
-            for (unsigned int e = 0; e < dim; ++e)
-              carried[e].local_element(i) = u[e];
-          }
+    const std::array<DistributedVector, dim> carried = turned_velocity(k);
     // The mass fluxes M_f, for the SOLU deferred correction.
     FaceFluxes mass_flux;
     if (reconstruction != Reconstruction::first_order)
@@ -1205,14 +1239,25 @@ namespace gyre
           const double a   = two_point(face, space.centroid[l], space.centroid[r]);
           const FaceCoefficients fc = face_coefficients(l, r);
           const double D = fc.particle_pressure[solid] * fc.stiffness * a;
-          const double af  = 0.5 * (alpha_p.local_element(l) + alpha_p.local_element(r));
-          const double c   = af * D;
           D_out[f]         = D;
           // The flux without its (explicit) particle-pressure part, which
           // comes back implicit: out of l, F⁺ α_l + F⁻ α_r − c (α_r − α_l).
           // The matrix is then an M-matrix (its columns are diagonally
           // dominant by V/Δt), so α_p stays non-negative.
           const double F = phi[f] + D * (alpha_p.local_element(r) - alpha_p.local_element(l));
+          // c = α D with the α that carries F (its upwind cell; the mean
+          // where F = 0), so that a steady flux (α^{n+1} = α^n) is
+          // α_upwind φ_p: zero mass flux through a face then means zero
+          // φ_p, and a bed at rest has face velocities at rest. With the
+          // face mean α in c, zero mass flux meant φ_p = F (α_f − α_up)/α_f,
+          // a velocity that moves nothing (6e-4 m/s in the top row of the
+          // V4 bed), and the upwinding's diffusion held a dilute layer up
+          // above the bed.
+          const double af =
+            F > 0 ? alpha_p.local_element(l) :
+            F < 0 ? alpha_p.local_element(r) :
+                    0.5 * (alpha_p.local_element(l) + alpha_p.local_element(r));
+          const double c = af * D;
           out[f] = {std::max(F, 0.) + c, std::min(F, 0.) - c, -std::max(F, 0.) - c,
                     -std::min(F, 0.) + c};
         }
@@ -1254,10 +1299,24 @@ namespace gyre
     // under gravity), the cells see no force either; a cell gradient of p
     // and Π instead leaves a spurious circulation of 0.1 m/s in a settled
     // bed of the drum.
+    //
+    // With particles, both phases take the vector that best fits their
+    // face fluxes themselves (Ū_k = 0 below): a cell velocity is then its
+    // phase's volume flux, and faces at rest give cells at rest. Ū_k +
+    // fit(φ − Ū_k,f) keeps whatever part of Ū_k the faces' interpolation
+    // does not see (a cell-to-cell oscillation, the bend at a bed's
+    // surface): 1e-3 m/s of both phases in a settled bed whose every face
+    // flux is zero, and, through the frictional viscosity's strain rate, a
+    // growing wave in a dense sheared layer at its CFL step. The gas alone
+    // keeps Ū + fit(φ − Ū_f), whose Couette flow is verified (v2-couette.md).
     const unsigned int n_owned = space.n_owned();
     velocity_old = velocity; // U^n becomes U^{n−1} of the next step
     for (unsigned int k = 0; k < (parameters.with_particles ? 2u : 1u); ++k)
       {
+        const bool fluxes_alone = parameters.with_particles;
+        auto       base         = [&](const unsigned int d, const unsigned int i) {
+          return fluxes_alone ? 0. : eliminated[k][d][i];
+        };
         std::vector<SymmetricTensor<2, dim>> M(n_owned);
         std::vector<Tensor<1, dim>>          b(n_owned);
         auto add = [&](const unsigned int c, const Tensor<1, dim> &S, const double psi) {
@@ -1274,7 +1333,7 @@ namespace gyre
           const double wl = dr / (dl + dr);
           Tensor<1, dim> u;
           for (unsigned int d = 0; d < dim; ++d)
-            u[d] = wl * eliminated[k][d][l] + (1 - wl) * eliminated[k][d][r];
+            u[d] = wl * base(d, l) + (1 - wl) * base(d, r);
           return u;
         };
         for (const auto &[faces, phi] : {std::make_pair(&space.interior_faces, &flux[k].interior),
@@ -1304,7 +1363,7 @@ namespace gyre
             const unsigned int i    = face.cell[0];
             Tensor<1, dim>     u;
             for (unsigned int d = 0; d < dim; ++d)
-              u[d] = eliminated[k][d][i];
+              u[d] = base(d, i);
             const double psi = flux[k].boundary[f] - u * face.area_vector;
             if (kinematic_walls && i < n_owned &&
                 boundary_type(face.boundary_id) != FlowBoundary::outlet)
@@ -1332,7 +1391,7 @@ namespace gyre
               }
             for (unsigned int d = 0; d < dim; ++d)
               {
-                velocity[k][d].local_element(i) = eliminated[k][d][i] + v[d];
+                velocity[k][d].local_element(i) = base(d, i) + v[d];
                 if (keep_force)
                   force[d].local_element(i) = diagonal_per_volume[gas][i] * v[d];
               }

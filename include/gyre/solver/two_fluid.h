@@ -26,11 +26,17 @@
  *  5. α_p transport with the corrected particle flux, the particle-pressure
  *     part of that flux made implicit: as α_p → α_max its stiffness grows
  *     without bound, and so does the implicit diffusion that holds the bed
- *     below α_max. The particle mass fluxes are antisymmetric per face:
- *     particle mass is conserved to solver tolerance, and α_g = 1 − α_p
- *     conserves the gas in a closed domain.
- *  6. Cell velocities U_k = Ū_k plus the vector that best fits the faces'
- *     force fluxes φ_k − Ū_k,f·S, then q2p (GranularTemperature).
+ *     below α_max. Both parts are carried by the α_p of the rest's upwind
+ *     cell, so that a steady mass flux is α_upwind φ_p. The particle mass
+ *     fluxes are antisymmetric per face: particle mass is conserved to
+ *     solver tolerance, and α_g = 1 − α_p conserves the gas in a closed
+ *     domain.
+ *  6. Cell velocities: with particles, each phase's U_k is the vector that
+ *     best fits its face fluxes φ_k; the gas alone takes Ū plus the fit of
+ *     φ − Ū_f·S. Then q2p (GranularTemperature).
+ *
+ * The friction viscosity sees the strain rate of U_p^n (S_p:S_p); the
+ * closures of step 2 are those of t_n.
  *
  * Without particles (TwoFluidParameters::with_particles = false) the same
  * step runs for the gas alone at volume fraction 1: the incompressible
@@ -153,6 +159,10 @@ namespace gyre
     wall_omega(const FvFace<dim> &face, const double t) const;
     double
     choose_time_step(const double t, int &binding) const;
+    /// Phase k's U^n on every local cell, the rotor cells' turned with
+    /// them by the step's rotation (what explicit terms of t_n see).
+    std::array<DistributedVector, dim>
+    turned_velocity(const unsigned int k) const;
     void
     evaluate_closures();
     void
