@@ -283,18 +283,28 @@ namespace gyre
         dt      = dt_rot;
         binding = 2;
       }
+    // The next time the run must land on: a profile time or the end.
+    double land = parameters.gas.end_time;
+    int    land_binding = 4;
     for (const double tp : parameters.gas.profile_times)
-      if (tp > t * (1 + 1e-12) && t + dt > tp * (1 - 1e-12))
+      if (tp > t * (1 + 1e-12) && tp < land)
         {
-          dt      = tp - t;
-          binding = 3;
-          break;
+          land         = tp;
+          land_binding = 3;
         }
-    if (t + dt > parameters.gas.end_time * (1 - 1e-12))
+    const double left = land - t;
+    if (t + dt > land * (1 - 1e-12))
       {
-        dt      = parameters.gas.end_time - t;
-        binding = 4;
+        dt      = left;
+        binding = land_binding;
       }
+    else if (left < 12 * dt)
+      // Land in equal steps, none longer than the limits allow, rather than
+      // with one short step: a step a fraction of the one before is a jump
+      // in Δt that BDF2 and the momentum interpolation feel (a settled bed's
+      // largest speed rose from 9e-5 to 3e-3 m/s in a last step of a
+      // quarter of the others).
+      dt = left / std::ceil(left / dt * (1 - 1e-12));
     return dt;
   }
 
@@ -1852,7 +1862,8 @@ namespace gyre
     CsvMonitor               monitor;
     std::vector<std::string> columns = {"step", "time", "dt", "binding", "particle_mass",
                                         "gas_mass", "min_alpha_p", "max_alpha_p", "max_q2p",
-                                        "max_u_g", "max_u_p", "max_u_p_packed"};
+                                        "max_u_g", "max_u_p", "max_u_p_packed",
+                                        "max_u_g_packed"};
     if (!particles)
       {
         columns = {"step", "time", "dt", "binding", "max_divergence", "interface_net_flux",
@@ -2044,7 +2055,8 @@ namespace gyre
             // Monitor; stop on a field that is not finite or an α_p out of
             // [0, α_max).
             const auto [mp, mg] = masses();
-            double lo = 1e300, hi = -1e300, qmax = 0, qmin = 1e300, umax[2] = {0, 0}, upacked = 0;
+            double lo = 1e300, hi = -1e300, qmax = 0, qmin = 1e300, umax[2] = {0, 0},
+                   upacked[2] = {0, 0};
             unsigned int where = 0;
             bool         finite = true;
             for (unsigned int i = 0; i < space.n_owned(); ++i)
@@ -2063,8 +2075,8 @@ namespace gyre
                       u2 += std::pow(velocity[k][d].local_element(i), 2);
                     finite &= std::isfinite(u2);
                     umax[k] = std::max(umax[k], std::sqrt(u2));
-                    if (k == solid && a >= parameters.particles.alpha_min)
-                      upacked = std::max(upacked, std::sqrt(u2));
+                    if (a >= parameters.particles.alpha_min)
+                      upacked[k] = std::max(upacked[k], std::sqrt(u2));
                   }
                 finite &= std::isfinite(a) && std::isfinite(q2p.local_element(i)) &&
                           std::isfinite(pressure.local_element(i));
@@ -2075,7 +2087,8 @@ namespace gyre
             qmin    = Utilities::MPI::min(qmin, comm);
             umax[0] = Utilities::MPI::max(umax[0], comm);
             umax[1] = Utilities::MPI::max(umax[1], comm);
-            upacked = Utilities::MPI::max(upacked, comm);
+            upacked[0] = Utilities::MPI::max(upacked[0], comm);
+            upacked[1] = Utilities::MPI::max(upacked[1], comm);
             finite  = !Utilities::MPI::logical_or(!finite, comm);
             summary.particle_mass_change =
               std::max(summary.particle_mass_change, std::abs(mp - mp0) / mp0);
@@ -2084,7 +2097,7 @@ namespace gyre
             summary.max_alpha = std::max(summary.max_alpha, global_hi);
             summary.dt_history.push_back({{t, dt, double(binding)}});
             monitor.row({double(step), t, dt, double(binding), mp, mg, lo, global_hi, qmax, umax[0],
-                         umax[1], upacked});
+                         umax[1], upacked[1], upacked[0]});
             if (!finite || global_hi >= parameters.particles.alpha_max || lo < -1e-10)
               {
                 std::ostringstream head;
@@ -2095,7 +2108,8 @@ namespace gyre
                          "the last good output is in " + parameters.gas.output_directory);
               }
             summary.max_speed        = std::max(umax[0], umax[1]);
-            summary.max_packed_speed = upacked;
+            summary.max_packed_speed     = upacked[1];
+            summary.max_packed_gas_speed = upacked[0];
             summary.max_q2p   = qmax;
             summary.min_q2p   = qmin;
             if (schedule.progress_due(t, step))

@@ -100,6 +100,8 @@ namespace gyre
     double max_speed = 0;                ///< largest |U_k| at the end [m/s]
     /// Largest |U_p| at the end where α_p ≥ α_min (the packed bed) [m/s].
     double max_packed_speed = 0;
+    /// Largest |U_g| at the end where α_p ≥ α_min [m/s].
+    double max_packed_gas_speed = 0;
     double max_q2p   = 0;                ///< at the end
     double min_q2p   = 0;                ///< at the end
     /// (t, Δt, binding limit) of every step.
