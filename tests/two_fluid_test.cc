@@ -275,8 +275,9 @@ TEST(TwoFluid, settling_in_a_box_packs_to_the_static_balance)
     }
   const char *limit_name[] = {"max", "cfl", "rotation", "profile", "end"};
   std::cout << "largest difference below the top layer " << worst
-            << "; at the end largest |U_p| where packed " << s.max_packed_speed
-            << " m/s, largest |U| " << s.max_speed << " m/s\nDelta t history (t, dt, limit):";
+            << "; at the end where packed largest |U_p| " << s.max_packed_speed << " m/s, |U_g| "
+            << s.max_packed_gas_speed << " m/s; largest |U| anywhere " << s.max_speed
+            << " m/s\nDelta t history (t, dt, limit):";
   for (unsigned int j = 0; j < s.dt_history.size(); j += 20)
     std::cout << (j % 100 == 0 ? "\n " : "") << " (" << s.dt_history[j][0] << ", "
               << s.dt_history[j][1] << ", "
@@ -287,6 +288,10 @@ TEST(TwoFluid, settling_in_a_box_packs_to_the_static_balance)
   EXPECT_LE(s.particle_mass_change, 1e-12);
   EXPECT_LE(s.gas_mass_change, 1e-12);
   EXPECT_LE(worst, 0.005);
+  // V4: the bed is at rest at the end, both phases (α_p ≥ α_min; above it
+  // a dilute remnant, α_p ~ 1e-4, is still raining out).
+  EXPECT_LT(s.max_packed_speed, 1e-4);
+  EXPECT_LT(s.max_packed_gas_speed, 1e-4);
   // V4: the time step stays CFL-limited (the case file sets no cap); only
   // steps shortened to land on an output or the end time may differ.
   unsigned int other = 0;
