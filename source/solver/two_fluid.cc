@@ -396,17 +396,27 @@ namespace gyre
   std::array<DistributedVector, dim>
   TwoFluidProblem<dim>::turned_velocity(const unsigned int k) const
   {
+    return turned_velocity(k, velocity, step_rotation);
+  }
+
+  template <int dim>
+  std::array<DistributedVector, dim>
+  TwoFluidProblem<dim>::turned_velocity(
+    const unsigned int                                        k,
+    const std::array<std::array<DistributedVector, dim>, 2> &field,
+    const double                                              angle) const
+  {
     std::array<DistributedVector, dim> carried;
     for (unsigned int e = 0; e < dim; ++e)
-      carried[e] = velocity[k][e];
-    if (step_rotation != 0)
+      carried[e] = field[k][e];
+    if (angle != 0)
       for (unsigned int i = 0; i < space.n_local(); ++i)
         if (space.on_rotor[i])
           {
             Tensor<1, dim> u;
             for (unsigned int e = 0; e < dim; ++e)
               u[e] = carried[e].local_element(i);
-            u = RotorMotion::rotate<dim>(u, step_rotation);
+            u = RotorMotion::rotate<dim>(u, angle);
             for (unsigned int e = 0; e < dim; ++e)
               carried[e].local_element(i) = u[e];
           }
@@ -537,7 +547,23 @@ namespace gyre
     // faces' fluxes). Unturned, a rigid rotation would show the rotor cells
     // a gradient with a symmetric part ω sin(ω Δt), a spurious strain that
     // the large frictional viscosity of a packed bed turns into a stress.
-    const std::array<DistributedVector, dim> carried = turned_velocity(k);
+    //
+    // With BDF2 the explicit terms take U extrapolated to t_n+1,
+    // (1 + r) U^n − r U^{n−1} with r = Δt/Δt_prev (U^{n−1} turned by both
+    // steps' rotations), so that they are second order too. Taken at U^n,
+    // as backward Euler takes them, they left the surface of a bed settled
+    // in the closed drum moving at 0.05-0.08 m/s at its 0.01 s step (0.003
+    // m/s extrapolated).
+    std::array<DistributedVector, dim> carried = turned_velocity(k);
+    if (ratio > 0)
+      {
+        const std::array<DistributedVector, dim> before =
+          turned_velocity(k, velocity_old, step_rotation + previous_rotation);
+        for (unsigned int e = 0; e < dim; ++e)
+          for (unsigned int i = 0; i < n_local; ++i)
+            carried[e].local_element(i) = (1 + ratio) * carried[e].local_element(i) -
+                                          ratio * before[e].local_element(i);
+      }
     // The mass fluxes M_f, for the SOLU deferred correction.
     FaceFluxes mass_flux;
     if (reconstruction != Reconstruction::first_order)
@@ -2026,7 +2052,8 @@ namespace gyre
           agitation_linear += report.linear_iterations;
         }
         t = motion.time();
-        previous_dt = dt;
+        previous_dt       = dt;
+        previous_rotation = step_rotation;
         ++step;
         dt_sum += dt;
         std::ostringstream progress; // the progress line's tail

@@ -165,6 +165,11 @@ namespace gyre
     /// them by the step's rotation (what explicit terms of t_n see).
     std::array<DistributedVector, dim>
     turned_velocity(const unsigned int k) const;
+    /// The same for a field of an earlier step, turned by `angle`.
+    std::array<DistributedVector, dim>
+    turned_velocity(const unsigned int                                        k,
+                    const std::array<std::array<DistributedVector, dim>, 2> &field,
+                    const double                                              angle) const;
     void
     evaluate_closures();
     void
@@ -301,6 +306,7 @@ namespace gyre
       particle_stiffness, kinetic_stiffness, friction_pressure;
     TrilinosWrappers::SparseMatrix matrix;
     double                         step_rotation = 0;
+    double                         previous_rotation = 0; ///< the last step's (BDF2)
     double                         previous_dt   = 0; ///< Δt of the last step (BDF2)
     std::array<unsigned long, 2>   momentum_iterations = {{0, 0}}; ///< GMRES, whole run
     /// The preconditioners kept over steps (each with its own copy of the
