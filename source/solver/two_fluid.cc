@@ -110,12 +110,12 @@ namespace gyre
                       "is described by subsection Flow (density, viscosity, boundary "
                       "types, rotation method), the particles by subsection Particles.");
     prm.declare_entry("Momentum time scheme",
-                      "backward-euler",
+                      "bdf2",
                       Patterns::Selection("backward-euler|bdf2"),
                       "Time discretisation of both phases' momentum along each cell's "
-                      "path: backward-euler, or bdf2 (second order, backward Euler on "
-                      "the first step). The volume fraction is always advanced by "
-                      "backward Euler.");
+                      "path: bdf2 (second order, backward Euler on the first step; the "
+                      "explicit terms extrapolated to the new time), or backward-euler. "
+                      "The volume fraction is always advanced by backward Euler.");
     prm.declare_entry("Momentum ILU fill",
                       "1",
                       Patterns::Integer(0, 5),

@@ -71,7 +71,7 @@ namespace gyre
     FlowParameters     gas;
     ParticleParameters particles;
     Tensor<1, 3>       gravity;
-    bool               bdf2 = false; ///< momentum time scheme
+    bool               bdf2 = true; ///< momentum time scheme
     /// Steps over which one preconditioner of each system serves
     /// (Two-fluid/Preconditioner reuse); 1 rebuilds them every step.
     unsigned int       preconditioner_reuse = 10;
