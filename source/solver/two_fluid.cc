@@ -664,6 +664,12 @@ namespace gyre
         const unsigned int i = face.cell[0];
         transpose_force[i] += (mu[i] + bulk[i]) * divergence_of[i] * face.area_vector;
       }
+    // Whether any rank has a symmetry plane (the matrix's compress() below
+    // is collective, so all ranks must agree on calling it).
+    bool any_symmetry = false;
+    for (const FvFace<dim> &face : space.boundary_faces)
+      any_symmetry |= boundary_type(face.boundary_id) == FlowBoundary::symmetry;
+    any_symmetry = Utilities::MPI::logical_or(any_symmetry, comm);
     unsigned int most = 0; // GMRES iterations, the most over the components
     for (unsigned int d = 0; d < dim; ++d)
       {
@@ -705,8 +711,6 @@ namespace gyre
                 symmetry_diagonal.emplace_back(i, D * n[d] * n[d]);
               }
           }
-        const bool any_symmetry =
-          Utilities::MPI::logical_or(!symmetry_diagonal.empty(), comm); // compress() is collective
         const auto add_symmetry_diagonal = [&](const double sign) {
           if (!any_symmetry)
             return;
