@@ -6,6 +6,9 @@ set -euo pipefail
 packages=(
   build-essential cmake
   libdeal.ii-dev          # deal.II 9.4 with p4est, Trilinos, Open MPI
+  libopenblas0-serial     # optimised BLAS for Trilinos' GMRES (the reference BLAS
+                          # made its orthogonalisation 42 % of a rotor/stator run);
+                          # serial, so that MPI ranks do not start threads
   libgtest-dev            # unit tests
   openmpi-bin             # mpirun for the MPI tests
   numdiff                 # tolerant comparison of test outputs
