@@ -51,12 +51,45 @@ add_test(NAME mpi2.two_fluid_settling_matches_serial
   $<TARGET_FILE:gyre> ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/prm/mpi-two-fluid.prm 1e-8 1e-12)
 set_tests_properties(mpi2.two_fluid_settling_matches_serial PROPERTIES ENVIRONMENT "${MPI_ENV}")
 
+# Checkpoint and restart: stopped after N steps and restarted, a run gives
+# the monitor of the uninterrupted one. The two-fluid drum (its rotor
+# turning, preconditioners rebuilt every step) exactly, serial and on 2
+# ranks; the Couette flow (rotor/stator on 2 ranks, sliding wall serial)
+# with its preconditioners kept over steps, to the solvers' tolerance. A
+# checkpoint of 1 rank is refused on 2.
+set(RESTART_DRUM --set "Two-fluid/Preconditioner reuse=1" --set "Rotor/Angular velocity=2"
+    --set "Output/Interval=0.1")
+add_test(NAME restart.two_fluid_drum_is_exact
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/restart_matches_uninterrupted.sh
+  $<TARGET_FILE:gyre> ${MPIEXEC_EXECUTABLE} 1 ${CMAKE_CURRENT_SOURCE_DIR}/prm/mpi-two-fluid.prm
+  12 0 0 ${RESTART_DRUM})
+add_test(NAME mpi2.restart_two_fluid_drum_is_exact
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/restart_matches_uninterrupted.sh
+  $<TARGET_FILE:gyre> ${MPIEXEC_EXECUTABLE} 2 ${CMAKE_CURRENT_SOURCE_DIR}/prm/mpi-two-fluid.prm
+  12 0 0 ${RESTART_DRUM})
+add_test(NAME mpi2.restart_couette_rotor_stator
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/restart_matches_uninterrupted.sh
+  $<TARGET_FILE:gyre> ${MPIEXEC_EXECUTABLE} 2 ${CMAKE_CURRENT_SOURCE_DIR}/prm/mpi-couette.prm
+  13 1e-9 1e-12 --set "Output/Interval=1")
+add_test(NAME restart.couette_sliding_wall
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/restart_matches_uninterrupted.sh
+  $<TARGET_FILE:gyre> ${MPIEXEC_EXECUTABLE} 1 ${CMAKE_SOURCE_DIR}/prm/couette/sliding-wall.prm
+  17 1e-9 1e-12 --set "Time/End time=3" --set "Output/Interval=1")
+add_test(NAME mpi2.restart_refuses_other_ranks
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/restart_refuses_other_ranks.sh
+  $<TARGET_FILE:gyre> ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/prm/mpi-couette.prm)
+set_tests_properties(restart.two_fluid_drum_is_exact mpi2.restart_two_fluid_drum_is_exact
+  restart.couette_sliding_wall
+  mpi2.restart_couette_rotor_stator mpi2.restart_refuses_other_ranks
+  PROPERTIES ENVIRONMENT "${MPI_ENV}")
+
 # Bad input: one clear message, a non-zero exit, nothing written.
 foreach(case unknown-key wrong-type out-of-range interface-outside zero-cells missing-mesh
         zero-rotation-limit diverging
         missing-file gap nonfinite-omega
         particles-initial-alpha particles-alpha-min particles-restitution particles-density
-        particles-diameter wall-velocity-normal wall-velocity-id wall-angular-velocity-id)
+        particles-diameter wall-velocity-normal wall-velocity-id wall-angular-velocity-id
+        restart-without-checkpoint)
   add_test(NAME input.${case}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/expect_error.sh $<TARGET_FILE:gyre>
     ${CMAKE_CURRENT_SOURCE_DIR}/prm/bad-${case}.prm)

@@ -336,6 +336,24 @@ TEST(Couette, a_diverging_run_stops_with_where_and_when_and_keeps_its_last_good_
   const double t_last = std::stod(last_line.substr(last_line.find(',') + 1));
   EXPECT_LT(t_last, t_fail);
   EXPECT_EQ(std::stoul(last_line.substr(0, last_line.find(','))) + 1, std::stoul(m[1]));
+
+  // The checkpoint is the last good output's: the message names it, and a
+  // run restarted from it with a bound that the flow does not reach goes on
+  // to its end (the user's remedy: change a parameter and restart).
+  std::smatch c;
+  ASSERT_TRUE(std::regex_search(message, c,
+                                std::regex(", and its checkpoint of step ([0-9]+) \\(t = "
+                                           "([0-9.e+-]+) s\\) for gyre --restart")))
+    << message;
+  EXPECT_NEAR(std::stod(c[2]), last, 1e-6 * last);
+  FlowParameters q         = p;
+  q.restart                = true;
+  q.diverging_speed_factor = 1000;
+  q.end_time               = 3;
+  IncompressibleFlowProblem<2> again(annulus(0), q, MPI_COMM_WORLD);
+  const FlowSummary            s = again.run();
+  EXPECT_NEAR(s.time, 3., 1e-9);
+  EXPECT_GT(s.n_steps, std::stoul(c[1]));
 }
 
 TEST(Couette, a_wall_speeding_up_is_not_outrun_by_the_time_step)

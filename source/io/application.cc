@@ -4,6 +4,7 @@
 #include <boost/property_tree/xml_parser.hpp>
 
 #include <gyre/io/application.h>
+#include <gyre/io/run_directory.h>
 #include <gyre/physics/particle_parameters.h>
 #include <gyre/solver/incompressible_flow.h>
 #include <gyre/solver/passive_scalar.h>
@@ -21,27 +22,6 @@ namespace gyre
 {
   namespace
   {
-    /// deal.II exceptions carry a long header; the user needs the message.
-    std::string
-    message_of(const std::exception &e)
-    {
-      if (const auto *d = dynamic_cast<const ExceptionBase *>(&e))
-        {
-          std::ostringstream o;
-          d->print_info(o);
-          // One line: deal.II indents and wraps the text of its messages.
-          std::string s;
-          for (const char c : o.str())
-            if (!std::isspace(static_cast<unsigned char>(c)))
-              s += c;
-            else if (!s.empty() && s.back() != ' ')
-              s += ' ';
-          while (!s.empty() && s.back() == ' ')
-            s.pop_back();
-          return s.empty() ? std::string(d->get_exc_name()) : s;
-        }
-      return e.what();
-    }
 
     template <int dim>
     int
@@ -76,6 +56,10 @@ namespace gyre
       PassiveScalarParameters p;
       mp.parse(prm);
       p.parse(prm);
+      AssertThrow(!p.restart,
+                  ExcMessage("Output/Restart: the " + prm.get("Case") +
+                             " case has no checkpoints (the flow and two-fluid cases have); "
+                             "it starts from its initial state"));
       PassiveScalarProblem<dim> problem(mp, p, comm);
       problem.run(&prm);
       return 0;
@@ -335,6 +319,7 @@ namespace gyre
     const std::string usage =
       "usage: gyre [--set 'Section/Key=value' ...] case.prm\n"
       "       gyre --convergence N case.prm   run N successive refinements, print the error table\n"
+      "       gyre --restart case.prm         go on from the checkpoint in the case's Output/Directory\n"
       "       gyre --print-parameters         every parameter with default, pattern, documentation\n"
       "  --set overrides one entry of the file, e.g. --set 'Time/End time=20'\n"
       "  (subsections separated by '/'; checked like the file's entries).\n";
@@ -345,6 +330,14 @@ namespace gyre
         {
           overrides.push_back(args[k + 1]);
           args.erase(args.begin() + k, args.begin() + k + 2);
+        }
+      else
+        ++k;
+    for (unsigned int k = 0; k < args.size();)
+      if (args[k] == "--restart")
+        {
+          overrides.push_back("Output/Restart=true");
+          args.erase(args.begin() + k);
         }
       else
         ++k;

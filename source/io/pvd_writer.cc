@@ -2,6 +2,7 @@
 
 #include <fstream>
 #include <iomanip>
+#include <regex>
 #include <stdexcept>
 
 namespace gyre
@@ -29,5 +30,27 @@ namespace gyre
     }
     // Replace atomically so that a reader never sees a half-written file.
     std::rename(tmp.c_str(), pvd_file.c_str());
+  }
+
+  void
+  PvdWriter::resume(const std::string &pvd_file, const double t_max)
+  {
+    entries.clear();
+    std::ifstream in(pvd_file);
+    const std::regex data_set(R"re(timestep="([^"]*)".*part="([0-9]+)".*file="([^"]*)")re");
+    std::string      line;
+    while (std::getline(in, line))
+      {
+        std::smatch m;
+        if (!std::regex_search(line, m, data_set))
+          continue;
+        const double       t    = std::stod(m[1]);
+        const unsigned int part = std::stoul(m[2]);
+        if (t > t_max * (1 + 1e-9) + 1e-300)
+          continue;
+        if (part == 0 || entries.empty())
+          entries.emplace_back(t, std::vector<std::string>());
+        entries.back().second.push_back(m[3]);
+      }
   }
 } // namespace gyre

@@ -10,7 +10,8 @@ namespace gyre
                      const std::string               &directory,
                      const dealii::ParameterHandler  *echo,
                      const std::vector<std::string>  &columns,
-                     CsvMonitor                      &monitor)
+                     CsvMonitor                      &monitor,
+                     const double                     resume_step)
   {
     on_root_collectively(comm, [&]() {
       std::filesystem::create_directories(directory);
@@ -19,7 +20,10 @@ namespace gyre
           std::ofstream out(directory + "/parameters.prm");
           echo->print_parameters(out, dealii::ParameterHandler::ShortPRM);
         }
-      monitor.open(directory + "/monitor.csv", columns);
+      if (resume_step >= 0)
+        monitor.resume(directory + "/monitor.csv", columns, resume_step);
+      else
+        monitor.open(directory + "/monitor.csv", columns);
     });
   }
 } // namespace gyre

@@ -68,6 +68,22 @@ namespace gyre
                       "5",
                       Patterns::Double(0),
                       "Wall-clock seconds between progress lines.");
+    prm.declare_entry("Checkpoint",
+                      "true",
+                      Patterns::Bool(),
+                      "Flow and two-fluid cases: at every output instant (Interval, and "
+                      "the end; also with Write VTU = false), write the state a run "
+                      "needs to go on (checkpoint/rank-N.bin and checkpoint/info in "
+                      "Directory), replacing the previous one only once the new one is "
+                      "whole. A run stopped as diverging keeps the last one.");
+    prm.declare_entry("Restart",
+                      "false",
+                      Patterns::Bool(),
+                      "Flow and two-fluid cases: go on from the checkpoint in Directory "
+                      "(same mesh, case and number of ranks; End time may be later) "
+                      "instead of from the initial state. The monitor and solution.pvd "
+                      "keep what they held up to the checkpoint. Also: gyre --restart "
+                      "case.prm.");
     prm.leave_subsection();
   }
 
@@ -94,6 +110,8 @@ namespace gyre
     output_interval   = prm.get_double("Interval");
     write_vtu         = prm.get_bool("Write VTU");
     progress_interval = prm.get_double("Progress interval");
+    checkpoint        = prm.get_bool("Checkpoint");
+    restart           = prm.get_bool("Restart");
     prm.leave_subsection();
     AssertThrow(cfl > 0, ExcMessage("'CFL' in subsection Time must be positive"));
     AssertThrow(rotation_limit > 0,

@@ -24,13 +24,25 @@ namespace gyre
   bool
   RunSchedule::output_due(const double t, const unsigned int step)
   {
-    if (!parameters.write_vtu)
-      return false;
+    return interval_due(t, step) && parameters.write_vtu;
+  }
+
+  bool
+  RunSchedule::interval_due(const double t, const unsigned int step)
+  {
     const bool due = finished(t, step) ||
                      (parameters.output_interval > 0 && t >= next_output * (1 - 1e-12));
     while (parameters.output_interval > 0 && next_output <= t * (1 + 1e-12))
       next_output += parameters.output_interval;
     return due;
+  }
+
+  void
+  RunSchedule::resume(const double t)
+  {
+    next_output = parameters.output_interval;
+    while (parameters.output_interval > 0 && next_output <= t * (1 + 1e-12))
+      next_output += parameters.output_interval;
   }
 
   bool

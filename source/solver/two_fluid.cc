@@ -11,11 +11,14 @@
 #include <gyre/solver/two_fluid.h>
 
 #include <cmath>
+#include <filesystem>
 #include <functional>
 #include <limits>
 #include <fstream>
 #include <iomanip>
 #include <sstream>
+#include <stdexcept>
+#include <tuple>
 
 namespace gyre
 {
@@ -1624,7 +1627,8 @@ namespace gyre
       what << "the " << field << " diverges at step " << step << ", t = " << t
            << " s, in the cell at (" << space.centroid[where] << ") m of the "
            << (space.on_rotor[where] ? "rotor" : "stator") << " (|U| = " << worst * speed_scale
-           << " m/s); the last good output is in " << parameters.gas.output_directory;
+           << " m/s); the last good output is in " << parameters.gas.output_directory
+           << checkpoint_note();
     // The rank that saw it tells the others.
     const unsigned int owner = Utilities::MPI::max(
       worst == global_worst ? Utilities::MPI::this_mpi_process(comm) : 0u, comm);
@@ -1822,6 +1826,146 @@ namespace gyre
   }
 
   template <int dim>
+  std::string
+  TwoFluidProblem<dim>::checkpoint_note() const
+  {
+    if (last_checkpoint_step < 0)
+      return "";
+    std::ostringstream o;
+    o << ", and its checkpoint of step " << last_checkpoint_step << " (t = " << last_checkpoint_time
+      << " s) for gyre --restart";
+    return o.str();
+  }
+
+  template <int dim>
+  void
+  TwoFluidProblem<dim>::reset_preconditioners()
+  {
+    pressure_amg.reset();
+    alpha_ilu.reset();
+    for (auto &p : momentum_ilu)
+      p.reset();
+    temperature.reset_preconditioner();
+  }
+
+  template <int dim>
+  void
+  TwoFluidProblem<dim>::checkpoint_state(CheckpointArchive &archive)
+  {
+    const unsigned int n_owned = space.n_owned();
+    // The mesh: counts and a sum over the cells' reference geometry must
+    // be those of the run that wrote the checkpoint.
+    {
+      std::vector<double> shape = {double(Utilities::MPI::n_mpi_processes(comm)),
+                                   double(dim),
+                                   double(n_owned),
+                                   double(space.n_local()),
+                                   double(space.n_global()),
+                                   double(space.interior_faces.size()),
+                                   double(space.boundary_faces.size()),
+                                   double(parameters.with_particles)};
+      const std::vector<double> mine = shape;
+      archive.io("shape", shape);
+      double volume = 0;
+      for (unsigned int i = 0; i < n_owned; ++i)
+        volume += space.volume[i];
+      double stored = volume;
+      archive.io("owned_volume", stored);
+      AssertThrow(shape == mine && std::abs(stored - volume) <= 1e-12 * std::abs(volume),
+                  ExcMessage("the checkpoint was written for another mesh, case or number of "
+                             "ranks (" + std::to_string(int(shape[0])) + " rank(s), " +
+                             std::to_string(long(shape[4])) + " cells; this run: " +
+                             std::to_string(int(mine[0])) + " rank(s), " +
+                             std::to_string(long(mine[4])) + " cells)"));
+    }
+    // The rotor first: the mortar faces of the restored angle.
+    double time = motion.time(), angle = motion.angle();
+    archive.io("rotor_time", time);
+    archive.io("rotor_angle", angle);
+    if (archive.restoring())
+      {
+        motion.restore(time, angle);
+        if (parameters.gas.method == "rotor-stator")
+          space.set_rotor_angle(angle);
+      }
+    double mortar = space.mortar_faces.size();
+    archive.io("mortar_faces", mortar);
+    AssertThrow(std::size_t(mortar) == space.mortar_faces.size(),
+                ExcMessage("the checkpoint's rotor position gives another interface (" +
+                           std::to_string(long(mortar)) + " mortar faces, this run " +
+                           std::to_string(space.mortar_faces.size()) + ")"));
+    auto owned = [&](const std::string &name, DistributedVector &v) {
+      std::vector<double> x(n_owned);
+      for (unsigned int i = 0; i < n_owned; ++i)
+        x[i] = v.local_element(i);
+      archive.io(name, x);
+      if (archive.restoring())
+        {
+          for (unsigned int i = 0; i < n_owned; ++i)
+            v.local_element(i) = x[i];
+          v.update_ghost_values();
+        }
+    };
+    owned("alpha_p", alpha_p);
+    owned("alpha_p_old", alpha_p_old);
+    owned("pressure", pressure);
+    owned("q2p", q2p);
+    owned("q2p_old", q2p_old);
+    for (unsigned int k = 0; k < 2; ++k)
+      for (unsigned int d = 0; d < dim; ++d)
+        {
+          const std::string tag = std::to_string(k) + "_" + std::to_string(d);
+          owned("velocity_" + tag, velocity[k][d]);
+          owned("velocity_old_" + tag, velocity_old[k][d]);
+          archive.io("eliminated_" + tag, eliminated[k][d], true);
+        }
+    // Face fluxes and the per-cell values that the next step uses before
+    // it recomputes them (the mortar fluxes' coefficients, the memory).
+    for (unsigned int k = 0; k < 2; ++k)
+      {
+        const std::string tag = "flux_" + std::to_string(k);
+        archive.io(tag + "_interior", flux[k].interior, true);
+        archive.io(tag + "_boundary", flux[k].boundary, true);
+        archive.io(tag + "_mortar", flux[k].mortar, true);
+        archive.io("diagonal_per_volume_" + std::to_string(k), diagonal_per_volume[k], true);
+      }
+    archive.io("memory_flux_interior", memory_flux.interior, true);
+    archive.io("memory_flux_boundary", memory_flux.boundary, true);
+    archive.io("memory_flux_mortar", memory_flux.mortar, true);
+    archive.io("spatial_per_volume", spatial_per_volume, true);
+    for (auto &[name, v] :
+         std::vector<std::pair<std::string, std::vector<double> *>>{
+           {"drag_coefficient", &drag_coefficient},
+           {"inverse_tau", &inverse_tau},
+           {"particle_viscosity", &particle_viscosity},
+           {"particle_bulk_viscosity", &particle_bulk_viscosity},
+           {"particle_pressure", &particle_pressure},
+           {"particle_stiffness", &particle_stiffness},
+           {"kinetic_stiffness", &kinetic_stiffness},
+           {"friction_pressure", &friction_pressure}})
+      archive.io(name, *v, true);
+    std::vector<double> force;
+    for (const Tensor<1, dim> &f : fitted_force)
+      for (unsigned int d = 0; d < dim; ++d)
+        force.push_back(f[d]);
+    archive.io("fitted_force", force, true);
+    if (archive.restoring())
+      {
+        fitted_force.assign(force.size() / dim, Tensor<1, dim>());
+        for (unsigned int i = 0; i < fitted_force.size(); ++i)
+          for (unsigned int d = 0; d < dim; ++d)
+            fitted_force[i][d] = force[dim * i + d];
+      }
+    archive.io("step_rotation", step_rotation);
+    archive.io("previous_rotation", previous_rotation);
+    archive.io("previous_dt", previous_dt);
+    archive.io("output_count", output_count);
+    archive.io("pressure_iterations", pressure_iterations);
+    archive.io("momentum_iterations_0", momentum_iterations[0]);
+    archive.io("momentum_iterations_1", momentum_iterations[1]);
+  }
+
+  template <int dim>
   TwoFluidSummary
   TwoFluidProblem<dim>::run(const ParameterHandler *echo)
   {
@@ -1904,7 +2048,51 @@ namespace gyre
         if (parameters.gas.exact_solution == "couette")
           columns.push_back("u_theta_error");
       }
-    open_run_directory(comm, parameters.gas.output_directory, echo, columns, monitor);
+    // A restart: the state of the checkpoint in the output directory.
+    TwoFluidSummary summary;
+    double          t = 0, mp0 = 0, mg0 = 0, max_rotation_ratio = 0, dt_sum = 0;
+    unsigned int    step = 0;
+    unsigned long   agitation_iterations = 0, agitation_linear = 0;
+    const std::string checkpoint_dir = parameters.gas.output_directory + "/checkpoint";
+    const std::string checkpoint_file =
+      checkpoint_dir + "/rank-" + Utilities::int_to_string(Utilities::MPI::this_mpi_process(comm), 4) +
+      ".bin";
+    auto loop_state = [&](CheckpointArchive &archive) {
+      checkpoint_state(archive);
+      archive.io("time", t);
+      archive.io("step", step);
+      archive.io("initial_particle_mass", mp0);
+      archive.io("initial_gas_mass", mg0);
+      archive.io("max_rotation_ratio", max_rotation_ratio);
+      archive.io("dt_sum", dt_sum);
+      archive.io("agitation_iterations", agitation_iterations);
+      archive.io("agitation_linear", agitation_linear);
+      archive.io("particle_mass_change", summary.particle_mass_change);
+      archive.io("gas_mass_change", summary.gas_mass_change);
+      archive.io("min_alpha", summary.min_alpha);
+      archive.io("max_alpha", summary.max_alpha);
+    };
+    const bool restart = parameters.gas.restart;
+    if (restart)
+      {
+        on_all_ranks_collectively(comm, [&]() {
+          CheckpointArchive archive;
+          archive.read(checkpoint_file);
+          loop_state(archive);
+        });
+        last_checkpoint_step = step;
+        last_checkpoint_time = t;
+        // Every rank's file must be of the same step.
+        AssertThrow(Utilities::MPI::min(step, comm) == Utilities::MPI::max(step, comm),
+                    ExcMessage("the checkpoint files in " + checkpoint_dir +
+                               " are of different steps (a run stopped while writing them?)"));
+      }
+    open_run_directory(comm, parameters.gas.output_directory, echo, columns, monitor,
+                       restart ? double(step) : -1.);
+    if (restart)
+      on_root_collectively(comm, [&]() {
+        pvd.resume(parameters.gas.output_directory + "/solution.pvd", t);
+      });
     if (particles)
       pcout << "Gyre two-fluid (" << parameters.gas.method << "), " << dim
             << "D: " << space.n_global() << " cells, " << Utilities::MPI::n_mpi_processes(comm)
@@ -1935,10 +2123,38 @@ namespace gyre
                    omega_max * std::hypot(face.centroid[0], face.centroid[1]) + std::sqrt(translation));
       }
     reference_speed = Utilities::MPI::max(reference_speed, comm);
-    double              max_rotation_ratio = 0, dt_sum = 0;
     std::vector<double> previous(dim * space.n_owned());
-    if (parameters.gas.write_vtu)
+    if (parameters.gas.write_vtu && !restart)
       write_output(0.);
+    if (restart)
+      pcout << "restarted from " << checkpoint_dir << " at step " << step << ", t = " << t
+            << " s\n";
+    // A checkpoint with every VTU output: each rank writes its file, then
+    // rank 0 the info file that names the step. The preconditioners are
+    // rebuilt at the next step, as a run restarted from here does.
+    auto write_checkpoint = [&]() {
+      if (!parameters.gas.checkpoint)
+        return;
+      on_root_collectively(comm, [&]() { std::filesystem::create_directories(checkpoint_dir); });
+      on_all_ranks_collectively(comm, [&]() {
+        CheckpointArchive archive;
+        loop_state(archive);
+        archive.write(checkpoint_file);
+      });
+      on_root_collectively(comm, [&]() {
+        std::ofstream info(checkpoint_dir + "/info.new");
+        info << std::setprecision(17) << "step " << step << "\ntime " << t << "\nranks "
+             << Utilities::MPI::n_mpi_processes(comm) << "\ncells " << space.n_global()
+             << "\n(gyre --restart case.prm goes on from here)\n";
+        info.close();
+        if (!info || std::rename((checkpoint_dir + "/info.new").c_str(),
+                                 (checkpoint_dir + "/info").c_str()) != 0)
+          throw std::runtime_error("cannot write " + checkpoint_dir + "/info");
+      });
+      reset_preconditioners();
+      last_checkpoint_step = step;
+      last_checkpoint_time = t;
+    };
 
     auto masses = [&]() {
       double mp = 0, mg = 0;
@@ -1950,12 +2166,11 @@ namespace gyre
       return std::make_pair(Utilities::MPI::sum(mp, comm) * density[solid],
                             Utilities::MPI::sum(mg, comm) * density[gas]);
     };
-    const auto [mp0, mg0] = masses();
-    TwoFluidSummary summary;
-    RunSchedule     schedule(parameters.gas);
-    double          t = 0;
-    unsigned int    step = 0;
-    unsigned long   agitation_iterations = 0, agitation_linear = 0;
+    if (!restart)
+      std::tie(mp0, mg0) = masses();
+    RunSchedule schedule(parameters.gas);
+    if (restart)
+      schedule.resume(t);
     while (!schedule.finished(t, step))
       {
         int          binding = 0;
@@ -2032,7 +2247,7 @@ namespace gyre
                    << ", from t = " << t << " s with Δt = " << dt << " s";
               stop_run(head.str(), lo, hi, global_hi, where,
                        "lower 'Maximum time step' or the CFL number. The last good output is in " +
-                         parameters.gas.output_directory);
+                         parameters.gas.output_directory + checkpoint_note());
             }
         }
         {
@@ -2136,7 +2351,8 @@ namespace gyre
                                   "a field is not finite")
                      << " at step " << step << ", t = " << t << " s";
                 stop_run(head.str(), lo, hi, global_hi, where,
-                         "the last good output is in " + parameters.gas.output_directory);
+                         "the last good output is in " + parameters.gas.output_directory +
+                           checkpoint_note());
               }
             summary.max_speed        = std::max(umax[0], umax[1]);
             summary.max_packed_speed     = upacked[1];
@@ -2155,10 +2371,12 @@ namespace gyre
               else
                 write_flow_profile(t);
             }
-        if (schedule.output_due(t, step))
+        if (schedule.interval_due(t, step))
           {
             TimerOutput::Scope scope(timer, "output");
-            write_output(t);
+            if (parameters.gas.write_vtu)
+              write_output(t);
+            write_checkpoint();
           }
         if (schedule.progress_due(t, step))
           pcout << schedule.progress_line(step, t, dt,

@@ -145,6 +145,14 @@ namespace gyre
       return preconditioner;
     }
 
+    /// Rebuild at the next get() (at a checkpoint, so that a run restarted
+    /// from it builds its preconditioners where the uninterrupted run does).
+    void
+    reset()
+    {
+      ready = false;
+    }
+
     /// The preconditioner of the last get(), for further solves that
     /// should not count as uses (the Newton iterations of one step).
     const Preconditioner &

@@ -19,6 +19,12 @@ namespace gyre
     void
     open(const std::string &file, const std::vector<std::string> &columns);
 
+    /// Reopen an existing monitor for a restart: keep its rows up to
+    /// `last_step` (the first column), drop the later ones, append after.
+    /// Its header must be `columns`.
+    void
+    resume(const std::string &file, const std::vector<std::string> &columns, const double last_step);
+
     void
     row(const std::vector<double> &values);
 

@@ -20,6 +20,11 @@ namespace gyre
     void
     add(const double time, const std::vector<std::string> &part_files, const std::string &pvd_file);
 
+    /// Take over the entries of an existing collection up to time t_max
+    /// (a restart); nothing if the file does not exist.
+    void
+    resume(const std::string &pvd_file, const double t_max);
+
   private:
     std::vector<std::pair<double, std::vector<std::string>>> entries;
   };

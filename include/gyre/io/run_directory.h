@@ -11,11 +11,35 @@
 
 #include <gyre/io/csv_monitor.h>
 
+#include <cctype>
+#include <sstream>
 #include <string>
 #include <vector>
 
 namespace gyre
 {
+  /// deal.II exceptions carry a long header; the user needs the message.
+  inline std::string
+  message_of(const std::exception &e)
+  {
+    if (const auto *d = dynamic_cast<const dealii::ExceptionBase *>(&e))
+      {
+        std::ostringstream o;
+        d->print_info(o);
+        // One line: deal.II indents and wraps the text of its messages.
+        std::string s;
+        for (const char c : o.str())
+          if (!std::isspace(static_cast<unsigned char>(c)))
+            s += c;
+          else if (!s.empty() && s.back() != ' ')
+            s += ' ';
+        while (!s.empty() && s.back() == ' ')
+          s.pop_back();
+        return s.empty() ? std::string(d->get_exc_name()) : s;
+      }
+    return e.what();
+  }
+
   /// Run f on rank 0 only (file output); if it fails there, every rank
   /// throws the same error, so that no rank is left waiting.
   template <typename F>
@@ -30,7 +54,7 @@ namespace gyre
         }
       catch (const std::exception &e)
         {
-          error = e.what();
+          error = message_of(e);
           if (error.empty())
             error = "output failed";
         }
@@ -38,14 +62,42 @@ namespace gyre
     AssertThrow(error.empty(), dealii::ExcMessage(error));
   }
 
+  /// Run f on every rank; if it fails on any, every rank throws the error
+  /// of the lowest failing rank (so that no rank is left waiting).
+  template <typename F>
+  void
+  on_all_ranks_collectively(const MPI_Comm comm, F &&f)
+  {
+    std::string error;
+    try
+      {
+        f();
+      }
+    catch (const std::exception &e)
+      {
+        error = message_of(e);
+        if (error.empty())
+          error = "failed";
+      }
+    const unsigned int n     = dealii::Utilities::MPI::n_mpi_processes(comm);
+    const unsigned int first = dealii::Utilities::MPI::min(
+      error.empty() ? n : dealii::Utilities::MPI::this_mpi_process(comm), comm);
+    if (first == n)
+      return;
+    error = dealii::Utilities::MPI::broadcast(comm, error, first);
+    AssertThrow(false, dealii::ExcMessage(error));
+  }
+
   /// Create the folder, write the parameters used into it (if given) and
-  /// open its monitor.csv with these columns.
+  /// open its monitor.csv with these columns; with resume_step ≥ 0 (a
+  /// restart) keep the monitor's rows up to that step and append.
   void
   open_run_directory(const MPI_Comm                    comm,
                      const std::string                &directory,
                      const dealii::ParameterHandler   *echo,
                      const std::vector<std::string>   &columns,
-                     CsvMonitor                       &monitor);
+                     CsvMonitor                       &monitor,
+                     const double                      resume_step = -1);
 } // namespace gyre
 
 #endif

@@ -68,6 +68,14 @@ namespace gyre
     double
     max_abs_omega(const double t0, const double t1) const;
 
+    /// Set the current time and angle (a restart from a checkpoint).
+    void
+    restore(const double time, const double angle)
+    {
+      t_current = time;
+      theta     = angle;
+    }
+
     /// Rotate a reference point (or vector) by the angle θ about the z axis.
     template <int dim>
     static Tensor<1, dim>

@@ -81,6 +81,12 @@ namespace gyre
     {
       ilu.set_max_age(n);
     }
+    /// Rebuild the ILU at the next step (see ReusedPreconditioner::reset()).
+    void
+    reset_preconditioner()
+    {
+      ilu.reset();
+    }
     unsigned long
     preconditioner_builds() const
     {

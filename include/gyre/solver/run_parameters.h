@@ -30,6 +30,8 @@ namespace gyre
     double       output_interval       = 0;
     bool         write_vtu             = true;
     double       progress_interval     = 5;
+    bool         checkpoint            = true;
+    bool         restart               = false;
 
     static void
     declare(ParameterHandler &prm);

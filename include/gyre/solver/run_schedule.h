@@ -24,13 +24,23 @@ namespace gyre
     bool
     finished(const double t, const unsigned int step) const;
 
-    /// True at the last step and whenever an output interval has passed.
+    /// True at the last step and whenever an output interval has passed
+    /// (with Write VTU = false as well: the instants of the checkpoints).
+    bool
+    interval_due(const double t, const unsigned int step);
+
+    /// interval_due() where VTU output is written, false otherwise.
     bool
     output_due(const double t, const unsigned int step);
 
     /// True at the last step and every 'Progress interval' seconds.
     bool
     progress_due(const double t, const unsigned int step);
+
+    /// Go on from time t (a restart): the next output is the first one
+    /// after t, as the uninterrupted run would have it.
+    void
+    resume(const double t);
 
     /// "step N  t = … s  dt = … s (limit)  x %  ETA h:mm:ss".
     std::string

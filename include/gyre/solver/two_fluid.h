@@ -51,6 +51,7 @@
 
 #include <gyre/fv/linear_solve.h>
 #include <gyre/fv/scalar_operators.h>
+#include <gyre/io/checkpoint.h>
 #include <gyre/io/pvd_writer.h>
 #include <gyre/mesh/composite_mesh.h>
 #include <gyre/mesh/rotor_motion.h>
@@ -251,6 +252,21 @@ namespace gyre
                          const std::function<double(unsigned int)>               &coordinate,
                          const std::function<double(unsigned int, unsigned int)> &velocity_of,
                          const bool with_pressure);
+    /// Store in (or, restoring, fetch from) `archive` the fields and step
+    /// history a run needs to go on, with the rotor's time and angle; a
+    /// restored rotor is turned to its angle. Checks that the mesh is the
+    /// one of the run that wrote it.
+    void
+    checkpoint_state(CheckpointArchive &archive);
+    /// ", and its checkpoint of step N (t = … s) for gyre --restart", or
+    /// nothing before the first checkpoint: the tail of a stop's message.
+    std::string
+    checkpoint_note() const;
+    int    last_checkpoint_step = -1;
+    double last_checkpoint_time = 0;
+    /// Rebuild every kept preconditioner at the next step (at a checkpoint).
+    void
+    reset_preconditioners();
     /// Relative (U − W)·S of phase k on every face.
     void
     relative_fluxes(const unsigned int k, const double t, FaceFluxes &out) const;
