@@ -40,28 +40,6 @@ namespace gyre
     return e.what();
   }
 
-  /// Run f on rank 0 only (file output); if it fails there, every rank
-  /// throws the same error, so that no rank is left waiting.
-  template <typename F>
-  void
-  on_root_collectively(const MPI_Comm comm, F &&f)
-  {
-    std::string error;
-    if (dealii::Utilities::MPI::this_mpi_process(comm) == 0)
-      try
-        {
-          f();
-        }
-      catch (const std::exception &e)
-        {
-          error = message_of(e);
-          if (error.empty())
-            error = "output failed";
-        }
-    error = dealii::Utilities::MPI::broadcast(comm, error, 0);
-    AssertThrow(error.empty(), dealii::ExcMessage(error));
-  }
-
   /// Run f on every rank; if it fails on any, every rank throws the error
   /// of the lowest failing rank (so that no rank is left waiting).
   template <typename F>
@@ -86,6 +64,18 @@ namespace gyre
       return;
     error = dealii::Utilities::MPI::broadcast(comm, error, first);
     AssertThrow(false, dealii::ExcMessage(error));
+  }
+
+  /// Run f on rank 0 only (file output); if it fails there, every rank
+  /// throws the same error, so that no rank is left waiting.
+  template <typename F>
+  void
+  on_root_collectively(const MPI_Comm comm, F &&f)
+  {
+    on_all_ranks_collectively(comm, [&]() {
+      if (dealii::Utilities::MPI::this_mpi_process(comm) == 0)
+        f();
+    });
   }
 
   /// Create the folder, write the parameters used into it (if given) and
