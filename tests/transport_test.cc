@@ -62,6 +62,25 @@ namespace
     PassiveScalarProblem<dim> problem(m, p, MPI_COMM_WORLD);
     return problem.run();
   }
+
+  /// A mesh built from m with its finite-volume space and operators set up
+  /// (the order TwoFluidProblem uses: members first, then the mesh).
+  template <int dim>
+  struct Discretisation
+  {
+    explicit Discretisation(const MeshParameters &m)
+      : mesh(MPI_COMM_WORLD)
+      , space(mesh, MPI_COMM_WORLD)
+      , ops(space)
+    {
+      build_composite_mesh(m, mesh);
+      space.setup();
+      ops.reinit();
+    }
+    CompositeMesh<dim>     mesh;
+    FiniteVolumeSpace<dim> space;
+    ScalarOperators<dim>   ops;
+  };
 } // namespace
 
 TEST(PassiveScalar, mass_conserved_over_2000_steps_with_spinning_rotor_2d)
@@ -130,12 +149,9 @@ template <int dim>
 void
 check_linear_fields_exact(const MeshParameters &m)
 {
-  CompositeMesh<dim> mesh(MPI_COMM_WORLD);
-  build_composite_mesh(m, mesh);
-  FiniteVolumeSpace<dim> space(mesh, MPI_COMM_WORLD);
-  space.setup();
-  ScalarOperators<dim> ops(space);
-  ops.reinit();
+  Discretisation<dim>     d(m);
+  FiniteVolumeSpace<dim> &space = d.space;
+  ScalarOperators<dim>   &ops   = d.ops;
   Tensor<1, dim> a;
   a[0] = 0.7;
   a[1] = -1.3;
@@ -205,12 +221,9 @@ TEST(ScalarOperators, gradient_along_a_column_one_cell_wide)
   m.box_height  = 0.08;
   m.box_cells_x = 1;
   m.box_cells_y = 8;
-  CompositeMesh<2> mesh(MPI_COMM_WORLD);
-  build_composite_mesh(m, mesh);
-  FiniteVolumeSpace<2> space(mesh, MPI_COMM_WORLD);
-  space.setup();
-  ScalarOperators<2> ops(space);
-  ops.reinit();
+  Discretisation<2>     d(m);
+  FiniteVolumeSpace<2> &space = d.space;
+  ScalarOperators<2>   &ops   = d.ops;
   DistributedVector u;
   space.initialize_vector(u);
   for (unsigned int i = 0; i < space.n_local(); ++i)
@@ -252,12 +265,9 @@ TEST(ScalarOperators, gradient_next_to_the_interface_is_as_accurate_as_inside_wh
     m.stator_radial_cells = 4;
     m.rotor_cells_around  = rotor_around;
     m.rotor_radial_cells  = 4;
-    CompositeMesh<2> mesh(MPI_COMM_WORLD);
-    build_composite_mesh(m, mesh);
-    FiniteVolumeSpace<2> space(mesh, MPI_COMM_WORLD);
-    space.setup();
-    ScalarOperators<2> ops(space);
-    ops.reinit();
+    Discretisation<2>     d(m);
+    FiniteVolumeSpace<2> &space = d.space;
+    ScalarOperators<2>   &ops   = d.ops;
     ops.set_mortar_gradients(mode == 0);
     ops.set_mirror_neighbours(mode == 2);
     DistributedVector u;
