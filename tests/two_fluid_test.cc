@@ -504,3 +504,138 @@ TEST(TwoFluid, granular_shear_core_matches_the_local_agitation_balance)
       EXPECT_EQ(other, 0u) << "alpha_p(0) = " << alpha0;
     }
 }
+
+namespace
+{
+  /// Π = P_p + p_c by hand (design §6: Lun–Savage g0, Srivastava–Sundaresan
+  /// p_c, the defaults of subsection Particles), independent of the closures'
+  /// code.
+  double
+  particle_pressure_by_hand(const double alpha, const double q2p)
+  {
+    const double rho = 2500, e = 0.9, a_max = 0.64, a_min = 0.5;
+    const double g0 = std::pow(1 - alpha / a_max, -2.5 * a_max);
+    const double P  = 2. / 3. * alpha * rho * q2p * (1 + 2 * alpha * g0 * (1 + e));
+    const double pc =
+      alpha > a_min ? 0.05 * std::pow(alpha - a_min, 2) / std::pow(a_max - alpha, 5) : 0.;
+    return P + pc;
+  }
+
+  /// Smooth fields over the drum: α_p from 0.30 to 0.54 (kinetic and
+  /// frictional), q2p from 5e-4 to 2.5e-3 m²/s², whose gradient carries
+  /// about half of ∇P_p.
+  double
+  smooth_alpha(const Point<2> &x)
+  {
+    const double L = 0.24;
+    return 0.42 + 0.12 * std::sin(2 * M_PI * x[0] / L + 0.3) * std::cos(2 * M_PI * x[1] / L);
+  }
+  double
+  smooth_q2p(const Point<2> &x)
+  {
+    const double L = 0.24;
+    return 1e-3 * (1.5 + std::sin(2 * M_PI * x[1] / L) * std::cos(M_PI * x[0] / L + 0.5));
+  }
+
+  /// The relative L2 difference, over the interior (mortar = false) or the
+  /// mortar faces, between the particle-pressure force that the face fluxes
+  /// carry and the exact ∇Π·S_f at the face centroid.
+  std::array<double, 2>
+  particle_pressure_force_error(const unsigned int refinements,
+                                const double       angle,
+                                const std::string &force = "whole")
+  {
+    ParameterHandler prm;
+    declare_all_parameters(prm);
+    prm.parse_input_from_string(drum + "subsection Mesh\n set Refinements = " +
+                                  std::to_string(refinements) +
+                                  "\nend\nsubsection Two-fluid\n set Particle pressure force = " +
+                                  force + "\nend\n",
+                                "", true);
+    MeshParameters     mp;
+    TwoFluidParameters tp;
+    mp.parse(prm);
+    tp.parse(prm);
+    TwoFluidProblem<2> problem(mp, tp, MPI_COMM_WORLD);
+    const auto         faces = problem.particle_pressure_forces(smooth_alpha, smooth_q2p, angle);
+    std::array<double, 2> difference = {{0, 0}}, norm = {{0, 0}};
+    for (const auto &f : faces)
+      {
+        Tensor<1, 2> gradient;
+        const double h = 1e-7;
+        for (unsigned int d = 0; d < 2; ++d)
+          {
+            Point<2> xp = f.centroid, xm = f.centroid;
+            xp[d] += h;
+            xm[d] -= h;
+            gradient[d] = (particle_pressure_by_hand(smooth_alpha(xp), smooth_q2p(xp)) -
+                           particle_pressure_by_hand(smooth_alpha(xm), smooth_q2p(xm))) /
+                          (2 * h);
+          }
+        const double exact = gradient * f.area_vector;
+        difference[f.mortar] += std::pow(f.force - exact, 2);
+        norm[f.mortar] += exact * exact;
+      }
+    std::array<double, 2> error;
+    for (unsigned int m = 0; m < 2; ++m)
+      error[m] = std::sqrt(Utilities::MPI::sum(difference[m], MPI_COMM_WORLD) /
+                           Utilities::MPI::sum(norm[m], MPI_COMM_WORLD));
+    return error;
+  }
+} // namespace
+
+// The particle-pressure force of the face fluxes is the whole ∇Π·S, its
+// q2p part (∂P_p/∂q2p) ∇q2p included: on the drum's O-grid with the rotor
+// turned to an angle at which no face matches, its error falls at order 1.5
+// on the interior faces and 1 on the mortar faces (0.069, 0.027, 0.0098,
+// 0.0035 and 0.10, 0.051, 0.026, 0.013 at refinements 0–3: the two-point
+// difference is the gradient at the midpoint of the cell centres, which a
+// mortar face's centroid is not). A face that carries ∂Π/∂α_p Δα_p alone
+// (Particle pressure force = alpha-part), its q2p part lost where the mesh
+// is orthogonal, stays 29–34 % off at every resolution.
+TEST(TwoFluid, particle_pressure_force_is_the_whole_gradient_of_pi)
+{
+  const double                        angle = 0.0123;
+  std::array<std::array<double, 2>, 3> error;
+  for (unsigned int level = 0; level < 3; ++level)
+    error[level] = particle_pressure_force_error(level, angle);
+  for (unsigned int m = 0; m < 2; ++m)
+    {
+      if (root())
+        std::cout << (m ? "mortar" : "interior") << " faces: relative L2 error " << error[0][m]
+                  << ", " << error[1][m] << ", " << error[2][m] << "; order "
+                  << std::log2(error[0][m] / error[1][m]) << ", "
+                  << std::log2(error[1][m] / error[2][m]) << std::endl;
+      EXPECT_LT(error[2][m], m ? 0.03 : 0.012);
+      EXPECT_GT(std::log2(error[1][m] / error[2][m]), m ? 0.9 : 1.4);
+    }
+  // The test sees the q2p part: without it the error does not fall.
+  const std::array<double, 2> alpha_part = particle_pressure_force_error(2, angle, "alpha-part");
+  if (root())
+    std::cout << "alpha-part only, refinement 2: " << alpha_part[0] << " (interior), "
+              << alpha_part[1] << " (mortar)" << std::endl;
+  EXPECT_GT(alpha_part[0], 0.2);
+  EXPECT_GT(alpha_part[1], 0.2);
+}
+
+// With the whole particle-pressure force, a bed settling in the closed drum
+// is held below α_max by the Newton iterations of the α_p equation (one
+// linearised step let a hot cell's P_p push its cold, dense neighbour to
+// α_p = 0.649 at step 12), and both masses are conserved.
+TEST(TwoFluid, settling_with_the_whole_particle_pressure_stays_below_alpha_max)
+{
+  const auto s = run_case("set Case = two-fluid\nsubsection Output\n  set Directory = "
+                          "output-two-fluid-test\nend\nsubsection Two-fluid\n  set Particle "
+                          "pressure force = whole\nend\n",
+                          std::string(GYRE_SOURCE_DIR) + "/prm/two-fluid/settling-drum.prm");
+  if (root())
+    std::cout << "settling (whole Π), " << s.n_steps << " steps: alpha_p in [" << s.min_alpha
+              << ", " << s.max_alpha << "], mass change particles " << s.particle_mass_change
+              << ", gas " << s.gas_mass_change << std::endl;
+  EXPECT_EQ(s.time, 2.);
+  EXPECT_LT(s.max_alpha, 0.64);
+  EXPECT_GT(s.max_alpha, 0.55);
+  EXPECT_GE(s.min_alpha, 0.);
+  EXPECT_LE(s.particle_mass_change, 1e-12);
+  EXPECT_LE(s.gas_mass_change, 1e-12);
+}

@@ -126,6 +126,17 @@ namespace gyre
                       "(GMRES). Drum, first 30 s, sliding wall: 0 takes 18.4 GMRES "
                       "iterations per particle component and step and 24 s of momentum, "
                       "1 takes 12.6 and 19.5 s, 2 takes 10.3 and 18.6 s.");
+    prm.declare_entry("Particle pressure force",
+                      "alpha-part",
+                      Patterns::Selection("alpha-part|whole"),
+                      "What the particle-pressure force of each face carries. whole: "
+                      "the whole difference of Π = P_p(α_p, q2p) + p_c(α_p), its q2p "
+                      "part (∂P_p/∂q2p) ∇q2p included (design §3, the paper's "
+                      "Appendix A), the α_p equation solved by Newton iterations. "
+                      "alpha-part: ∂Π/∂α_p Δα_p alone, which loses the q2p part on "
+                      "orthogonal faces (the version before; still the default "
+                      "because with whole a bed settled in the V4 box keeps moving at "
+                      "5e-4 m/s, see doc/verification/v4-two-fluid.md).");
     prm.declare_entry("Preconditioner reuse",
                       "10",
                       Patterns::Integer(1),
@@ -155,6 +166,7 @@ namespace gyre
     bdf2 = prm.get("Momentum time scheme") == "bdf2";
     preconditioner_reuse = prm.get_integer("Preconditioner reuse");
     momentum_ilu_fill    = prm.get_integer("Momentum ILU fill");
+    whole_particle_pressure = prm.get("Particle pressure force") == "whole";
     prm.leave_subsection();
     for (const auto &[id, type] : gas.boundaries)
       AssertThrow(type != FlowBoundary::outlet,
@@ -383,16 +395,38 @@ namespace gyre
         const auto fr   = friction->evaluate(fin);
         particle_viscosity[i] = kt.viscosity + fr.viscosity;
         particle_bulk_viscosity[i] = kt.bulk_viscosity;
-        particle_pressure[i]  = kt.pressure + fr.pressure;
-        // ∂P_p/∂α_p at fixed q2p, P_p = (2/3) α ρ q (1 + 2 α g0 (1 + e)).
-        const double e = pp.restitution;
-        const double dP_kin =
-          2. / 3. * density[solid] * q *
-          (1 + 4 * a * rd.g0 * (1 + e) + 2 * a * a * rd.dg0_dalpha * (1 + e));
-        particle_stiffness[i] = dP_kin + fr.dpressure_dalpha;
-        kinetic_stiffness[i]  = dP_kin;
-        friction_pressure[i]  = fr.pressure;
+        const ParticlePressure pi = particle_pressure_of(a, q);
+        particle_pressure[i]  = pi.pressure;
+        particle_stiffness[i] = pi.stiffness;
+        kinetic_stiffness[i]  = pi.kinetic_stiffness;
+        friction_pressure[i]  = pi.friction_pressure;
       }
+  }
+
+  template <int dim>
+  typename TwoFluidProblem<dim>::ParticlePressure
+  TwoFluidProblem<dim>::particle_pressure_of(const double alpha, const double agitation) const
+  {
+    const auto  &pp = parameters.particles;
+    const double a  = std::clamp(alpha, 0., pp.alpha_max * (1 - 1e-10));
+    const double q  = std::max(agitation, pp.agitation_floor);
+    const double e  = pp.restitution;
+    const auto   rd = g0->evaluate(std::max(a, 1e-12));
+    // P_p = (2/3) α ρ q (1 + 2 α g0 (1 + e)) with the kinetic theory's α
+    // floor (simonin_kinetic_theory() gives the same P_p), and its
+    // derivative at fixed q2p.
+    const double ak = std::max(a, alpha_floor);
+    const double P  = 2. / 3. * ak * density[solid] * q * (1 + 2 * ak * rd.g0 * (1 + e));
+    const double dP_kin =
+      2. / 3. * density[solid] * q *
+      (1 + 4 * a * rd.g0 * (1 + e) + 2 * a * a * rd.dg0_dalpha * (1 + e));
+    FrictionInputs fin;
+    fin.alpha_p     = a;
+    fin.strain_norm = 0; // p_c depends on α_p alone
+    fin.q2p         = q;
+    fin.d_p         = pp.diameter;
+    const auto fr   = friction->evaluate(fin);
+    return {P + fr.pressure, dP_kin + fr.dpressure_dalpha, dP_kin, fr.pressure};
   }
 
   template <int dim>
@@ -753,6 +787,30 @@ namespace gyre
     momentum_ilu[k].record(most);
   }
 
+  namespace
+  {
+    /// ∂Π/∂α_p on a face: for the frictional p_c(α_p) the secant
+    /// (p_c,r − p_c,l)/(α_r − α_l), so that its Δα term is the exact
+    /// difference Δp_c that holds a packed bed up (the tangents' mean where
+    /// Δα is too small to divide by); for the kinetic P_p, which depends on
+    /// q2p too, the mean of the tangents at fixed q2p (a secant would divide
+    /// a difference of q2p by one of α_p).
+    double
+    face_stiffness(const double dalpha,
+                   const double pc_l,
+                   const double pc_r,
+                   const double friction_tangent_l,
+                   const double friction_tangent_r,
+                   const double kinetic_l,
+                   const double kinetic_r)
+    {
+      const double friction_slope = std::abs(dalpha) > 1e-12 ?
+                                      std::max((pc_r - pc_l) / dalpha, 0.) :
+                                      0.5 * (friction_tangent_l + friction_tangent_r);
+      return friction_slope + 0.5 * (kinetic_l + kinetic_r);
+    }
+  } // namespace
+
   template <int dim>
   typename TwoFluidProblem<dim>::FaceCoefficients
   TwoFluidProblem<dim>::face_coefficients(const unsigned int l, const unsigned int r) const
@@ -773,21 +831,39 @@ namespace gyre
     c.gravity         = {{(ap * density[gas] * a_g + K * density[solid] * as) / det,
                           (K * density[gas] * a_g + ag * density[solid] * as) / det}};
     c.particle_pressure = {{K / det, ag / det}};
-    // ∂Π/∂α_p on the face: for the frictional p_c(α_p) the secant
-    // (p_c,r − p_c,l)/(α_r − α_l), so that its Δα term is the exact
-    // difference Δp_c that holds a packed bed up (the tangent's mean where
-    // Δα is too small to divide by); for the kinetic P_p, which depends on
-    // q2p too, the mean of the tangents at fixed q2p (a secant would divide
-    // a difference of q2p by one of α_p).
-    const double dalpha = alpha_p.local_element(r) - alpha_p.local_element(l);
-    const double dpc    = friction_pressure[r] - friction_pressure[l];
-    const double friction_slope =
-      std::abs(dalpha) > 1e-12 ?
-        std::max(dpc / dalpha, 0.) :
-        0.5 * (particle_stiffness[l] - kinetic_stiffness[l] + particle_stiffness[r] -
-               kinetic_stiffness[r]);
-    c.stiffness = friction_slope + 0.5 * (kinetic_stiffness[l] + kinetic_stiffness[r]);
+    c.stiffness = face_stiffness(alpha_p.local_element(r) - alpha_p.local_element(l),
+                                 friction_pressure[l], friction_pressure[r],
+                                 particle_stiffness[l] - kinetic_stiffness[l],
+                                 particle_stiffness[r] - kinetic_stiffness[r],
+                                 kinetic_stiffness[l], kinetic_stiffness[r]);
     return c;
+  }
+
+  template <int dim>
+  double
+  TwoFluidProblem<dim>::particle_pressure_force(const unsigned int                 l,
+                                                const unsigned int                 r,
+                                                const double                       a,
+                                                const Tensor<1, dim>              &kvec,
+                                                const std::vector<Tensor<1, dim>> &grad_pi) const
+  {
+    // The whole difference of Π = P_p(α_p, q2p) + p_c(α_p) between the
+    // cells. Its α_p part, ∂Π/∂α_p (α_r − α_l), comes back implicit in
+    // transport_alpha(); the rest, (∂P_p/∂q2p) Δq2p, is the force by which a
+    // heated layer pushes particles away from itself. A face that carried
+    // ∂Π/∂α_p Δα_p alone lost it wherever the mesh is orthogonal.
+    // (The non-orthogonal part with the mean of the cells' least-squares
+    // ∇Π: the settled drum's spurious circulation drops from 0.0050 to
+    // 0.0040 m/s with it.)
+    const double difference =
+      parameters.whole_particle_pressure ?
+        particle_pressure[r] - particle_pressure[l] :
+        face_stiffness(alpha_p.local_element(r) - alpha_p.local_element(l), friction_pressure[l],
+                       friction_pressure[r], particle_stiffness[l] - kinetic_stiffness[l],
+                       particle_stiffness[r] - kinetic_stiffness[r], kinetic_stiffness[l],
+                       kinetic_stiffness[r]) *
+          (alpha_p.local_element(r) - alpha_p.local_element(l));
+    return a * difference + 0.5 * (grad_pi[l] + grad_pi[r]) * kvec;
   }
 
   template <int dim>
@@ -870,8 +946,9 @@ namespace gyre
     // with the current fields, the interpolated velocity (each rotor cell's
     // turned with it) with the momentum interpolation's pressure part
     //   φ_k = U_k,f·S + c_k,f [∇p_f·S − (a Δp + ∇p_f·k)]
-    //             + π_k,f [∇Π_f·S − (∂Π/∂α a Δα + ∇Π_f·k)],
-    // with the coefficients of the last step. (Plain interpolation, and
+    //             + π_k,f [∇Π_f·S − (a ΔΠ + ∇Π_f·k)],
+    // with the coefficients and the Π of the last step (both of its terms
+    // then measure the same field). (Plain interpolation, and
     // rotor faces re-evaluated by it, doubled the air Couette flow's error
     // by rotor/stator against the sliding wall.)
     const bool rhie_chow = !diagonal_per_volume[gas].empty();
@@ -932,9 +1009,7 @@ namespace gyre
                         (a * (pressure.local_element(r) - pressure.local_element(l)) +
                          0.5 * (grad_p[l] + grad_p[r]) * kvec));
                 phi += fc.particle_pressure[k] *
-                       (gpi * face.area_vector -
-                        (fc.stiffness * a * (alpha_p.local_element(r) - alpha_p.local_element(l)) +
-                         0.5 * (grad_pi[l] + grad_pi[r]) * kvec));
+                       (gpi * face.area_vector - particle_pressure_force(l, r, a, kvec, grad_pi));
               }
             flux[k].mortar[f] = phi;
           }
@@ -989,7 +1064,7 @@ namespace gyre
   TwoFluidProblem<dim>::solve_pressure(const double t, const double dt)
   {
     (void)dt;
-    // φ̂_k = Ũ_k,f·S + r_k,f (ρ_k α_k,f g·S − α_k,f ∇p^n_f·k) [− r_p,f ∂Π/∂α (α_r − α_l) a_f],
+    // φ̂_k = Ũ_k,f·S + r_k,f (ρ_k α_k,f g·S − α_k,f ∇p^n_f·k) − π_k,f (a_f ΔΠ^n + ∇Π^n_f·k),
     // φ_k = φ̂_k − r_k,f α_k,f a_f (p_r − p_l), Σ_k α_k,f φ_k = 0.
     const unsigned int n_owned = space.n_owned();
     const auto        &part    = *space.get_partitioner();
@@ -1053,13 +1128,10 @@ namespace gyre
                 u[d] = wl * eliminated[k][d][l] + (1 - wl) * eliminated[k][d][r];
               double phi = u * face.area_vector + G_f * (gravity * face.area_vector) -
                            c_f * (0.5 * (grad_p[l] + grad_p[r]) * kvec);
-              // The particle pressure: explicit here; the particles' own part
-              // is made implicit in the α_p equation.
-              // (Its non-orthogonal part explicit, with the mean of the cells'
-              // least-squares ∇Π: the settled drum's spurious circulation
-              // drops from 0.0050 to 0.0040 m/s with it.)
-              phi -= P_f * (fc.stiffness * a * (alpha_p.local_element(r) - alpha_p.local_element(l)) +
-                            0.5 * (grad_pi[l] + grad_pi[r]) * kvec);
+              // The particle pressure, the whole ΔΠ of t_n: explicit here;
+              // its α_p part is made implicit in the α_p equation, its q2p
+              // part stays explicit.
+              phi -= P_f * particle_pressure_force(l, r, a, kvec, grad_pi);
               if (k == gas && with_memory)
                 {
                   if (kind == 1 && moving_mortar)
@@ -1254,12 +1326,22 @@ namespace gyre
   void
   TwoFluidProblem<dim>::transport_alpha(const double t, const double dt)
   {
-    // V (α^{n+1} − α^n)/Δt + Σ_f α_upwind^{n+1} φ_p,rel
-    //   − Σ_f α_f^n D_f [(α_r − α_l)^{n+1} − (α_r − α_l)^n] = 0,
-    // D_f = π_p,f ∂Π/∂α|_f a_f: the particle-pressure part of φ_p made
-    // implicit; the flux of each face is antisymmetric, so Σ α V is
-    // conserved to the solver tolerance.
+    // V (α^{n+1} − α^n)/Δt + Σ_f α_upwind^{n+1} φ_p,rel(α^{n+1}) = 0, where
+    // the particle flux carries the particle-pressure force at the new α_p
+    // (q2p of t_n): φ_p,rel(α) = G_f − π_p,f a_f ΔΠ(α), G_f the flux
+    // without it. Newton on ΔΠ: at iterate m, ΔΠ(α) ≈ ΔΠ^m + s_f^m (Δα −
+    // Δα^m) with s_f the face's ∂Π/∂α_p, so each iteration is the linear
+    // system of one implicit particle-pressure diffusion D_f = π_p,f s_f a_f.
+    // The first iteration (m = 0, α^n) is the linearised step; the next
+    // ones take the convexity of p_c and the explicit q2p part of ΔΠ into
+    // account: linearised, a hot cell's P_p pushed its cold, dense
+    // neighbour past α_max in one step (a bed settling in the closed drum,
+    // 12 steps in). The flux of each face is antisymmetric at every
+    // iterate, so Σ α V is conserved to the solver tolerance.
     const unsigned int n_owned = space.n_owned();
+    const unsigned int n_local = space.n_local();
+    const double       cap     = parameters.particles.alpha_max * (1 - 1e-10);
+    const bool         whole   = parameters.whole_particle_pressure;
     FaceFluxes         rel;
     relative_fluxes(solid, t, rel);
     DistributedVector   rhs(space.get_partitioner());
@@ -1269,65 +1351,167 @@ namespace gyre
         rhs.local_element(i) = space.volume[i] / dt * alpha_p.local_element(i);
         diagonal[i]          = space.volume[i] / dt;
       }
-    std::array<std::vector<double>, 2>        implicit_D;
+    // Per face: π_p,f a_f, and G_f = φ_p,rel + π_p,f a_f ΔΠ^n.
+    std::array<std::vector<double>, 2> pa, G;
+    for (unsigned int kind = 0; kind < 2; ++kind)
+      {
+        const auto &faces = kind == 0 ? space.interior_faces : space.mortar_faces;
+        const auto &phi   = kind == 0 ? rel.interior : rel.mortar;
+        pa[kind].resize(faces.size());
+        G[kind].resize(faces.size());
+        for (unsigned int f = 0; f < faces.size(); ++f)
+          {
+            const unsigned int l = faces[f].cell[0], r = faces[f].cell[1];
+            pa[kind][f] = face_coefficients(l, r).particle_pressure[solid] *
+                          two_point(faces[f], space.centroid[l], space.centroid[r]);
+            G[kind][f] = phi[f] + (whole ? pa[kind][f] * (particle_pressure[r] - particle_pressure[l]) : 0.);
+          }
+      }
+    // Π, ∂Π/∂α_p and p_c of the iterate on every local cell.
+    std::vector<double> pi(particle_pressure), stiffness(particle_stiffness),
+      kinetic(kinetic_stiffness), pc(friction_pressure);
+    auto evaluate = [&](const DistributedVector &a) {
+      for (unsigned int i = 0; i < n_local; ++i)
+        {
+          const ParticlePressure p = particle_pressure_of(a.local_element(i), q2p.local_element(i));
+          pi[i]        = p.pressure;
+          stiffness[i] = p.stiffness;
+          kinetic[i]   = p.kinetic_stiffness;
+          pc[i]        = p.friction_pressure;
+        }
+    };
+    // The face flux at iterate m with its implicit part, F − D (α_r − α_l),
+    // D = π_p,f a_f s_f with the face's ∂Π/∂α_p (face_stiffness(): the
+    // secant of p_c, the mean tangent of P_p at fixed q2p). (Each cell's own
+    // tangent in place of s_f, the exact derivative, made GMRES lose
+    // precision on the α_p system of a bed settling in a box.)
+    std::array<std::vector<double>, 2> F, Dl, Dr, upwind;
     std::array<std::vector<Coupling<dim>>, 2> coupling;
-    auto inner = [&](const std::vector<FvFace<dim>> &faces, const std::vector<double> &phi,
-                     std::vector<double> &D_out, std::vector<Coupling<dim>> &out) {
-      D_out.resize(faces.size());
-      out.resize(faces.size());
-      for (unsigned int f = 0; f < faces.size(); ++f)
+    auto linearise = [&](const DistributedVector &a) {
+      for (unsigned int kind = 0; kind < 2; ++kind)
         {
-          const FvFace<dim> &face = faces[f];
-          const unsigned int l = face.cell[0], r = face.cell[1];
-          const double a   = two_point(face, space.centroid[l], space.centroid[r]);
-          const FaceCoefficients fc = face_coefficients(l, r);
-          const double D = fc.particle_pressure[solid] * fc.stiffness * a;
-          D_out[f]         = D;
-          // The flux without its (explicit) particle-pressure part, which
-          // comes back implicit: out of l, F⁺ α_l + F⁻ α_r − c (α_r − α_l).
-          // The matrix is then an M-matrix (its columns are diagonally
-          // dominant by V/Δt), so α_p stays non-negative.
-          const double F = phi[f] + D * (alpha_p.local_element(r) - alpha_p.local_element(l));
-          // c = α D with the α that carries F (its upwind cell; the mean
-          // where F = 0), so that a steady flux (α^{n+1} = α^n) is
-          // α_upwind φ_p: zero mass flux through a face then means zero
-          // φ_p, and a bed at rest has face velocities at rest. With the
-          // face mean α in c, zero mass flux meant φ_p = F (α_f − α_up)/α_f,
-          // a velocity that moves nothing (6e-4 m/s in the top row of the
-          // V4 bed), and the upwinding's diffusion held a dilute layer up
-          // above the bed.
-          const double af =
-            F > 0 ? alpha_p.local_element(l) :
-            F < 0 ? alpha_p.local_element(r) :
-                    0.5 * (alpha_p.local_element(l) + alpha_p.local_element(r));
-          const double c = af * D;
-          out[f] = {std::max(F, 0.) + c, std::min(F, 0.) - c, -std::max(F, 0.) - c,
-                    -std::min(F, 0.) + c};
+          const auto &faces = kind == 0 ? space.interior_faces : space.mortar_faces;
+          for (auto *v : {&F[kind], &Dl[kind], &Dr[kind], &upwind[kind]})
+            v->resize(faces.size());
+          coupling[kind].resize(faces.size());
+          for (unsigned int f = 0; f < faces.size(); ++f)
+            {
+              const unsigned int l = faces[f].cell[0], r = faces[f].cell[1];
+              const double       al = a.local_element(l), ar = a.local_element(r);
+              const double       d  = pa[kind][f] *
+                               face_stiffness(ar - al, pc[l], pc[r], stiffness[l] - kinetic[l],
+                                              stiffness[r] - kinetic[r], kinetic[l], kinetic[r]);
+              const double       dl = d, dr = d;
+              const double       Ff = G[kind][f] - (whole ? pa[kind][f] * (pi[r] - pi[l]) : 0.) +
+                                dr * a.local_element(r) - dl * a.local_element(l);
+              F[kind][f]  = Ff;
+              Dl[kind][f] = dl;
+              Dr[kind][f] = dr;
+              // Out of l: F⁺ α_l + F⁻ α_r − α_F (D_r α_r − D_l α_l), α_F the
+              // α^n that carries F (its upwind cell; the mean where F = 0),
+              // so that a steady flux is α_upwind φ_p: zero mass flux
+              // through a face then means zero φ_p, and a bed at rest has
+              // face velocities at rest. (With the face mean α there, zero
+              // mass flux meant a velocity that moves nothing, 6e-4 m/s in
+              // the top row of the V4 bed.) The matrix is an M-matrix
+              // (columns diagonally dominant by V/Δt): α_p stays
+              // non-negative.
+              const double af = Ff > 0 ? alpha_p.local_element(l) :
+                                Ff < 0 ? alpha_p.local_element(r) :
+                                         0.5 * (alpha_p.local_element(l) + alpha_p.local_element(r));
+              upwind[kind][f]   = af;
+              coupling[kind][f] = {std::max(Ff, 0.) + af * dl, std::min(Ff, 0.) - af * dr,
+                                   -std::max(Ff, 0.) - af * dl, -std::min(Ff, 0.) + af * dr};
+            }
         }
     };
-    inner(space.interior_faces, rel.interior, implicit_D[0], coupling[0]);
-    inner(space.mortar_faces, rel.mortar, implicit_D[1], coupling[1]);
-    operators.assemble_matrix(diagonal, coupling[0], coupling[1], matrix);
-    const auto &ilu = alpha_ilu.get(matrix);
+    auto linear_flux = [&](const unsigned int kind, const unsigned int f, const DistributedVector &a) {
+      const unsigned int l = (kind == 0 ? space.interior_faces : space.mortar_faces)[f].cell[0];
+      const unsigned int r = (kind == 0 ? space.interior_faces : space.mortar_faces)[f].cell[1];
+      return F[kind][f] - (Dr[kind][f] * a.local_element(r) - Dl[kind][f] * a.local_element(l));
+    };
+    // The cell residual of the nonlinear equation at `a` (Π of `a` in pi):
+    // the linearisation's error in α_p units,
+    // Δt/V Σ_f α_F [φ(a) − φ_linear(a)].
+    DistributedVector iterate(alpha_p), a_new(alpha_p);
+    auto              linearisation_error = [&](const DistributedVector &a) {
+      std::vector<double> error(n_owned, 0.);
+      for (unsigned int kind = 0; kind < 2; ++kind)
+        {
+          const auto &faces = kind == 0 ? space.interior_faces : space.mortar_faces;
+          for (unsigned int f = 0; f < faces.size(); ++f)
+            {
+              const unsigned int l = faces[f].cell[0], r = faces[f].cell[1];
+              const double       exact = G[kind][f] - pa[kind][f] * (pi[r] - pi[l]);
+              const double       e     = upwind[kind][f] * (exact - linear_flux(kind, f, a));
+              if (l < n_owned)
+                error[l] += e;
+              if (r < n_owned)
+                error[r] -= e;
+            }
+        }
+      double worst = 0;
+      for (unsigned int i = 0; i < n_owned; ++i)
+        worst = std::max(worst, std::abs(error[i]) * dt / space.volume[i]);
+      return Utilities::MPI::max(worst, comm);
+    };
+    // (With the α_p part alone the force is linear in α_p: one iteration.)
+    const unsigned int     max_iterations = parameters.whole_particle_pressure ? 30 : 1;
+    constexpr double       tolerance      = 1e-9; // of α_p
+    unsigned int           m              = 0;
+    for (;; ++m)
+      {
+        linearise(iterate);
+        operators.assemble_matrix(diagonal, coupling[0], coupling[1], matrix);
+        // (Past the first iteration the matrix has changed with α_p's
+        // stiffness, by orders of magnitude where a cell packs: its ILU is
+        // built anew.)
+        if (m > 0)
+          alpha_ilu.reset();
+        const auto &ilu = alpha_ilu.get(matrix);
+        a_new           = iterate;
+        alpha_ilu.record(
+          krylov_solve<TrilinosWrappers::SolverGMRES>("volume fraction", t, matrix, rhs, a_new, ilu,
+                                                      parameters.gas.solver_tolerance,
+                                                      parameters.gas.solver_max_iterations));
+        // A Newton step from below on the convex p_c overshoots its root:
+        // no cell goes more than halfway to α_max in one iteration (one
+        // factor for all cells: a combination of two conservative states is
+        // conservative).
+        double lambda = 1;
+        for (unsigned int i = 0; whole && i < n_owned; ++i)
+          {
+            const double a0 = iterate.local_element(i), a1 = a_new.local_element(i);
+            const double limit = a0 + 0.5 * (cap - a0);
+            if (a1 > limit && a1 > a0)
+              lambda = std::min(lambda, (limit - a0) / (a1 - a0));
+          }
+        if (whole)
+          lambda = Utilities::MPI::min(lambda, comm);
+        if (lambda < 1)
+          for (unsigned int i = 0; i < n_owned; ++i)
+            a_new.local_element(i) =
+              iterate.local_element(i) + lambda * (a_new.local_element(i) - iterate.local_element(i));
+        a_new.update_ghost_values();
+        if (m + 1 == max_iterations)
+          break;
+        evaluate(a_new);
+        if (lambda == 1 && linearisation_error(a_new) <= tolerance)
+          break;
+        iterate = a_new;
+      }
+    alpha_iterations += m + 1;
+    // The particle flux (absolute) with its particle-pressure force at the
+    // new α_p, as the last linearisation gives it.
+    for (unsigned int kind = 0; kind < 2; ++kind)
+      {
+        auto       &phi     = kind == 0 ? flux[solid].interior : flux[solid].mortar;
+        const auto &phi_rel = kind == 0 ? rel.interior : rel.mortar;
+        for (unsigned int f = 0; f < phi.size(); ++f)
+          phi[f] += linear_flux(kind, f, a_new) - phi_rel[f];
+      }
     alpha_p_old = alpha_p;
-    DistributedVector a_new(alpha_p);
-    alpha_ilu.record(
-      krylov_solve<TrilinosWrappers::SolverGMRES>("volume fraction", t, matrix, rhs, a_new, ilu,
-                                                  parameters.gas.solver_tolerance,
-                                                  parameters.gas.solver_max_iterations));
-    // The particle flux with its particle-pressure part at the new α_p.
-    auto update = [&](const std::vector<FvFace<dim>> &faces, std::vector<double> &phi,
-                      const std::vector<double> &D) {
-      for (unsigned int f = 0; f < faces.size(); ++f)
-        {
-          const unsigned int l = faces[f].cell[0], r = faces[f].cell[1];
-          phi[f] -= D[f] * ((a_new.local_element(r) - a_new.local_element(l)) -
-                            (alpha_p.local_element(r) - alpha_p.local_element(l)));
-        }
-    };
-    update(space.interior_faces, flux[solid].interior, implicit_D[0]);
-    update(space.mortar_faces, flux[solid].mortar, implicit_D[1]);
-    alpha_p = a_new;
+    alpha_p     = a_new;
     alpha_p.update_ghost_values();
   }
 
@@ -1961,17 +2145,16 @@ namespace gyre
     archive.io("previous_dt", previous_dt);
     archive.io("output_count", output_count);
     archive.io("pressure_iterations", pressure_iterations);
+    archive.io("alpha_iterations", alpha_iterations);
     archive.io("momentum_iterations_0", momentum_iterations[0]);
     archive.io("momentum_iterations_1", momentum_iterations[1]);
   }
 
   template <int dim>
-  TwoFluidSummary
-  TwoFluidProblem<dim>::run(const ParameterHandler *echo)
+  void
+  TwoFluidProblem<dim>::setup_system()
   {
-    TimerOutput timer(comm, pcout, TimerOutput::summary, TimerOutput::wall_times);
     {
-      TimerOutput::Scope scope(timer, "setup");
       build_composite_mesh(mesh_parameters, mesh);
       space.setup();
       operators.reinit();
@@ -2010,8 +2193,7 @@ namespace gyre
     for (auto &phase : eliminated)
       for (auto &v : phase)
         v.assign(space.n_local(), 0.);
-    const bool particles = parameters.with_particles;
-    if (particles)
+    if (parameters.with_particles)
       for (unsigned int i = 0; i < space.n_local(); ++i)
         {
           alpha_p.local_element(i) = parameters.particles.initial_alpha;
@@ -2032,6 +2214,52 @@ namespace gyre
                     &particle_bulk_viscosity, &particle_pressure,
                     &particle_stiffness, &kinetic_stiffness, &friction_pressure})
       v->assign(n_local, 0.);
+  }
+
+  template <int dim>
+  std::vector<typename TwoFluidProblem<dim>::FaceForce>
+  TwoFluidProblem<dim>::particle_pressure_forces(
+    const std::function<double(const Point<dim> &)> &alpha,
+    const std::function<double(const Point<dim> &)> &agitation,
+    const double                                     angle)
+  {
+    setup_system();
+    if (parameters.gas.method == "rotor-stator")
+      space.set_rotor_angle(angle);
+    for (unsigned int i = 0; i < space.n_local(); ++i)
+      {
+        alpha_p.local_element(i) = alpha(space.centroid[i]);
+        q2p.local_element(i)     = agitation(space.centroid[i]);
+      }
+    evaluate_closures();
+    compute_force_gradients();
+    std::vector<FaceForce> out;
+    for (const auto *faces : {&space.interior_faces, &space.mortar_faces})
+      for (const FvFace<dim> &face : *faces)
+        {
+          const unsigned int l = face.cell[0], r = face.cell[1];
+          if (l >= space.n_owned())
+            continue;
+          const double         a = two_point(face, space.centroid[l], space.centroid[r]);
+          const Tensor<1, dim> kvec =
+            face.area_vector - a * (space.centroid[r] - space.centroid[l]);
+          out.push_back({face.centroid, face.area_vector,
+                         particle_pressure_force(l, r, a, kvec, particle_pressure_gradient),
+                         faces == &space.mortar_faces});
+        }
+    return out;
+  }
+
+  template <int dim>
+  TwoFluidSummary
+  TwoFluidProblem<dim>::run(const ParameterHandler *echo)
+  {
+    TimerOutput timer(comm, pcout, TimerOutput::summary, TimerOutput::wall_times);
+    {
+      TimerOutput::Scope scope(timer, "setup");
+      setup_system();
+    }
+    const bool particles = parameters.with_particles;
 
     CsvMonitor               monitor;
     std::vector<std::string> columns = {"step", "time", "dt", "binding", "particle_mass",
@@ -2416,6 +2644,8 @@ namespace gyre
           << " Newton iterations per step, "
           << (agitation_iterations ? double(agitation_linear) / agitation_iterations : 0.)
           << std::setprecision(6) << " BiCGStab iterations per Newton iteration\n";
+    pcout << "alpha_p: " << std::setprecision(3) << (step ? double(alpha_iterations) / step : 0.)
+          << std::setprecision(6) << " Newton iterations per step\n";
     pcout << "momentum: " << std::setprecision(3)
           << (step ? double(momentum_iterations[gas]) / (dim * step) : 0.) << " (gas), "
           << (step ? double(momentum_iterations[solid]) / (dim * step) : 0.)

@@ -19,12 +19,14 @@
  *     without forces. The drag's partial elimination then gives force-free
  *     velocities Ū_k (the gas's response to its forces taken off again).
  *  4. Face fluxes φ_k = Ū_k,f·S + r_k,f (ρ_k α_k g·S − α_k ∇p·S
- *     [− ∂Π/∂α ∇α_p·S for the particles]), r_k = 1/a_k with a_k = a0 ρ_g
+ *     [− ∇Π·S for the particles, the whole difference of Π(α_p, q2p)
+ *     across the face]), r_k = 1/a_k with a_k = a0 ρ_g
  *     α_g/Δt + K for the gas and the whole diagonal of its matrix per
  *     volume for the particles; the pressure equation is volumetric
  *     continuity Σ_k α_k,f φ_k = 0 (CG + AMG).
- *  5. α_p transport with the corrected particle flux, the particle-pressure
- *     part of that flux made implicit: as α_p → α_max its stiffness grows
+ *  5. α_p transport with the corrected particle flux, the α_p part of its
+ *     particle-pressure force (∂Π/∂α_p Δα_p) made implicit, the q2p part
+ *     explicit: as α_p → α_max its stiffness grows
  *     without bound, and so does the implicit diffusion that holds the bed
  *     below α_max. Both parts are carried by the α_p of the rest's upwind
  *     cell, so that a steady mass flux is α_upwind φ_p. The particle mass
@@ -78,6 +80,9 @@ namespace gyre
     unsigned int       preconditioner_reuse = 10;
     /// Fill level of the momentum ILUs (Two-fluid/Momentum ILU fill).
     unsigned int       momentum_ilu_fill = 1;
+    /// Two-fluid/Particle pressure force = whole: the faces carry the whole
+    /// ΔΠ (its q2p part too); alpha-part: ∂Π/∂α_p Δα_p alone.
+    bool               whole_particle_pressure = false;
     /// false: the gas alone (volume fraction 1, no particle equations):
     /// the incompressible flow of Case = incompressible-flow, with its
     /// measures (FlowSummary) and outlets.
@@ -151,6 +156,25 @@ namespace gyre
       return velocity[k][d];
     }
 
+    /// One face's particle-pressure force (particle_pressure_forces()).
+    struct FaceForce
+    {
+      Point<dim>     centroid;
+      Tensor<1, dim> area_vector;
+      double         force; ///< the discrete ∇Π·S_f
+      bool           mortar;
+    };
+    /// For tests: the particle-pressure force that every interior and
+    /// mortar face of the locally owned cells carries into the face fluxes
+    /// (particle_pressure_force()), with the rotor turned to `angle`
+    /// (rotor/stator), α_p and q2p set in every cell from the functions of
+    /// the cell centroid, and the closures evaluated. Sets the problem up;
+    /// use a fresh problem.
+    std::vector<FaceForce>
+    particle_pressure_forces(const std::function<double(const Point<dim> &)> &alpha,
+                             const std::function<double(const Point<dim> &)> &q2p,
+                             const double                                     angle);
+
   private:
     static constexpr unsigned int gas = 0, solid = 1;
 
@@ -171,6 +195,19 @@ namespace gyre
     turned_velocity(const unsigned int                                        k,
                     const std::array<std::array<DistributedVector, dim>, 2> &field,
                     const double                                              angle) const;
+    /// The mesh, the space, the operators and every field at its initial
+    /// state (run() and the test entries start with it).
+    void
+    setup_system();
+    /// Π = P_p + p_c of one cell and its derivatives at fixed q2p.
+    struct ParticlePressure
+    {
+      double pressure, stiffness, kinetic_stiffness, friction_pressure;
+    };
+    /// The particle pressure at α_p = alpha and q2p = agitation (clamped and
+    /// floored as every closure sees them).
+    ParticlePressure
+    particle_pressure_of(const double alpha, const double agitation) const;
     void
     evaluate_closures();
     void
@@ -184,6 +221,16 @@ namespace gyre
     };
     FaceCoefficients
     face_coefficients(const unsigned int l, const unsigned int r) const;
+    /// a_f (Π_r − Π_l) + ∇Π_f·k_f: the particle-pressure force through the
+    /// face between cells l and r (two-point coefficient a_f, non-orthogonal
+    /// vector k_f = S_f − a_f (x_r − x_l)), the discrete ∇Π·S_f of the face
+    /// fluxes. grad_pi: least-squares cell gradients of Π.
+    double
+    particle_pressure_force(const unsigned int                 l,
+                            const unsigned int                 r,
+                            const double                       a,
+                            const Tensor<1, dim>              &kvec,
+                            const std::vector<Tensor<1, dim>> &grad_pi) const;
     /// β_f of the gas's face flux with Flow/Momentum interpolation = steady
     /// (0 otherwise): the solve adds β_f (φ^n − U^n_f·S), the last step's
     /// difference between face flux and interpolated velocity, so that a
@@ -332,6 +379,7 @@ namespace gyre
     std::array<ReusedPreconditioner<TrilinosWrappers::PreconditionILU>, 2> momentum_ilu;
     ReusedPreconditioner<TrilinosWrappers::PreconditionILU>              alpha_ilu;
     unsigned long pressure_iterations = 0; ///< CG, whole run
+    unsigned long alpha_iterations    = 0; ///< Newton iterations of α_p, whole run
     Reconstruction                 reconstruction;
     unsigned int                   output_count  = 0;
     PvdWriter                      pvd;
