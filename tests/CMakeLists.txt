@@ -18,18 +18,28 @@ target_compile_definitions(unit_tests PRIVATE GYRE_TEST_DATA_DIR="${CMAKE_CURREN
 set(MPI_ENV "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
 
 # Geometry and closures: serial, fast.
-add_test(NAME unit.geometry
-  COMMAND unit_tests --gtest_filter=SlidingInterface*:ClipPolygon*:RotorMotion*:CompositeMesh*)
+set(FILTER_GEOMETRY "SlidingInterface*:ClipPolygon*:RotorMotion*:CompositeMesh*")
+add_test(NAME unit.geometry COMMAND unit_tests --gtest_filter=${FILTER_GEOMETRY})
 # Granular closures against hand-computed values.
-add_test(NAME unit.closures COMMAND unit_tests --gtest_filter=Drag*:RadialDistribution*:Friction*:KineticTheory*:ParticleParameters*)
+set(FILTER_CLOSURES "Drag*:RadialDistribution*:Friction*:KineticTheory*:ParticleParameters*")
+add_test(NAME unit.closures COMMAND unit_tests --gtest_filter=${FILTER_CLOSURES})
 # Particle agitation q2p: Haff cooling, homogeneous shear balance.
-add_test(NAME unit.agitation COMMAND unit_tests --gtest_filter=Agitation*)
+set(FILTER_AGITATION "Agitation*")
+add_test(NAME unit.agitation COMMAND unit_tests --gtest_filter=${FILTER_AGITATION})
 # Two-fluid: at rest, Haff through the whole step, settling.
-add_test(NAME unit.two_fluid COMMAND unit_tests --gtest_filter=TwoFluid*)
+set(FILTER_TWO_FLUID "TwoFluid*")
+add_test(NAME unit.two_fluid COMMAND unit_tests --gtest_filter=${FILTER_TWO_FLUID})
 # Transport through the spinning rotor: conservation, GCL, exactness, order.
-add_test(NAME unit.transport COMMAND unit_tests --gtest_filter=PassiveScalar*:ScalarOperators*:FiniteVolumeSpace*:ReusedPreconditioner*:KrylovSolve*)
+set(FILTER_TRANSPORT "PassiveScalar*:ScalarOperators*:FiniteVolumeSpace*:ReusedPreconditioner*:KrylovSolve*")
+add_test(NAME unit.transport COMMAND unit_tests --gtest_filter=${FILTER_TRANSPORT})
 # Incompressible flow: Couette by sliding wall and by rotor/stator.
-add_test(NAME unit.couette COMMAND unit_tests --gtest_filter=Couette*:SpinUp*)
+set(FILTER_COUETTE "Couette*:SpinUp*")
+add_test(NAME unit.couette COMMAND unit_tests --gtest_filter=${FILTER_COUETTE})
+# Every GoogleTest case runs under one of the serial entries above: a case
+# whose suite matches none of their filters would silently never run.
+add_test(NAME unit.every_case_has_an_entry
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_every_case_runs.sh $<TARGET_FILE:unit_tests>
+  "${FILTER_GEOMETRY}:${FILTER_CLOSURES}:${FILTER_AGITATION}:${FILTER_TWO_FLUID}:${FILTER_TRANSPORT}:${FILTER_COUETTE}")
 # The same invariants with the mesh split over two ranks.
 add_test(NAME mpi2.unit
   COMMAND ${MPIEXEC_EXECUTABLE} -np 2 $<TARGET_FILE:unit_tests>
