@@ -135,8 +135,9 @@ namespace gyre
                       "Appendix A), the α_p equation solved by Newton iterations. "
                       "alpha-part: ∂Π/∂α_p Δα_p alone, which loses the q2p part on "
                       "orthogonal faces (the version before; still the default "
-                      "because with whole a bed settled in the V4 box keeps moving at "
-                      "5e-4 m/s, see doc/verification/v4-two-fluid.md).");
+                      "because with whole the V4 bed is packed 0.009 beyond its static "
+                      "balance by its hot impact and still creeps at 9e-4 m/s at 3 s, "
+                      "see doc/verification/v4-two-fluid.md).");
     prm.declare_entry("Preconditioner reuse",
                       "10",
                       Patterns::Integer(1),
@@ -1382,9 +1383,12 @@ namespace gyre
     };
     // The face flux at iterate m with its implicit part, F − D (α_r − α_l),
     // D = π_p,f a_f s_f with the face's ∂Π/∂α_p (face_stiffness(): the
-    // secant of p_c, the mean tangent of P_p at fixed q2p). (Each cell's own
-    // tangent in place of s_f, the exact derivative, made GMRES lose
-    // precision on the α_p system of a bed settling in a box.)
+    // secant of p_c, the mean tangent of P_p at fixed q2p). F carries the
+    // rest, convected by the upwind α^{n+1}; the implicit part is weighted
+    // by α^n of F's upwind cell. (Each cell's own tangent, D_r α_r − D_l α_l,
+    // would be Newton's exact derivative, but it puts (D_r − D_l) α into F,
+    // which is then convected as if it were a flux: the V4 box diverged in
+    // its second step.)
     std::array<std::vector<double>, 2> F, Dl, Dr, upwind;
     std::array<std::vector<Coupling<dim>>, 2> coupling;
     auto linearise = [&](const DistributedVector &a) {
@@ -1457,7 +1461,7 @@ namespace gyre
     };
     // (With the α_p part alone the force is linear in α_p: one iteration.)
     const unsigned int     max_iterations = parameters.whole_particle_pressure ? 30 : 1;
-    constexpr double       tolerance      = 1e-9; // of α_p
+    constexpr double       tolerance      = 1e-7; // of α_p
     unsigned int           m              = 0;
     for (;; ++m)
       {
@@ -1470,10 +1474,21 @@ namespace gyre
           alpha_ilu.reset();
         const auto &ilu = alpha_ilu.get(matrix);
         a_new           = iterate;
+        // The residual is made small against |diag(A) α| as well as |b|:
+        // where a cell packs, the implicit particle pressure's couplings
+        // outweigh V/Δt by orders of magnitude, and a target relative to
+        // |b| = |V α^n/Δt| alone lay below round-off (GMRES lost precision).
+        // (With the α_p part alone, the target as before.)
+        double scale = 0;
+        for (unsigned int i = 0; whole && i < n_owned; ++i)
+          scale += std::pow(matrix.diag_element(space.get_partitioner()->local_to_global(i)) *
+                              iterate.local_element(i),
+                            2);
+        scale = std::sqrt(Utilities::MPI::sum(scale, comm));
         alpha_ilu.record(
           krylov_solve<TrilinosWrappers::SolverGMRES>("volume fraction", t, matrix, rhs, a_new, ilu,
                                                       parameters.gas.solver_tolerance,
-                                                      parameters.gas.solver_max_iterations));
+                                                      parameters.gas.solver_max_iterations, scale));
         // A Newton step from below on the convex p_c overshoots its root:
         // no cell goes more than halfway to α_max in one iteration (one
         // factor for all cells: a combination of two conservative states is
