@@ -258,6 +258,35 @@ namespace gyre
     cell_force(const unsigned int k, const unsigned int i) const;
     void
     solve_pressure(const double t, const double dt);
+    /// The α_p equation at one Newton iterate (transport_alpha()): per face
+    /// π_p,f a_f, the flux G without its particle-pressure force, the
+    /// linearised flux F − D (α_r − α_l), the upwind α^n that carries it
+    /// and the matrix couplings; per local cell Π, ∂Π/∂α_p, its kinetic
+    /// part and p_c at the iterate.
+    struct AlphaSystem
+    {
+      std::array<std::vector<double>, 2>        pa, G, F, D, upwind;
+      std::array<std::vector<typename ScalarOperators<dim>::FaceCoupling>, 2> coupling;
+      std::vector<double> pi, stiffness, kinetic, pc;
+      double
+      linear_flux(const unsigned int       kind,
+                  const unsigned int       f,
+                  const unsigned int       l,
+                  const unsigned int       r,
+                  const DistributedVector &a) const
+      {
+        return F[kind][f] - D[kind][f] * (a.local_element(r) - a.local_element(l));
+      }
+    };
+    /// The faces' linearised flux and couplings about the iterate `a`.
+    void
+    linearise_alpha(const DistributedVector &a, AlphaSystem &system) const;
+    /// The largest cell residual, in α_p units over Δt, that the last
+    /// linearisation leaves at `a` (system.pi of `a`).
+    double
+    alpha_linearisation_error(const DistributedVector &a,
+                              const AlphaSystem       &system,
+                              const double             dt) const;
     void
     transport_alpha(const double t, const double dt);
     void
