@@ -129,3 +129,11 @@ add_test(NAME input.bad-override
 # gyre --convergence on a flow case prints the table with observed orders.
 add_test(NAME prm.couette_convergence_table
   COMMAND bash -c "$<TARGET_FILE:gyre> --convergence 2 ${CMAKE_SOURCE_DIR}/prm/couette/sliding-wall.prm > table.txt && cat table.txt | sed -n '/^Convergence/,$p' && awk '$1 == 1 && $5 + 0 > 0 { found = 1; if ($6 < 1.8) exit 1 } END { exit !found }' table.txt")
+
+# A long run shows its progress as it goes (flow and two-fluid cases).
+add_test(NAME run.progress_lines_flow
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/progress_lines.sh $<TARGET_FILE:gyre>
+  ${CMAKE_SOURCE_DIR}/prm/couette/sliding-wall.prm)
+add_test(NAME run.progress_lines_two_fluid
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/progress_lines.sh $<TARGET_FILE:gyre>
+  ${CMAKE_CURRENT_SOURCE_DIR}/prm/mpi-two-fluid.prm)

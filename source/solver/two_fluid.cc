@@ -2275,6 +2275,8 @@ namespace gyre
         previous_rotation = step_rotation;
         ++step;
         dt_sum += dt;
+        // Asked once per step: the question restarts the wall-clock interval.
+        const bool         report_progress = schedule.progress_due(t, step);
         std::ostringstream progress; // the progress line's tail
         if (!particles)
           {
@@ -2288,7 +2290,7 @@ namespace gyre
             if (parameters.gas.exact_solution == "couette")
               row.push_back(flow.u_theta_error);
             monitor.row(row);
-            if (schedule.progress_due(t, step))
+            if (report_progress)
               {
                 progress << std::setprecision(3) << "  div " << flow.max_divergence
                          << "  steady " << flow.steadiness;
@@ -2359,7 +2361,7 @@ namespace gyre
             summary.max_packed_gas_speed = upacked[0];
             summary.max_q2p   = qmax;
             summary.min_q2p   = qmin;
-            if (schedule.progress_due(t, step))
+            if (report_progress)
               progress << std::setprecision(4) << "  alpha_p [" << lo << ", " << global_hi
                        << "]  max q2p " << qmax << "  max |U_p| " << umax[1];
           }
@@ -2378,7 +2380,7 @@ namespace gyre
               write_output(t);
             write_checkpoint();
           }
-        if (schedule.progress_due(t, step))
+        if (report_progress)
           pcout << schedule.progress_line(step, t, dt,
                                           binding == 0 ? "maximum" :
                                           binding == 1 ? "cfl" :
