@@ -137,3 +137,14 @@ add_test(NAME run.progress_lines_flow
 add_test(NAME run.progress_lines_two_fluid
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/progress_lines.sh $<TARGET_FILE:gyre>
   ${CMAKE_CURRENT_SOURCE_DIR}/prm/mpi-two-fluid.prm)
+
+# The bad-input catalogue: each case a non-zero exit, one "gyre: error:"
+# line naming the problem, the earlier output byte for byte as it was.
+add_test(NAME input.catalogue
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_input_catalogue.sh $<TARGET_FILE:gyre>
+  ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(input.catalogue PROPERTIES ENVIRONMENT "${MPI_ENV}")
+
+# --help is an answer, not an error: standard output, exit status 0.
+add_test(NAME cli.help
+  COMMAND bash -c "$<TARGET_FILE:gyre> --help > help.txt 2> help-err.txt && grep -q '^usage: gyre' help.txt && ! [ -s help-err.txt ]")

@@ -311,6 +311,30 @@ namespace gyre
       prm.leave_subsection();
   }
 
+  namespace
+  {
+    /// A command-line error: named by rank 0, exit status 2.
+    struct UsageError : std::runtime_error
+    {
+      using std::runtime_error::runtime_error;
+    };
+
+    /// A count given on the command line: digits only, no sign, within
+    /// [1, limit] (std::stoul takes "-1" as 2^64 - 1 and "2abc" as 2).
+    unsigned int
+    parse_count(const std::string &flag, const std::string &text, const unsigned int limit)
+    {
+      bool digits = !text.empty() && text.size() <= 9;
+      for (const char c : text)
+        digits &= std::isdigit(static_cast<unsigned char>(c)) != 0;
+      const unsigned long value = digits ? std::stoul(text) : 0;
+      if (!digits || value < 1 || value > limit)
+        throw UsageError(flag + " takes a whole number from 1 to " + std::to_string(limit) +
+                         ", not '" + text + "'");
+      return static_cast<unsigned int>(value);
+    }
+  } // namespace
+
   int
   run_application(int argc, char **argv)
   {
@@ -321,69 +345,95 @@ namespace gyre
       "       gyre --convergence N case.prm   run N successive refinements, print the error table\n"
       "       gyre --restart case.prm         go on from the checkpoint in the case's Output/Directory\n"
       "       gyre --print-parameters         every parameter with default, pattern, documentation\n"
+      "       gyre --help                     this text\n"
       "  --set overrides one entry of the file, e.g. --set 'Time/End time=20'\n"
       "  (subsections separated by '/'; checked like the file's entries).\n";
-    std::vector<std::string> args(argv + 1, argv + argc);
     std::vector<std::string> overrides;
-    for (unsigned int k = 0; k + 1 < args.size();)
-      if (args[k] == "--set")
-        {
-          overrides.push_back(args[k + 1]);
-          args.erase(args.begin() + k, args.begin() + k + 2);
-        }
-      else
-        ++k;
-    for (unsigned int k = 0; k < args.size();)
-      if (args[k] == "--restart")
-        {
-          overrides.push_back("Output/Restart=true");
-          args.erase(args.begin() + k);
-        }
-      else
-        ++k;
-    ParameterHandler         prm;
+    std::string              file;
+    unsigned int             levels           = 0;
+    bool                     print_parameters = false;
+    try
+      {
+        const std::vector<std::string> args(argv + 1, argv + argc);
+        for (std::size_t k = 0; k < args.size(); ++k)
+          {
+            const std::string &a = args[k];
+            auto value_of = [&]() -> const std::string & {
+              if (k + 1 >= args.size())
+                throw UsageError(a + " needs a value");
+              return args[++k];
+            };
+            if (a == "--help" || a == "-h")
+              {
+                if (root)
+                  std::cout << usage;
+                return 0;
+              }
+            else if (a == "--set")
+              overrides.push_back(value_of());
+            else if (a == "--restart")
+              overrides.push_back("Output/Restart=true");
+            else if (a == "--convergence")
+              // The limit is that of Mesh/Refinements, checked again below
+              // with the case's own refinements.
+              levels = parse_count(a, value_of(), 7);
+            else if (a == "--print-parameters")
+              print_parameters = true;
+            else if (a.size() > 1 && a[0] == '-')
+              throw UsageError("unknown option '" + a + "'");
+            else if (!file.empty())
+              throw UsageError("one parameter file only, not '" + file + "' and '" + a + "'");
+            else
+              file = a;
+          }
+        if (print_parameters && (!file.empty() || levels > 0 || !overrides.empty()))
+          throw UsageError("--print-parameters takes no other argument");
+        if (!print_parameters && file.empty())
+          throw UsageError("no parameter file given");
+      }
+    catch (const UsageError &e)
+      {
+        if (root)
+          std::cerr << "gyre: error: " << e.what() << "\n" << usage;
+        return 2;
+      }
+
+    ParameterHandler prm;
     declare_all_parameters(prm);
-    if (args.size() == 1 && args[0] == "--print-parameters")
+    if (print_parameters)
       {
         if (root)
           print_parameter_reference(prm, std::cout);
         return 0;
       }
-    unsigned int levels = 0;
-    if (args.size() == 3 && args[0] == "--convergence")
-      {
-        try
-          {
-            levels = std::stoul(args[1]);
-          }
-        catch (const std::exception &)
-          {
-            levels = 0;
-          }
-        if (levels == 0)
-          {
-            if (root)
-              std::cerr << "gyre: --convergence takes a positive number of levels\n" << usage;
-            return 2;
-          }
-        args.erase(args.begin(), args.begin() + 2);
-      }
-    if (args.size() != 1 || args[0].empty() || args[0][0] == '-')
-      {
-        if (root)
-          std::cerr << usage;
-        return 2;
-      }
 
     try
       {
-        read_parameter_file(prm, args[0]);
+        read_parameter_file(prm, file);
         for (const std::string &o : overrides)
           apply_override(prm, o);
         const int dim = prm.get_integer("Dimension");
         if (levels > 0)
-          return dim == 2 ? run_convergence<2>(prm, levels, comm) :
-                            run_convergence<3>(prm, levels, comm);
+          {
+            AssertThrow(prm.get("Case") != "two-fluid",
+                        ExcMessage("--convergence: the two-fluid case has no convergence "
+                                   "study (the rotating-scalar and incompressible-flow cases "
+                                   "have)"));
+            prm.enter_subsection("Mesh");
+            const long refinements = prm.get_integer("Refinements");
+            const std::string type = prm.get("Type");
+            prm.leave_subsection();
+            AssertThrow(type != "gmsh",
+                        ExcMessage("--convergence refines the built-in meshes; Mesh/Type = "
+                                   "gmsh is refined in Gmsh"));
+            AssertThrow(refinements + levels - 1 <= 6,
+                        ExcMessage("--convergence " + std::to_string(levels) + " from " +
+                                   "Mesh/Refinements = " + std::to_string(refinements) +
+                                   " would need " + std::to_string(refinements + levels - 1) +
+                                   " refinements; 6 is the most"));
+            return dim == 2 ? run_convergence<2>(prm, levels, comm) :
+                              run_convergence<3>(prm, levels, comm);
+          }
         return dim == 2 ? run_case<2>(prm, comm) : run_case<3>(prm, comm);
       }
     catch (const std::exception &e)

@@ -1,0 +1,125 @@
+#!/usr/bin/env bash
+# The bad-input catalogue: every input a user can get wrong, and every
+# damaged or mismatched file a restart can meet, is refused with a non-zero
+# exit, exactly one "gyre: error:" line that names what is wrong, and the
+# output folder of an earlier run left byte for byte as it was.
+#   bad_input_catalogue.sh gyre mpirun tests-dir [case-name-pattern]
+set -u
+gyre=$1 mpirun=$2 tests=$3 only=${4:-}
+prm=$tests/prm
+work=$(mktemp -d)
+chmod 755 "$work"
+trap 'rm -rf "$work"' EXIT
+cd "$work"
+passed=0 failed=0 n=0
+
+# A folder with the results of an earlier run: a monitor, the parameters.
+fake_run() {
+  mkdir -p "$1"
+  printf 'step,time\n0,0\n1,0.1\n' > "$1/monitor.csv"
+  printf 'set Dimension = 2\n' > "$1/parameters.prm"
+}
+
+# A real two-fluid run of 3 steps with its checkpoint, made once per rank count.
+real_run() {
+  local ranks=$1 base=$work/base-$1
+  if [ ! -d "$base" ]; then
+    if [ "$ranks" = 1 ]; then
+      "$gyre" --set "Output/Directory=$base" --set "Time/Maximum steps=3" "$prm/mpi-two-fluid.prm" > /dev/null
+    else
+      "$mpirun" -np "$ranks" "$gyre" --set "Output/Directory=$base" --set "Time/Maximum steps=3" \
+        "$prm/mpi-two-fluid.prm" > /dev/null
+    fi
+    [ -f "$base/checkpoint/rank-0000.bin" ] || { echo "FAIL: no base run"; exit 1; }
+  fi
+  rm -rf out
+  cp -a "$base" out
+}
+
+snapshot() {
+  (cd out 2>/dev/null && find . -printf '%y %p\n' | sort && find . -type f -exec md5sum {} + | sort -k2)
+}
+
+# new NAME: a fresh case folder with an earlier run in out/.
+new() {
+  name=$1
+  case_dir=$work/case-$name
+  mkdir -p "$case_dir"
+  cd "$case_dir"
+  fake_run out
+}
+
+# expect REGEX [--ranks N] [--as-nobody] -- COMMAND ...: run and judge.
+expect() {
+  local regex=$1 ranks=1 nobody=
+  shift
+  while [ "$1" != -- ]; do
+    case $1 in
+      --ranks) ranks=$2; shift ;;
+      --as-nobody) nobody=1 ;;
+    esac
+    shift
+  done
+  shift
+  n=$((n + 1))
+  if [ -n "$only" ] && ! [[ $name =~ $only ]]; then cd "$work"; return; fi
+  snapshot > snapshot.before
+  local run=("$@")
+  [ "$ranks" != 1 ] && run=("$mpirun" -np "$ranks" "${run[@]}")
+  if [ -n "$nobody" ] && [ "$(id -u)" = 0 ]; then
+    # Root reads and writes whatever the permission bits say: run as a user
+    # who owns the earlier output, as its author would.
+    chown -R 65534:65534 out
+    run=(setpriv --reuid=65534 --regid=65534 --clear-groups "${run[@]}")
+  fi
+  timeout 120 "${run[@]}" > stdout.txt 2> stderr.txt
+  local status=$? why=
+  snapshot > snapshot.after
+  if [ $status -eq 0 ]; then why="exit status 0"
+  elif [ $status -eq 124 ]; then why="hung (killed after 120 s)"
+  elif [ "$(grep -c '^gyre: error:' stderr.txt)" -ne 1 ]; then why="$(grep -c '^gyre: error:' stderr.txt) error lines"
+  elif [ "$(head -n 1 stderr.txt | cut -c1-12)" != "gyre: error:" ]; then why="the error is not the first thing printed"
+  elif ! grep '^gyre: error:' stderr.txt | grep -Eq -- "$regex"; then why="message does not match '$regex'"
+  elif ! cmp -s snapshot.before snapshot.after; then why="the earlier output was changed"
+  fi
+  if [ -z "$why" ]; then
+    passed=$((passed + 1))
+    echo "ok   $name: $(grep '^gyre: error:' stderr.txt | cut -c14-160)"
+  else
+    failed=$((failed + 1))
+    echo "FAIL $name: $why"
+    sed 's/^/     | /' stderr.txt | head -n 12
+    diff snapshot.before snapshot.after | head -n 6 | sed 's/^/     | /'
+  fi
+  cd "$work"
+}
+
+# A parameter file from its lines.
+prmfile() { local f=$1; shift; printf '%s\n' "$@" > "$f"; }
+
+O=(--set "Output/Directory=out")
+TF=$prm/mpi-two-fluid.prm
+SCALAR=$prm/mpi-scalar.prm
+
+# ---- the command line
+new convergence-negative;  expect "--convergence takes a whole number.*'-1'" -- "$gyre" --convergence -1 "$SCALAR"
+new convergence-suffix;    expect "--convergence takes a whole number.*'2abc'" -- "$gyre" --convergence 2abc "$SCALAR"
+new convergence-zero;      expect "--convergence takes a whole number.*'0'" -- "$gyre" --convergence 0 "$SCALAR"
+new convergence-huge;      expect "--convergence takes a whole number.*'99999999999'" -- "$gyre" --convergence 99999999999 "$SCALAR"
+new convergence-no-value;  expect "--convergence needs a value" -- "$gyre" "$SCALAR" --convergence
+new convergence-beyond-limit
+expect "--convergence 3 from Mesh/Refinements = 5 would need 7 refinements; 6 is the most" -- \
+  "$gyre" "${O[@]}" --set "Mesh/Refinements=5" --convergence 3 "$SCALAR"
+new convergence-two-fluid; expect "--convergence: the two-fluid case has no convergence study" -- "$gyre" "${O[@]}" --convergence 2 "$TF"
+new unknown-option;        expect "unknown option '--frobnicate'" -- "$gyre" --frobnicate "$SCALAR"
+new no-file;               expect "no parameter file given" -- "$gyre" --set "Time/End time=1"
+new two-files;             expect "one parameter file only" -- "$gyre" "$SCALAR" "$TF"
+new print-parameters-extra; expect "--print-parameters takes no other argument" -- "$gyre" --print-parameters "$SCALAR"
+new set-no-value;          expect "--set needs a value" -- "$gyre" "$SCALAR" --set
+new set-no-equals;         expect "--set 'Time/End time': expected 'Section/Key=value'" -- "$gyre" --set "Time/End time" "$SCALAR"
+new set-unknown-key;       expect "--set 'Time/Nope=1'.*Nope" -- "$gyre" --set "Time/Nope=1" "$SCALAR"
+new set-bad-value;         expect "End time=soon.*does not match" -- "$gyre" --set "Time/End time=soon" "$SCALAR"
+new restart-scalar;        expect "rotating-scalar case has no checkpoints" -- "$gyre" "${O[@]}" --restart "$SCALAR"
+
+echo "$passed of $n cases passed${only:+ (of those matching '$only')}"
+[ $failed -eq 0 ] && [ $passed -gt 0 ]
