@@ -121,5 +121,29 @@ new set-unknown-key;       expect "--set 'Time/Nope=1'.*Nope" -- "$gyre" --set "
 new set-bad-value;         expect "End time=soon.*does not match" -- "$gyre" --set "Time/End time=soon" "$SCALAR"
 new restart-scalar;        expect "rotating-scalar case has no checkpoints" -- "$gyre" "${O[@]}" --restart "$SCALAR"
 
+# ---- the parameter file itself
+new file-missing;          expect "cannot open the parameter file 'nope.prm': no such file" -- "$gyre" nope.prm
+new file-directory;        mkdir d.prm; expect "'d.prm' is a directory" -- "$gyre" d.prm
+new file-unreadable;       cp "$SCALAR" locked.prm; chmod 000 locked.prm
+expect "the parameter file 'locked.prm' exists but cannot be read \(Permission denied\)" --as-nobody -- "$gyre" locked.prm
+new file-empty;            : > empty.prm; expect "'empty.prm' sets no parameter" -- "$gyre" empty.prm
+new file-comments-only;    prmfile c.prm "# nothing" "   # here"; expect "'c.prm' sets no parameter" -- "$gyre" c.prm
+new file-includes-itself;  prmfile self.prm "set Dimension = 2" "include self.prm"
+expect "self.prm, line 2: the include of 'self.prm' is circular" -- "$gyre" self.prm
+new file-includes-itself-mpi; prmfile self.prm "set Dimension = 2" "include self.prm"
+expect "self.prm, line 2: the include of 'self.prm' is circular" --ranks 2 -- "$gyre" self.prm
+new file-include-cycle;    prmfile a.prm "include b.prm"; prmfile b.prm "set Dimension = 2" "include a.prm"
+expect "b.prm, line 2: the include of 'a.prm' is circular \(.*a.prm -> .*b.prm -> .*a.prm\)" -- "$gyre" a.prm
+new file-include-missing;  prmfile a.prm "set Dimension = 2" "include gone.prm"
+expect "cannot open 'gone.prm' \(included from 'a.prm', line 2\): no such file" -- "$gyre" a.prm
+new file-bom-skipped;      printf '\xef\xbb\xbfset Dimension = 2\nset Nope = 1\n' > bom.prm
+expect "bom.prm.*Nope" -- "$gyre" bom.prm
+new file-bom-in-include;   printf '\xef\xbb\xbfset Dimension = 2\n' > inc.prm; prmfile a.prm "include inc.prm"
+expect "'inc.prm' \(included from 'a.prm', line 1\) starts with a UTF-8 byte-order mark" -- "$gyre" a.prm
+new file-duplicate-key;    prmfile dup.prm "set Dimension = 2" "subsection Time" "  set CFL = 0.5" "  set CFL = 0.4" "end"
+expect "dup.prm: 'Time/CFL' is set twice, in line 3 and in line 4" -- "$gyre" dup.prm
+new file-duplicate-top;    prmfile dup.prm "set Dimension = 2" "# a comment" "set Dimension = 3"
+expect "dup.prm: 'Dimension' is set twice, in line 1 and in line 3" -- "$gyre" dup.prm
+
 echo "$passed of $n cases passed${only:+ (of those matching '$only')}"
 [ $failed -eq 0 ] && [ $passed -gt 0 ]

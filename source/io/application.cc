@@ -11,6 +11,9 @@
 #include <gyre/solver/two_fluid.h>
 
 #include <cctype>
+#include <cerrno>
+#include <cstring>
+#include <map>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -268,14 +271,178 @@ namespace gyre
     TwoFluidParameters::declare(prm);
   }
 
+  namespace
+  {
+    /// The text of a parameter file, or an error that says why it cannot be
+    /// read: "not found" and "not readable" need different fixes.
+    std::string
+    read_text(const std::string &file, const std::string &included_from)
+    {
+      namespace fs = std::filesystem;
+      const std::string what =
+        included_from.empty() ? "the parameter file '" + file + "'" :
+                                "'" + file + "' (included from " + included_from + ")";
+      std::error_code ec;
+      const fs::file_status status = fs::status(file, ec);
+      AssertThrow(fs::exists(status), ExcMessage("cannot open " + what + ": no such file"));
+      AssertThrow(!fs::is_directory(status),
+                  ExcMessage(what + " is a directory, not a parameter file"));
+      std::ifstream in(file, std::ios::binary);
+      const int     error = errno;
+      AssertThrow(in, ExcMessage(what + " exists but cannot be read (" + std::strerror(error) + ")"));
+      std::ostringstream text;
+      text << in.rdbuf();
+      AssertThrow(!in.bad(), ExcMessage("reading " + what + " failed"));
+      return text.str();
+    }
+
+    /// deal.II's keywords: in lower or upper case, then a blank or the end.
+    bool
+    starts_with_keyword(const std::string &line, const std::string &keyword)
+    {
+      if (line.size() < keyword.size() ||
+          (line.size() > keyword.size() &&
+           !std::isspace(static_cast<unsigned char>(line[keyword.size()]))))
+        return false;
+      std::string upper = keyword;
+      for (char &c : upper)
+        c = std::toupper(static_cast<unsigned char>(c));
+      const std::string head = line.substr(0, keyword.size());
+      return head == keyword || head == upper;
+    }
+
+    /**
+     * What deal.II's parser does not check: a file that includes itself
+     * (deal.II recurses until the stack overflows), a key set twice in one
+     * file (deal.II keeps the last one silently, so one of the two lines is
+     * a mistake), a byte-order mark in an included file, and a file that
+     * sets nothing (deal.II would run the default case). The lines are
+     * read as deal.II reads them: '#' starts a comment, a trailing '\'
+     * continues a line, keywords in lower or upper case, include paths
+     * relative to the working directory.
+     */
+    void
+    scan_parameter_file(const std::string        &file,
+                        const std::string        &text,
+                        std::vector<std::string> &chain,
+                        unsigned int             &n_set)
+    {
+      namespace fs = std::filesystem;
+      std::error_code ec;
+      const fs::path  canonical = fs::weakly_canonical(file, ec);
+      chain.push_back(ec ? file : canonical.string());
+      std::istringstream           lines(text);
+      std::string                  raw, line;
+      unsigned int                 line_no = 0, first_line = 0;
+      std::vector<std::string>     path;
+      std::map<std::string, unsigned int> seen;
+      while (std::getline(lines, raw))
+        {
+          ++line_no;
+          if (!raw.empty() && raw.back() == '\r')
+            raw.pop_back();
+          // Comments go before continuations, as in deal.II.
+          std::string stripped;
+          for (std::size_t i = 0; i < raw.size(); ++i)
+            if (raw[i] == '\\' && i + 1 < raw.size() && raw[i + 1] == '#')
+              {
+                stripped += '#';
+                ++i;
+              }
+            else if (raw[i] == '#')
+              break;
+            else
+              stripped += raw[i];
+          if (line.empty())
+            first_line = line_no;
+          const std::string trimmed = Utilities::trim(stripped);
+          if (!trimmed.empty() && trimmed.back() == '\\')
+            {
+              line += trimmed.substr(0, trimmed.size() - 1) + " ";
+              continue;
+            }
+          line += trimmed;
+          const std::string statement = Utilities::trim(line);
+          line.clear();
+          if (starts_with_keyword(statement, "subsection"))
+            path.push_back(Utilities::trim(statement.substr(10)));
+          else if (starts_with_keyword(statement, "end"))
+            {
+              if (!path.empty())
+                path.pop_back();
+            }
+          else if (starts_with_keyword(statement, "set"))
+            {
+              const auto eq = statement.find('=');
+              if (eq == std::string::npos)
+                continue; // deal.II reports it
+              std::string key;
+              for (const std::string &s : path)
+                key += s + "/";
+              key += Utilities::trim(statement.substr(3, eq - 3));
+              const auto [where, fresh] = seen.emplace(key, first_line);
+              AssertThrow(fresh,
+                          ExcMessage(file + ": '" + key + "' is set twice, in line " +
+                                     std::to_string(where->second) + " and in line " +
+                                     std::to_string(first_line) +
+                                     " (remove one: only the last would count)"));
+              ++n_set;
+            }
+          else if (starts_with_keyword(statement, "include"))
+            {
+              const std::string included = Utilities::trim(statement.substr(7));
+              const fs::path    target   = fs::weakly_canonical(included, ec);
+              const std::string id       = ec ? included : target.string();
+              for (const std::string &c : chain)
+                if (c == id)
+                  {
+                    std::string cycle;
+                    for (const std::string &f : chain)
+                      cycle += f + " -> ";
+                    AssertThrow(false,
+                                ExcMessage(file + ", line " + std::to_string(first_line) +
+                                           ": the include of '" + included +
+                                           "' is circular (" + cycle + id +
+                                           "): a parameter file cannot include itself"));
+                  }
+              const std::string where = "'" + file + "', line " + std::to_string(first_line);
+              const std::string sub   = read_text(included, where);
+              AssertThrow(sub.compare(0, 3, "\xEF\xBB\xBF") != 0,
+                          ExcMessage("'" + included + "' (included from " + where +
+                                     ") starts with a UTF-8 byte-order mark; save it without"));
+              scan_parameter_file(included, sub, chain, n_set);
+            }
+        }
+      chain.pop_back();
+    }
+  } // namespace
+
   void
   read_parameter_file(ParameterHandler &prm, const std::string &file)
   {
-    AssertThrow(std::filesystem::is_regular_file(file),
-                ExcMessage("cannot open the parameter file '" + file + "'"));
+    std::string text = read_text(file, "");
+    const bool  structured =
+      file.size() >= 4 && (file.substr(file.size() - 4) == ".xml" ||
+                           (file.size() >= 5 && file.substr(file.size() - 5) == ".json"));
     try
       {
-        prm.parse_input(file, "", false, true);
+        if (structured)
+          {
+            prm.parse_input(file, "", false, true);
+            return;
+          }
+        // An editor's byte-order mark is no part of the first key.
+        if (text.compare(0, 3, "\xEF\xBB\xBF") == 0)
+          text.erase(0, 3);
+        std::vector<std::string> chain;
+        unsigned int             n_set = 0;
+        scan_parameter_file(file, text, chain, n_set);
+        AssertThrow(n_set > 0,
+                    ExcMessage("the parameter file '" + file +
+                               "' sets no parameter (it is empty or holds only comments); "
+                               "gyre --print-parameters lists them all"));
+        std::istringstream in(text);
+        prm.parse_input(in, file, "", false);
       }
     catch (const std::exception &e)
       {
