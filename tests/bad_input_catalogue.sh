@@ -117,6 +117,8 @@ new two-files;             expect "one parameter file only" -- "$gyre" "$SCALAR"
 new print-parameters-extra; expect "--print-parameters takes no other argument" -- "$gyre" --print-parameters "$SCALAR"
 new set-no-value;          expect "--set needs a value" -- "$gyre" "$SCALAR" --set
 new set-no-equals;         expect "--set 'Time/End time': expected 'Section/Key=value'" -- "$gyre" --set "Time/End time" "$SCALAR"
+new set-unknown-subsection; expect "--set 'Nope/CFL=1': there is no subsection 'Nope'" -- "$gyre" --set "Nope/CFL=1" "$SCALAR"
+new set-unknown-nested;    expect "there is no subsection 'Nope' in subsection 'Time'" -- "$gyre" --set "Time/Nope/CFL=1" "$SCALAR"
 new set-unknown-key;       expect "--set 'Time/Nope=1'.*Nope" -- "$gyre" --set "Time/Nope=1" "$SCALAR"
 new set-bad-value;         expect "End time=soon.*does not match" -- "$gyre" --set "Time/End time=soon" "$SCALAR"
 new restart-scalar;        expect "rotating-scalar case has no checkpoints" -- "$gyre" "${O[@]}" --restart "$SCALAR"
@@ -144,6 +146,17 @@ new file-duplicate-key;    prmfile dup.prm "set Dimension = 2" "subsection Time"
 expect "dup.prm: 'Time/CFL' is set twice, in line 3 and in line 4" -- "$gyre" dup.prm
 new file-duplicate-top;    prmfile dup.prm "set Dimension = 2" "# a comment" "set Dimension = 3"
 expect "dup.prm: 'Dimension' is set twice, in line 1 and in line 3" -- "$gyre" dup.prm
+for c in unknown-key wrong-type out-of-range interface-outside zero-cells missing-mesh \
+         zero-rotation-limit gap nonfinite-omega particles-initial-alpha particles-alpha-min \
+         particles-restitution particles-density particles-diameter wall-velocity-normal \
+         wall-velocity-id wall-angular-velocity-id restart-without-checkpoint; do
+  new "prm-$c"; cp "$prm"/*.msh . 2>/dev/null
+  expect "$(sed -n 's/^# expect: //p' "$prm/bad-$c.prm")" -- "$gyre" "$prm/bad-$c.prm"
+done
+new end-time-zero;         expect "'End time' in subsection Time must be positive" -- "$gyre" "${O[@]}" --set "Time/End time=0" "$TF"
+new gmsh-garbage;          echo "this is no mesh" > junk.msh
+prmfile g.prm "subsection Mesh" "  set Type = gmsh" "  set Stator file = junk.msh" "  set Rotor file = junk.msh" "end"
+expect "cannot read the mesh file 'junk.msh'" -- "$gyre" "${O[@]}" g.prm
 
 echo "$passed of $n cases passed${only:+ (of those matching '$only')}"
 [ $failed -eq 0 ] && [ $passed -gt 0 ]

@@ -452,6 +452,23 @@ namespace gyre
       }
   }
 
+  namespace
+  {
+    /// deal.II's XML names: every character other than [a-zA-Z0-9] as _XX.
+    std::string
+    mangle(const std::string &s)
+    {
+      std::ostringstream out;
+      for (const char c : s)
+        if (std::isalnum(static_cast<unsigned char>(c)))
+          out << c;
+        else
+          out << '_' << std::hex << std::setw(2) << std::setfill('0')
+              << int(static_cast<unsigned char>(c));
+      return out.str();
+    }
+  } // namespace
+
   void
   apply_override(ParameterHandler &prm, const std::string &text)
   {
@@ -461,6 +478,28 @@ namespace gyre
     const std::vector<std::string> path =
       Utilities::split_string_list(text.substr(0, eq), '/');
     const std::string value = Utilities::trim(text.substr(eq + 1));
+    // deal.II's enter_subsection() creates a subsection it does not know,
+    // so that a misspelt one would be blamed on the key.
+    {
+      std::stringstream xml;
+      prm.print_parameters(xml, ParameterHandler::XML);
+      boost::property_tree::ptree tree;
+      boost::property_tree::read_xml(xml, tree);
+      const boost::property_tree::ptree *node = &tree.get_child("ParameterHandler");
+      std::string                        known;
+      for (unsigned int depth = 0; depth + 1 < path.size(); ++depth)
+        {
+          const auto child = node->find(mangle(path[depth]));
+          const bool is_subsection =
+            child != node->not_found() && child->second.find("value") == child->second.not_found();
+          AssertThrow(is_subsection,
+                      ExcMessage("--set '" + text + "': there is no subsection '" + path[depth] +
+                                 "'" + (known.empty() ? "" : " in subsection '" + known + "'") +
+                                 " (gyre --print-parameters lists them)"));
+          known += (known.empty() ? "" : "/") + path[depth];
+          node = &child->second;
+        }
+    }
     unsigned int      depth = 0;
     try
       {

@@ -504,7 +504,17 @@ namespace gyre
       std::ifstream in(file);
       AssertThrow(in, ExcMessage("cannot open mesh file '" + file + "'"));
       GridIn<dim> grid_in(tria);
-      grid_in.read_msh(in);
+      try
+        {
+          grid_in.read_msh(in);
+        }
+      catch (const ExceptionBase &e)
+        {
+          // deal.II's reader knows the stream, not the file.
+          std::ostringstream what;
+          e.print_info(what);
+          AssertThrow(false, ExcMessage("cannot read the mesh file '" + file + "': " + what.str()));
+        }
     }
   } // namespace
 

@@ -8,6 +8,7 @@
 #include <gyre/io/composite_output.h>
 #include <gyre/io/csv_monitor.h>
 #include <gyre/io/run_directory.h>
+#include <gyre/io/timed_run.h>
 #include <gyre/solver/passive_scalar.h>
 #include <gyre/solver/run_schedule.h>
 
@@ -349,7 +350,13 @@ namespace gyre
   PassiveScalarSummary
   PassiveScalarProblem<dim>::run(const ParameterHandler *echo)
   {
-    TimerOutput timer(comm, pcout, TimerOutput::summary, TimerOutput::wall_times);
+    return timed_run(comm, pcout, [&](TimerOutput &timer) { return run_steps(timer, echo); });
+  }
+
+  template <int dim>
+  PassiveScalarSummary
+  PassiveScalarProblem<dim>::run_steps(TimerOutput &timer, const ParameterHandler *echo)
+  {
     PassiveScalarSummary summary;
     {
       TimerOutput::Scope scope(timer, "setup (mesh, numbering, geometry)");

@@ -113,6 +113,9 @@ namespace gyre
     checkpoint        = prm.get_bool("Checkpoint");
     restart           = prm.get_bool("Restart");
     prm.leave_subsection();
+    AssertThrow(end_time > 0,
+                ExcMessage("'End time' in subsection Time must be positive: a run of 0 s "
+                           "does nothing"));
     AssertThrow(cfl > 0, ExcMessage("'CFL' in subsection Time must be positive"));
     AssertThrow(rotation_limit > 0,
                 ExcMessage("'Rotation limit' in subsection Time must be positive"));

@@ -7,6 +7,7 @@
 #include <gyre/io/composite_output.h>
 #include <gyre/io/csv_monitor.h>
 #include <gyre/io/run_directory.h>
+#include <gyre/io/timed_run.h>
 #include <gyre/solver/run_schedule.h>
 #include <gyre/solver/two_fluid.h>
 
@@ -1969,7 +1970,13 @@ namespace gyre
   TwoFluidSummary
   TwoFluidProblem<dim>::run(const ParameterHandler *echo)
   {
-    TimerOutput timer(comm, pcout, TimerOutput::summary, TimerOutput::wall_times);
+    return timed_run(comm, pcout, [&](TimerOutput &timer) { return run_steps(timer, echo); });
+  }
+
+  template <int dim>
+  TwoFluidSummary
+  TwoFluidProblem<dim>::run_steps(TimerOutput &timer, const ParameterHandler *echo)
+  {
     {
       TimerOutput::Scope scope(timer, "setup");
       build_composite_mesh(mesh_parameters, mesh);

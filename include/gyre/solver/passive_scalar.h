@@ -8,6 +8,7 @@
 
 #include <deal.II/base/conditional_ostream.h>
 #include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/timer.h>
 #include <deal.II/base/point.h>
 
 #include <gyre/fv/scalar_operators.h>
@@ -74,6 +75,8 @@ namespace gyre
     run(const ParameterHandler *echo = nullptr);
 
   private:
+    PassiveScalarSummary
+    run_steps(TimerOutput &timer, const ParameterHandler *echo);
     void
     compute_face_fluxes(const double t);
     double

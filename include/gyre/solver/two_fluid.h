@@ -47,6 +47,7 @@
 
 #include <deal.II/base/conditional_ostream.h>
 #include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/timer.h>
 #include <deal.II/lac/trilinos_sparse_matrix.h>
 
 #include <gyre/fv/linear_solve.h>
@@ -153,6 +154,9 @@ namespace gyre
 
   private:
     static constexpr unsigned int gas = 0, solid = 1;
+
+    TwoFluidSummary
+    run_steps(TimerOutput &timer, const ParameterHandler *echo);
 
     FlowBoundary
     boundary_type(const types::boundary_id id) const;
