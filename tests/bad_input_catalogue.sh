@@ -154,9 +154,27 @@ for c in unknown-key wrong-type out-of-range interface-outside zero-cells missin
   expect "$(sed -n 's/^# expect: //p' "$prm/bad-$c.prm")" -- "$gyre" "$prm/bad-$c.prm"
 done
 new end-time-zero;         expect "'End time' in subsection Time must be positive" -- "$gyre" "${O[@]}" --set "Time/End time=0" "$TF"
+new omega-division-by-zero; expect "angular velocity '1/0' is inf at t = 0" -- "$gyre" "${O[@]}" --set "Rotor/Angular velocity=1/0" "$TF"
+new omega-sqrt-negative;   expect "angular velocity 'sqrt\(-1\)' is -?nan" -- "$gyre" "${O[@]}" --set "Rotor/Angular velocity=sqrt(-1)" "$TF"
+new omega-scalar;          expect "angular velocity '1/0' is inf" -- "$gyre" "${O[@]}" --set "Rotor/Angular velocity=1/0" "$SCALAR"
 new gmsh-garbage;          echo "this is no mesh" > junk.msh
 prmfile g.prm "subsection Mesh" "  set Type = gmsh" "  set Stator file = junk.msh" "  set Rotor file = junk.msh" "end"
 expect "cannot read the mesh file 'junk.msh'" -- "$gyre" "${O[@]}" g.prm
+
+# ---- the output folder
+new out-read-only;         chmod 555 out
+expect "cannot write into the output directory 'out' \(Permission denied\)" --as-nobody -- "$gyre" "${O[@]}" "$TF"
+new out-is-file;           prmfile file.out "x"; expect "the output directory 'file.out' exists and is not a directory" -- "$gyre" --set "Output/Directory=file.out" "$TF"
+new out-checkpoint-is-file; echo x > out/checkpoint
+expect "'out/checkpoint' is in the way" -- "$gyre" "${O[@]}" "$TF"
+new out-monitor-is-directory; rm out/monitor.csv; mkdir out/monitor.csv
+expect "'out/monitor.csv' is in the way: it is a directory" -- "$gyre" "${O[@]}" "$TF"
+new out-monitor-is-directory-scalar; rm out/monitor.csv; mkdir out/monitor.csv
+expect "'out/monitor.csv' is in the way: it is a directory" -- "$gyre" "${O[@]}" "$SCALAR"
+
+# ---- restarts
+new restart-monitor-mismatch; real_run 1; sed -i '1s/^step,time/step,when/' out/monitor.csv
+expect "monitor.csv' has other columns than this run writes" -- "$gyre" "${O[@]}" --restart "$TF"
 
 echo "$passed of $n cases passed${only:+ (of those matching '$only')}"
 [ $failed -eq 0 ] && [ $passed -gt 0 ]

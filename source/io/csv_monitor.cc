@@ -27,13 +27,12 @@ namespace gyre
     std::string header;
     for (unsigned int i = 0; i < columns.size(); ++i)
       header += (i ? "," : "") + columns[i];
+    check_resumable(file, columns);
     std::vector<std::string> kept;
     {
       std::ifstream in(file);
       std::string   line;
-      if (in && std::getline(in, line) && line != header)
-        throw std::runtime_error("'" + file + "' has other columns than this run writes (" +
-                                 header + "): not the monitor of this case");
+      std::getline(in, line);
       while (std::getline(in, line))
         {
           std::istringstream first(line);
@@ -46,6 +45,19 @@ namespace gyre
     for (const std::string &line : kept)
       out << line << '\n';
     out.flush();
+  }
+
+  void
+  CsvMonitor::check_resumable(const std::string &file, const std::vector<std::string> &columns)
+  {
+    std::string header;
+    for (unsigned int i = 0; i < columns.size(); ++i)
+      header += (i ? "," : "") + columns[i];
+    std::ifstream in(file);
+    std::string   line;
+    if (in && std::getline(in, line) && line != header)
+      throw std::runtime_error("'" + file + "' has other columns than this run writes (" +
+                               header + "): not the monitor of this case");
   }
 
   void

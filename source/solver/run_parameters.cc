@@ -1,5 +1,7 @@
 #include <gyre/solver/run_parameters.h>
 
+#include <gyre/mesh/rotor_motion.h>
+
 namespace gyre
 {
   void
@@ -116,6 +118,14 @@ namespace gyre
     AssertThrow(end_time > 0,
                 ExcMessage("'End time' in subsection Time must be positive: a run of 0 s "
                            "does nothing"));
+    // An expression that is not finite somewhere in the run (1/0, sqrt(-1),
+    // log(t)) is found here, before the output folder is touched, rather
+    // than at the step that meets it.
+    {
+      const RotorMotion motion(rotor_omega);
+      for (unsigned int k = 0; k <= 64; ++k)
+        motion.omega(end_time * k / 64);
+    }
     AssertThrow(cfl > 0, ExcMessage("'CFL' in subsection Time must be positive"));
     AssertThrow(rotation_limit > 0,
                 ExcMessage("'Rotation limit' in subsection Time must be positive"));

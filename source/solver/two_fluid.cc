@@ -2094,8 +2094,13 @@ namespace gyre
                     ExcMessage("the checkpoint files in " + checkpoint_dir +
                                " are of different steps (a run stopped while writing them?)"));
       }
+    // Anything in the way of the checkpoints is found before the folder
+    // is touched, not at the first output instant.
+    std::vector<std::string> subdirectories;
+    if (parameters.gas.checkpoint)
+      subdirectories.push_back("checkpoint");
     open_run_directory(comm, parameters.gas.output_directory, echo, columns, monitor,
-                       restart ? double(step) : -1.);
+                       restart ? double(step) : -1., subdirectories);
     if (restart)
       on_root_collectively(comm, [&]() {
         pvd.resume(parameters.gas.output_directory + "/solution.pvd", t);

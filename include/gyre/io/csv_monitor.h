@@ -25,6 +25,11 @@ namespace gyre
     void
     resume(const std::string &file, const std::vector<std::string> &columns, const double last_step);
 
+    /// Throws unless `file` is absent or a monitor with these columns: what
+    /// resume() checks, without writing anything.
+    static void
+    check_resumable(const std::string &file, const std::vector<std::string> &columns);
+
     void
     row(const std::vector<double> &values);
 

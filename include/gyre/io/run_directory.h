@@ -80,14 +80,19 @@ namespace gyre
 
   /// Create the folder, write the parameters used into it (if given) and
   /// open its monitor.csv with these columns; with resume_step ≥ 0 (a
-  /// restart) keep the monitor's rows up to that step and append.
+  /// restart) keep the monitor's rows up to that step and append. Before
+  /// anything is written, checks that the folder can be written, that
+  /// monitor.csv and parameters.prm are files (or absent), that each of
+  /// `subdirectories` is a folder (or absent), and on a restart that the
+  /// monitor is this case's; a refused run leaves the folder as it was.
   void
   open_run_directory(const MPI_Comm                    comm,
                      const std::string                &directory,
                      const dealii::ParameterHandler   *echo,
                      const std::vector<std::string>   &columns,
                      CsvMonitor                       &monitor,
-                     const double                      resume_step = -1);
+                     const double                      resume_step    = -1,
+                     const std::vector<std::string>   &subdirectories = {});
 } // namespace gyre
 
 #endif
