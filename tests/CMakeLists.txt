@@ -148,3 +148,7 @@ set_tests_properties(input.catalogue PROPERTIES ENVIRONMENT "${MPI_ENV}")
 # --help is an answer, not an error: standard output, exit status 0.
 add_test(NAME cli.help
   COMMAND bash -c "$<TARGET_FILE:gyre> --help > help.txt 2> help-err.txt && grep -q '^usage: gyre' help.txt && ! [ -s help-err.txt ]")
+
+# A fresh run over an earlier run's checkpoint says that it replaces it.
+add_test(NAME run.fresh_run_names_checkpoint
+  COMMAND bash -c "rm -rf fresh && $<TARGET_FILE:gyre> --set Output/Directory=fresh --set 'Time/Maximum steps=2' ${CMAKE_CURRENT_SOURCE_DIR}/prm/mpi-two-fluid.prm > first.txt && ! grep -q 'replaces the checkpoint' first.txt && $<TARGET_FILE:gyre> --set Output/Directory=fresh --set 'Time/Maximum steps=2' ${CMAKE_CURRENT_SOURCE_DIR}/prm/mpi-two-fluid.prm > second.txt && grep 'replaces the checkpoint in fresh/checkpoint (step 2, t = ' second.txt")

@@ -173,8 +173,32 @@ new out-monitor-is-directory-scalar; rm out/monitor.csv; mkdir out/monitor.csv
 expect "'out/monitor.csv' is in the way: it is a directory" -- "$gyre" "${O[@]}" "$SCALAR"
 
 # ---- restarts
+RB=$work/base-1/checkpoint/rank-0000.bin
 new restart-monitor-mismatch; real_run 1; sed -i '1s/^step,time/step,when/' out/monitor.csv
 expect "monitor.csv' has other columns than this run writes" -- "$gyre" "${O[@]}" --restart "$TF"
+new restart-alpha-too-large; real_run 1; python3 "$tests/corrupt_checkpoint.py" out/checkpoint/rank-0000.bin set alpha_p 5 0.9
+expect "rank-0000.bin' is corrupted: 'alpha_p' of its cell 5 is 0.9, not in \[0, α_max\)" -- "$gyre" "${O[@]}" --restart "$TF"
+new restart-nan-velocity;  real_run 1; python3 "$tests/corrupt_checkpoint.py" out/checkpoint/rank-0000.bin set velocity_1_0 3 nan
+expect "is corrupted: 'velocity_1_0' of its cell 3 is -?nan, not finite" -- "$gyre" "${O[@]}" --restart "$TF"
+new restart-negative-q2p;  real_run 1; python3 "$tests/corrupt_checkpoint.py" out/checkpoint/rank-0000.bin set q2p 0 -1
+expect "is corrupted: 'q2p' of its cell 0 is -1" -- "$gyre" "${O[@]}" --restart "$TF"
+new restart-flipped-byte;  real_run 1; python3 "$tests/corrupt_checkpoint.py" out/checkpoint/rank-0000.bin flip 4000
+expect "rank-0000.bin' is damaged or truncated \(its checksum does not match\)" -- "$gyre" "${O[@]}" --restart "$TF"
+new restart-truncated;     real_run 1; python3 "$tests/corrupt_checkpoint.py" out/checkpoint/rank-0000.bin truncate 1000
+expect "rank-0000.bin' is damaged or truncated" -- "$gyre" "${O[@]}" --restart "$TF"
+new restart-huge-count;    real_run 1; python3 "$tests/corrupt_checkpoint.py" out/checkpoint/rank-0000.bin count alpha_p 4000000000000000000
+expect "rank-0000.bin' is inconsistent \(a count exceeds the file\)" -- "$gyre" "${O[@]}" --restart "$TF"
+new restart-foreign-file;  real_run 1; echo "not a checkpoint" > out/checkpoint/rank-0000.bin
+expect "rank-0000.bin' is not a Gyre checkpoint" -- "$gyre" "${O[@]}" --restart "$TF"
+new restart-end-before-checkpoint; real_run 1
+expect "the checkpoint in out/checkpoint is of step 3, t = .* s; Time/End time = 0.001 s leaves nothing to run" -- \
+  "$gyre" "${O[@]}" --set "Time/End time=0.001" --restart "$TF"
+new restart-mpi-rank1-missing; real_run 2; rm out/checkpoint/rank-0001.bin
+expect "no checkpoint 'out/checkpoint/rank-0001.bin' to restart from" --ranks 2 -- "$gyre" "${O[@]}" --restart "$TF"
+new restart-mpi-rank1-truncated; real_run 2; python3 "$tests/corrupt_checkpoint.py" out/checkpoint/rank-0001.bin truncate 100
+expect "rank-0001.bin' is damaged or truncated" --ranks 2 -- "$gyre" "${O[@]}" --restart "$TF"
+new restart-mpi-rank1-alpha; real_run 2; python3 "$tests/corrupt_checkpoint.py" out/checkpoint/rank-0001.bin set alpha_p_old 2 0.7
+expect "rank-0001.bin' is corrupted: 'alpha_p_old' of its cell 2 is 0.7" --ranks 2 -- "$gyre" "${O[@]}" --restart "$TF"
 
 echo "$passed of $n cases passed${only:+ (of those matching '$only')}"
 [ $failed -eq 0 ] && [ $passed -gt 0 ]

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
+#include <iterator>
 #include <fstream>
 #include <stdexcept>
 
@@ -10,7 +12,8 @@ namespace gyre
 {
   namespace
   {
-    const char magic[] = "GYRE-CHECKPOINT-1";
+    // Version 2 ends with a checksum of everything after the magic.
+    const char magic[] = "GYRE-CHECKPOINT-2";
   }
 
   void
@@ -59,25 +62,63 @@ namespace gyre
     value = static_cast<unsigned long>(std::llround(v[0]));
   }
 
+  const std::vector<double> &
+  CheckpointArchive::stored(const std::string &name) const
+  {
+    const auto it = arrays.find(name);
+    if (it == arrays.end())
+      throw std::runtime_error("the checkpoint " + source + " has no entry '" + name +
+                               "' (written by another version?)");
+    return it->second;
+  }
+
+  namespace
+  {
+    /// FNV-1a: any changed byte changes it, which is all a checkpoint
+    /// needs (it guards against damage, not against an adversary).
+    std::uint64_t
+    checksum(const char *data, const std::size_t size)
+    {
+      std::uint64_t h = 1469598103934665603ull;
+      for (std::size_t i = 0; i < size; ++i)
+        {
+          h ^= static_cast<unsigned char>(data[i]);
+          h *= 1099511628211ull;
+        }
+      return h;
+    }
+
+    template <typename T>
+    void
+    append(std::string &buffer, const T &value)
+    {
+      buffer.append(reinterpret_cast<const char *>(&value), sizeof(T));
+    }
+  } // namespace
+
   void
   CheckpointArchive::write(const std::string &file) const
   {
-    const std::string tmp = file + ".new";
+    std::string payload;
+    append(payload, std::uint64_t(arrays.size()));
+    for (const auto &[name, values] : arrays)
+      {
+        append(payload, std::uint64_t(name.size()));
+        payload += name;
+        append(payload, std::uint64_t(values.size()));
+        payload.append(reinterpret_cast<const char *>(values.data()),
+                       values.size() * sizeof(double));
+      }
+    const std::uint64_t sum = checksum(payload.data(), payload.size());
+    const std::string   tmp = file + ".new";
     {
       std::ofstream out(tmp, std::ios::binary);
       if (!out)
         throw std::runtime_error("cannot write the checkpoint '" + tmp + "'");
       out.write(magic, sizeof(magic));
-      const std::uint64_t n = arrays.size();
-      out.write(reinterpret_cast<const char *>(&n), sizeof(n));
-      for (const auto &[name, values] : arrays)
-        {
-          const std::uint64_t length = name.size(), size = values.size();
-          out.write(reinterpret_cast<const char *>(&length), sizeof(length));
-          out.write(name.data(), length);
-          out.write(reinterpret_cast<const char *>(&size), sizeof(size));
-          out.write(reinterpret_cast<const char *>(values.data()), size * sizeof(double));
-        }
+      out.write(payload.data(), payload.size());
+      out.write(reinterpret_cast<const char *>(&sum), sizeof(sum));
+      out.close();
       if (!out)
         throw std::runtime_error("writing the checkpoint '" + tmp + "' failed");
     }
@@ -93,29 +134,58 @@ namespace gyre
       throw std::runtime_error("no checkpoint '" + file +
                                "' to restart from (Output/Checkpoint writes one at every "
                                "output instant)");
-    char head[sizeof(magic)] = {};
-    in.read(head, sizeof(head));
-    if (!in || std::string(head) != magic)
-      throw std::runtime_error("'" + file + "' is not a Gyre checkpoint");
-    auto truncated = [&]() { return std::runtime_error("the checkpoint '" + file + "' is truncated"); };
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (in.bad())
+      throw std::runtime_error("reading the checkpoint '" + file + "' failed");
+    if (bytes.size() < sizeof(magic) || bytes.compare(0, sizeof(magic), magic, sizeof(magic)) != 0)
+      {
+        const bool older = bytes.compare(0, 16, magic, 16) == 0;
+        throw std::runtime_error("'" + file + "' is not a Gyre checkpoint" +
+                                 (older ? " of this version (written without a checksum by "
+                                          "an earlier Gyre)" :
+                                          ""));
+      }
+    auto corrupted = [&](const std::string &what) {
+      return std::runtime_error("the checkpoint '" + file + "' is " + what +
+                                ": restart from an earlier copy, or run again without --restart");
+    };
+    if (bytes.size() < sizeof(magic) + 2 * sizeof(std::uint64_t))
+      throw corrupted("truncated");
+    const char         *payload = bytes.data() + sizeof(magic);
+    const std::size_t   size    = bytes.size() - sizeof(magic) - sizeof(std::uint64_t);
+    std::uint64_t       sum     = 0;
+    std::memcpy(&sum, payload + size, sizeof(sum));
+    if (sum != checksum(payload, size))
+      throw corrupted("damaged or truncated (its checksum does not match)");
+    // Every count is checked against the bytes left before it is used, so
+    // that a damaged count is reported rather than allocated.
+    std::size_t position = 0;
+    auto        take     = [&](void *target, const std::uint64_t n) {
+      if (n > size - position)
+        throw corrupted("inconsistent (a count exceeds the file)");
+      std::memcpy(target, payload + position, n);
+      position += n;
+    };
     std::uint64_t n = 0;
-    if (!in.read(reinterpret_cast<char *>(&n), sizeof(n)))
-      throw truncated();
+    take(&n, sizeof(n));
     arrays.clear();
     for (std::uint64_t a = 0; a < n; ++a)
       {
-        std::uint64_t length = 0, size = 0;
-        if (!in.read(reinterpret_cast<char *>(&length), sizeof(length)) || length > 4096)
-          throw truncated();
-        std::string name(length, ' ');
-        in.read(name.data(), length);
-        if (!in.read(reinterpret_cast<char *>(&size), sizeof(size)) || size > (1ull << 40))
-          throw truncated();
-        std::vector<double> values(size);
-        if (!in.read(reinterpret_cast<char *>(values.data()), size * sizeof(double)))
-          throw truncated();
+        std::uint64_t length = 0, count = 0;
+        take(&length, sizeof(length));
+        if (length > size - position)
+          throw corrupted("inconsistent (a count exceeds the file)");
+        std::string name(payload + position, length);
+        position += length;
+        take(&count, sizeof(count));
+        if (count > (size - position) / sizeof(double))
+          throw corrupted("inconsistent (a count exceeds the file)");
+        std::vector<double> values(count);
+        take(values.data(), count * sizeof(double));
         arrays.emplace(std::move(name), std::move(values));
       }
+    if (position != size)
+      throw corrupted("inconsistent (bytes after its last entry)");
     loading = true;
     source  = "'" + file + "'";
   }

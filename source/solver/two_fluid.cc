@@ -1850,6 +1850,80 @@ namespace gyre
   }
 
   template <int dim>
+  std::vector<double>
+  TwoFluidProblem<dim>::checkpoint_shape() const
+  {
+    return {double(Utilities::MPI::n_mpi_processes(comm)),
+            double(dim),
+            double(space.n_owned()),
+            double(space.n_local()),
+            double(space.n_global()),
+            double(space.interior_faces.size()),
+            double(space.boundary_faces.size()),
+            double(parameters.with_particles)};
+  }
+
+  template <int dim>
+  void
+  TwoFluidProblem<dim>::check_checkpoint(const CheckpointArchive &archive) const
+  {
+    const std::vector<double> mine = checkpoint_shape(), &shape = archive.stored("shape");
+    AssertThrow(shape == mine,
+                ExcMessage("the checkpoint was written for another mesh, case or number of "
+                           "ranks (" + std::to_string(int(shape.empty() ? 0 : shape[0])) +
+                           " rank(s), " + std::to_string(long(shape.size() > 4 ? shape[4] : 0)) +
+                           " cells; this run: " + std::to_string(int(mine[0])) + " rank(s), " +
+                           std::to_string(long(mine[4])) + " cells)"));
+    const unsigned int n_owned = space.n_owned();
+    auto field = [&](const std::string &name) -> const std::vector<double> & {
+      const std::vector<double> &v = archive.stored(name);
+      AssertThrow(v.size() == n_owned,
+                  ExcMessage("the checkpoint " + archive.file_name() + " holds " +
+                             std::to_string(v.size()) + " values of '" + name +
+                             "' where this run has " + std::to_string(n_owned)));
+      return v;
+    };
+    // A restored field that is out of range would fail only steps later,
+    // as a closure or solver error that does not point at the file. The
+    // lower bound of α_p is the time loop's own (it lets round-off pass).
+    auto check = [&](const std::string &name, const double lo, const double hi,
+                     const std::string &range) {
+      const std::vector<double> &v = field(name);
+      for (unsigned int i = 0; i < v.size(); ++i)
+        if (!(std::isfinite(v[i]) && v[i] >= lo && v[i] < hi))
+          {
+            std::ostringstream value;
+            value << v[i];
+            AssertThrow(false, ExcMessage("the checkpoint " + archive.file_name() +
+                                          " is corrupted: '" + name + "' of its cell " +
+                                          std::to_string(i) + " is " + value.str() + ", not " +
+                                          range));
+          }
+    };
+    const double inf = std::numeric_limits<double>::infinity();
+    const double alpha_max = parameters.with_particles ? parameters.particles.alpha_max : inf;
+    for (const std::string name : {"alpha_p", "alpha_p_old"})
+      check(name, -1e-10, alpha_max, "in [0, α_max)");
+    for (const std::string name : {"q2p", "q2p_old"})
+      check(name, 0, inf, "≥ 0");
+    check("pressure", -inf, inf, "finite");
+    for (unsigned int k = 0; k < 2; ++k)
+      for (unsigned int d = 0; d < dim; ++d)
+        {
+          const std::string tag = std::to_string(k) + "_" + std::to_string(d);
+          check("velocity_" + tag, -inf, inf, "finite");
+          check("velocity_old_" + tag, -inf, inf, "finite");
+        }
+    for (const std::string name : {"time", "rotor_time", "rotor_angle", "previous_dt"})
+      {
+        const std::vector<double> &v = archive.stored(name);
+        AssertThrow(v.size() == 1 && std::isfinite(v[0]),
+                    ExcMessage("the checkpoint " + archive.file_name() + " is corrupted: '" +
+                               name + "' is not one finite number"));
+      }
+  }
+
+  template <int dim>
   void
   TwoFluidProblem<dim>::checkpoint_state(CheckpointArchive &archive)
   {
@@ -1857,15 +1931,8 @@ namespace gyre
     // The mesh: counts and a sum over the cells' reference geometry must
     // be those of the run that wrote the checkpoint.
     {
-      std::vector<double> shape = {double(Utilities::MPI::n_mpi_processes(comm)),
-                                   double(dim),
-                                   double(n_owned),
-                                   double(space.n_local()),
-                                   double(space.n_global()),
-                                   double(space.interior_faces.size()),
-                                   double(space.boundary_faces.size()),
-                                   double(parameters.with_particles)};
-      const std::vector<double> mine = shape;
+      std::vector<double>       shape = checkpoint_shape();
+      const std::vector<double> mine  = shape;
       archive.io("shape", shape);
       double volume = 0;
       for (unsigned int i = 0; i < n_owned; ++i)
@@ -2082,17 +2149,30 @@ namespace gyre
     const bool restart = parameters.gas.restart;
     if (restart)
       {
+        // Restoring exchanges ghost values: every rank must have found its
+        // file whole before any rank starts.
+        CheckpointArchive archive;
         on_all_ranks_collectively(comm, [&]() {
-          CheckpointArchive archive;
           archive.read(checkpoint_file);
-          loop_state(archive);
+          check_checkpoint(archive);
         });
+        on_all_ranks_collectively(comm, [&]() { loop_state(archive); });
         last_checkpoint_step = step;
         last_checkpoint_time = t;
         // Every rank's file must be of the same step.
         AssertThrow(Utilities::MPI::min(step, comm) == Utilities::MPI::max(step, comm),
                     ExcMessage("the checkpoint files in " + checkpoint_dir +
                                " are of different steps (a run stopped while writing them?)"));
+        std::ostringstream when;
+        when << "t = " << t << " s; Time/End time = " << parameters.gas.end_time << " s";
+        AssertThrow(!RunSchedule(parameters.gas).finished(t, step),
+                    ExcMessage("Output/Restart: the checkpoint in " + checkpoint_dir +
+                               " is of step " + std::to_string(step) + ", " + when.str() +
+                               (parameters.gas.max_steps > 0 ?
+                                  " or Time/Maximum steps = " +
+                                    std::to_string(parameters.gas.max_steps) :
+                                  std::string()) +
+                               " leaves nothing to run: set a later End time"));
       }
     // Anything in the way of the checkpoints is found before the folder
     // is touched, not at the first output instant.
@@ -2114,6 +2194,24 @@ namespace gyre
             << "D: " << mesh.stator.n_global_active_cells() << " stator + "
             << mesh.rotor.n_global_active_cells() << " rotor cells, "
             << Utilities::MPI::n_mpi_processes(comm) << " rank(s)\n";
+    if (!restart && parameters.gas.checkpoint)
+      {
+        std::string replaced;
+        if (Utilities::MPI::this_mpi_process(comm) == 0)
+          {
+            std::ifstream info(checkpoint_dir + "/info");
+            std::string   word, value, what;
+            while (info >> word >> value && (word == "step" || word == "time"))
+              what += (what.empty() ? "" : ", ") +
+                      (word == "time" ? "t = " + value + " s" : word + " " + value);
+            if (info.is_open())
+              replaced = what.empty() ? checkpoint_dir : checkpoint_dir + " (" + what + ")";
+          }
+        if (!replaced.empty())
+          pcout << "note: a fresh run (no --restart): its first output instant replaces the "
+                   "checkpoint in "
+                << replaced << "\n";
+      }
     flow = FlowSummary();
     // The speed that says a flow run diverges, and the polar components of
     // the gas velocity before each step (its steadiness).

@@ -28,6 +28,17 @@ namespace gyre
     void
     io(const std::string &name, unsigned long &value);
 
+    /// The array `name` as read from the file; throws if there is none.
+    const std::vector<double> &
+    stored(const std::string &name) const;
+
+    /// "'file'" of the file read.
+    const std::string &
+    file_name() const
+    {
+      return source;
+    }
+
     bool
     restoring() const
     {
@@ -38,8 +49,8 @@ namespace gyre
     void
     write(const std::string &file) const;
 
-    /// Read `file` for restoring; a missing, foreign or truncated file
-    /// throws with the file's name.
+    /// Read `file` for restoring; a missing, foreign, truncated or
+    /// corrupted file (its checksum) throws with the file's name.
     void
     read(const std::string &file);
 

@@ -262,6 +262,15 @@ namespace gyre
     /// one of the run that wrote it.
     void
     checkpoint_state(CheckpointArchive &archive);
+    /// The counts that tie a checkpoint to its mesh, case and ranks.
+    std::vector<double>
+    checkpoint_shape() const;
+    /// Before anything is restored (a restore exchanges ghost values, so
+    /// every rank must know that every file is usable): the mesh, case and
+    /// ranks match, and the stored fields are finite with
+    /// 0 ≤ α_p < α_max and q2p ≥ 0. Throws naming the file and the field.
+    void
+    check_checkpoint(const CheckpointArchive &archive) const;
     /// ", and its checkpoint of step N (t = … s) for gyre --restart", or
     /// nothing before the first checkpoint: the tail of a stop's message.
     std::string
