@@ -152,3 +152,13 @@ add_test(NAME cli.help
 # A fresh run over an earlier run's checkpoint says that it replaces it.
 add_test(NAME run.fresh_run_names_checkpoint
   COMMAND bash -c "rm -rf fresh && $<TARGET_FILE:gyre> --set Output/Directory=fresh --set 'Time/Maximum steps=2' ${CMAKE_CURRENT_SOURCE_DIR}/prm/mpi-two-fluid.prm > first.txt && ! grep -q 'replaces the checkpoint' first.txt && $<TARGET_FILE:gyre> --set Output/Directory=fresh --set 'Time/Maximum steps=2' ${CMAKE_CURRENT_SOURCE_DIR}/prm/mpi-two-fluid.prm > second.txt && grep 'replaces the checkpoint in fresh/checkpoint (step 2, t = ' second.txt")
+
+# SIGINT/SIGTERM: the step finishes, a checkpoint, a message, exit != 0.
+add_test(NAME run.interrupt_writes_checkpoint
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/interrupt_writes_checkpoint.sh $<TARGET_FILE:gyre>
+  ${MPIEXEC_EXECUTABLE} 1 INT ${CMAKE_CURRENT_SOURCE_DIR}/prm/mpi-two-fluid.prm)
+add_test(NAME mpi2.interrupt_writes_checkpoint
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/interrupt_writes_checkpoint.sh $<TARGET_FILE:gyre>
+  ${MPIEXEC_EXECUTABLE} 2 TERM ${CMAKE_CURRENT_SOURCE_DIR}/prm/mpi-two-fluid.prm)
+set_tests_properties(run.interrupt_writes_checkpoint mpi2.interrupt_writes_checkpoint
+  PROPERTIES ENVIRONMENT "${MPI_ENV}")

@@ -4,6 +4,7 @@
 #include <boost/property_tree/xml_parser.hpp>
 
 #include <gyre/io/application.h>
+#include <gyre/io/interruption.h>
 #include <gyre/io/run_directory.h>
 #include <gyre/physics/particle_parameters.h>
 #include <gyre/solver/incompressible_flow.h>
@@ -613,6 +614,7 @@ namespace gyre
         return 0;
       }
 
+    install_interrupt_handlers();
     try
       {
         read_parameter_file(prm, file);

@@ -7,6 +7,7 @@
 
 #include <gyre/io/composite_output.h>
 #include <gyre/io/csv_monitor.h>
+#include <gyre/io/interruption.h>
 #include <gyre/io/run_directory.h>
 #include <gyre/io/timed_run.h>
 #include <gyre/solver/passive_scalar.h>
@@ -467,6 +468,12 @@ namespace gyre
         if (schedule.progress_due(t, step))
           pcout << schedule.progress_line(step, t, dt, binding) << "  mass "
                 << std::setprecision(15) << mmm[0] << std::setprecision(6) << std::endl;
+        if (const int signal = interrupt_signal(comm); signal != 0)
+          AssertThrow(false, ExcMessage("stopped by " + signal_name(signal) + " after step " +
+                                        std::to_string(step) + ", t = " + std::to_string(t) +
+                                        " s (the rotating-scalar case has no checkpoints; "
+                                        "its output up to here is in " +
+                                        parameters.output_directory + ")"));
       }
 
     summary.n_steps    = step;

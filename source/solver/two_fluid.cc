@@ -6,6 +6,7 @@
 #include <gyre/fv/linear_solve.h>
 #include <gyre/io/composite_output.h>
 #include <gyre/io/csv_monitor.h>
+#include <gyre/io/interruption.h>
 #include <gyre/io/run_directory.h>
 #include <gyre/io/timed_run.h>
 #include <gyre/solver/run_schedule.h>
@@ -2497,6 +2498,19 @@ namespace gyre
                                           binding == 2 ? "rotation" :
                                           binding == 3 ? "profile" : "end")
                 << progress.str() << std::endl;
+        if (const int signal = interrupt_signal(comm); signal != 0)
+          {
+            if (last_checkpoint_step != int(step))
+              write_checkpoint();
+            AssertThrow(false,
+                        ExcMessage("stopped by " + signal_name(signal) + " after step " +
+                                   std::to_string(step) + ", t = " + std::to_string(t) +
+                                   " s: " +
+                                   (parameters.gas.checkpoint ?
+                                      "its checkpoint is in " + checkpoint_dir +
+                                        " (gyre --restart goes on from it)" :
+                                      std::string("no checkpoint (Output/Checkpoint = false)"))));
+          }
       }
     summary.n_steps = step;
     summary.time    = t;
