@@ -9,7 +9,7 @@ gyre=$1 mpirun=$2 tests=$3 only=${4:-}
 prm=$tests/prm
 work=$(mktemp -d)
 chmod 755 "$work"
-trap 'rm -rf "$work"' EXIT
+trap 'chmod -R u+rwX "$work" 2>/dev/null; rm -rf "$work"' EXIT
 cd "$work"
 passed=0 failed=0 n=0
 
