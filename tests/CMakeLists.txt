@@ -139,3 +139,36 @@ add_test(NAME input.bad-override
 # gyre --convergence on a flow case prints the table with observed orders.
 add_test(NAME prm.couette_convergence_table
   COMMAND bash -c "$<TARGET_FILE:gyre> --convergence 2 ${CMAKE_SOURCE_DIR}/prm/couette/sliding-wall.prm > table.txt && cat table.txt | sed -n '/^Convergence/,$p' && awk '$1 == 1 && $5 + 0 > 0 { found = 1; if ($6 < 1.8) exit 1 } END { exit !found }' table.txt")
+
+# A long run shows its progress as it goes (flow and two-fluid cases).
+add_test(NAME run.progress_lines_flow
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/progress_lines.sh $<TARGET_FILE:gyre>
+  ${CMAKE_SOURCE_DIR}/prm/couette/sliding-wall.prm)
+add_test(NAME run.progress_lines_two_fluid
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/progress_lines.sh $<TARGET_FILE:gyre>
+  ${CMAKE_CURRENT_SOURCE_DIR}/prm/mpi-two-fluid.prm)
+
+# The bad-input catalogue: each case a non-zero exit, one "gyre: error:"
+# line naming the problem, the earlier output byte for byte as it was.
+add_test(NAME input.catalogue
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_input_catalogue.sh $<TARGET_FILE:gyre>
+  ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(input.catalogue PROPERTIES ENVIRONMENT "${MPI_ENV}")
+
+# --help is an answer, not an error: standard output, exit status 0.
+add_test(NAME cli.help
+  COMMAND bash -c "$<TARGET_FILE:gyre> --help > help.txt 2> help-err.txt && grep -q '^usage: gyre' help.txt && ! [ -s help-err.txt ]")
+
+# A fresh run over an earlier run's checkpoint says that it replaces it.
+add_test(NAME run.fresh_run_names_checkpoint
+  COMMAND bash -c "rm -rf fresh && $<TARGET_FILE:gyre> --set Output/Directory=fresh --set 'Time/Maximum steps=2' ${CMAKE_CURRENT_SOURCE_DIR}/prm/mpi-two-fluid.prm > first.txt && ! grep -q 'replaces the checkpoint' first.txt && $<TARGET_FILE:gyre> --set Output/Directory=fresh --set 'Time/Maximum steps=2' ${CMAKE_CURRENT_SOURCE_DIR}/prm/mpi-two-fluid.prm > second.txt && grep 'replaces the checkpoint in fresh/checkpoint (step 2, t = ' second.txt")
+
+# SIGINT/SIGTERM: the step finishes, a checkpoint, a message, exit != 0.
+add_test(NAME run.interrupt_writes_checkpoint
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/interrupt_writes_checkpoint.sh $<TARGET_FILE:gyre>
+  ${MPIEXEC_EXECUTABLE} 1 INT ${CMAKE_CURRENT_SOURCE_DIR}/prm/mpi-two-fluid.prm)
+add_test(NAME mpi2.interrupt_writes_checkpoint
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/interrupt_writes_checkpoint.sh $<TARGET_FILE:gyre>
+  ${MPIEXEC_EXECUTABLE} 2 TERM ${CMAKE_CURRENT_SOURCE_DIR}/prm/mpi-two-fluid.prm)
+set_tests_properties(run.interrupt_writes_checkpoint mpi2.interrupt_writes_checkpoint
+  PROPERTIES ENVIRONMENT "${MPI_ENV}")

@@ -4,6 +4,7 @@
 #include <boost/property_tree/xml_parser.hpp>
 
 #include <gyre/io/application.h>
+#include <gyre/io/interruption.h>
 #include <gyre/io/run_directory.h>
 #include <gyre/physics/particle_parameters.h>
 #include <gyre/solver/incompressible_flow.h>
@@ -11,6 +12,9 @@
 #include <gyre/solver/two_fluid.h>
 
 #include <cctype>
+#include <cerrno>
+#include <cstring>
+#include <map>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -268,14 +272,178 @@ namespace gyre
     TwoFluidParameters::declare(prm);
   }
 
+  namespace
+  {
+    /// The text of a parameter file, or an error that says why it cannot be
+    /// read: "not found" and "not readable" need different fixes.
+    std::string
+    read_text(const std::string &file, const std::string &included_from)
+    {
+      namespace fs = std::filesystem;
+      const std::string what =
+        included_from.empty() ? "the parameter file '" + file + "'" :
+                                "'" + file + "' (included from " + included_from + ")";
+      std::error_code ec;
+      const fs::file_status status = fs::status(file, ec);
+      AssertThrow(fs::exists(status), ExcMessage("cannot open " + what + ": no such file"));
+      AssertThrow(!fs::is_directory(status),
+                  ExcMessage(what + " is a directory, not a parameter file"));
+      std::ifstream in(file, std::ios::binary);
+      const int     error = errno;
+      AssertThrow(in, ExcMessage(what + " exists but cannot be read (" + std::strerror(error) + ")"));
+      std::ostringstream text;
+      text << in.rdbuf();
+      AssertThrow(!in.bad(), ExcMessage("reading " + what + " failed"));
+      return text.str();
+    }
+
+    /// deal.II's keywords: in lower or upper case, then a blank or the end.
+    bool
+    starts_with_keyword(const std::string &line, const std::string &keyword)
+    {
+      if (line.size() < keyword.size() ||
+          (line.size() > keyword.size() &&
+           !std::isspace(static_cast<unsigned char>(line[keyword.size()]))))
+        return false;
+      std::string upper = keyword;
+      for (char &c : upper)
+        c = std::toupper(static_cast<unsigned char>(c));
+      const std::string head = line.substr(0, keyword.size());
+      return head == keyword || head == upper;
+    }
+
+    /**
+     * What deal.II's parser does not check: a file that includes itself
+     * (deal.II recurses until the stack overflows), a key set twice in one
+     * file (deal.II keeps the last one silently, so one of the two lines is
+     * a mistake), a byte-order mark in an included file, and a file that
+     * sets nothing (deal.II would run the default case). The lines are
+     * read as deal.II reads them: '#' starts a comment, a trailing '\'
+     * continues a line, keywords in lower or upper case, include paths
+     * relative to the working directory.
+     */
+    void
+    scan_parameter_file(const std::string        &file,
+                        const std::string        &text,
+                        std::vector<std::string> &chain,
+                        unsigned int             &n_set)
+    {
+      namespace fs = std::filesystem;
+      std::error_code ec;
+      const fs::path  canonical = fs::weakly_canonical(file, ec);
+      chain.push_back(ec ? file : canonical.string());
+      std::istringstream           lines(text);
+      std::string                  raw, line;
+      unsigned int                 line_no = 0, first_line = 0;
+      std::vector<std::string>     path;
+      std::map<std::string, unsigned int> seen;
+      while (std::getline(lines, raw))
+        {
+          ++line_no;
+          if (!raw.empty() && raw.back() == '\r')
+            raw.pop_back();
+          // Comments go before continuations, as in deal.II.
+          std::string stripped;
+          for (std::size_t i = 0; i < raw.size(); ++i)
+            if (raw[i] == '\\' && i + 1 < raw.size() && raw[i + 1] == '#')
+              {
+                stripped += '#';
+                ++i;
+              }
+            else if (raw[i] == '#')
+              break;
+            else
+              stripped += raw[i];
+          if (line.empty())
+            first_line = line_no;
+          const std::string trimmed = Utilities::trim(stripped);
+          if (!trimmed.empty() && trimmed.back() == '\\')
+            {
+              line += trimmed.substr(0, trimmed.size() - 1) + " ";
+              continue;
+            }
+          line += trimmed;
+          const std::string statement = Utilities::trim(line);
+          line.clear();
+          if (starts_with_keyword(statement, "subsection"))
+            path.push_back(Utilities::trim(statement.substr(10)));
+          else if (starts_with_keyword(statement, "end"))
+            {
+              if (!path.empty())
+                path.pop_back();
+            }
+          else if (starts_with_keyword(statement, "set"))
+            {
+              const auto eq = statement.find('=');
+              if (eq == std::string::npos)
+                continue; // deal.II reports it
+              std::string key;
+              for (const std::string &s : path)
+                key += s + "/";
+              key += Utilities::trim(statement.substr(3, eq - 3));
+              const auto [where, fresh] = seen.emplace(key, first_line);
+              AssertThrow(fresh,
+                          ExcMessage(file + ": '" + key + "' is set twice, in line " +
+                                     std::to_string(where->second) + " and in line " +
+                                     std::to_string(first_line) +
+                                     " (remove one: only the last would count)"));
+              ++n_set;
+            }
+          else if (starts_with_keyword(statement, "include"))
+            {
+              const std::string included = Utilities::trim(statement.substr(7));
+              const fs::path    target   = fs::weakly_canonical(included, ec);
+              const std::string id       = ec ? included : target.string();
+              for (const std::string &c : chain)
+                if (c == id)
+                  {
+                    std::string cycle;
+                    for (const std::string &f : chain)
+                      cycle += f + " -> ";
+                    AssertThrow(false,
+                                ExcMessage(file + ", line " + std::to_string(first_line) +
+                                           ": the include of '" + included +
+                                           "' is circular (" + cycle + id +
+                                           "): a parameter file cannot include itself"));
+                  }
+              const std::string where = "'" + file + "', line " + std::to_string(first_line);
+              const std::string sub   = read_text(included, where);
+              AssertThrow(sub.compare(0, 3, "\xEF\xBB\xBF") != 0,
+                          ExcMessage("'" + included + "' (included from " + where +
+                                     ") starts with a UTF-8 byte-order mark; save it without"));
+              scan_parameter_file(included, sub, chain, n_set);
+            }
+        }
+      chain.pop_back();
+    }
+  } // namespace
+
   void
   read_parameter_file(ParameterHandler &prm, const std::string &file)
   {
-    AssertThrow(std::filesystem::is_regular_file(file),
-                ExcMessage("cannot open the parameter file '" + file + "'"));
+    std::string text = read_text(file, "");
+    const bool  structured =
+      file.size() >= 4 && (file.substr(file.size() - 4) == ".xml" ||
+                           (file.size() >= 5 && file.substr(file.size() - 5) == ".json"));
     try
       {
-        prm.parse_input(file, "", false, true);
+        if (structured)
+          {
+            prm.parse_input(file, "", false, true);
+            return;
+          }
+        // An editor's byte-order mark is no part of the first key.
+        if (text.compare(0, 3, "\xEF\xBB\xBF") == 0)
+          text.erase(0, 3);
+        std::vector<std::string> chain;
+        unsigned int             n_set = 0;
+        scan_parameter_file(file, text, chain, n_set);
+        AssertThrow(n_set > 0,
+                    ExcMessage("the parameter file '" + file +
+                               "' sets no parameter (it is empty or holds only comments); "
+                               "gyre --print-parameters lists them all"));
+        std::istringstream in(text);
+        prm.parse_input(in, file, "", false);
       }
     catch (const std::exception &e)
       {
@@ -284,6 +452,23 @@ namespace gyre
         AssertThrow(false, ExcMessage(m.find(file) == std::string::npos ? file + ": " + m : m));
       }
   }
+
+  namespace
+  {
+    /// deal.II's XML names: every character other than [a-zA-Z0-9] as _XX.
+    std::string
+    mangle(const std::string &s)
+    {
+      std::ostringstream out;
+      for (const char c : s)
+        if (std::isalnum(static_cast<unsigned char>(c)))
+          out << c;
+        else
+          out << '_' << std::hex << std::setw(2) << std::setfill('0')
+              << int(static_cast<unsigned char>(c));
+      return out.str();
+    }
+  } // namespace
 
   void
   apply_override(ParameterHandler &prm, const std::string &text)
@@ -294,6 +479,28 @@ namespace gyre
     const std::vector<std::string> path =
       Utilities::split_string_list(text.substr(0, eq), '/');
     const std::string value = Utilities::trim(text.substr(eq + 1));
+    // deal.II's enter_subsection() creates a subsection it does not know,
+    // so that a misspelt one would be blamed on the key.
+    {
+      std::stringstream xml;
+      prm.print_parameters(xml, ParameterHandler::XML);
+      boost::property_tree::ptree tree;
+      boost::property_tree::read_xml(xml, tree);
+      const boost::property_tree::ptree *node = &tree.get_child("ParameterHandler");
+      std::string                        known;
+      for (unsigned int depth = 0; depth + 1 < path.size(); ++depth)
+        {
+          const auto child = node->find(mangle(path[depth]));
+          const bool is_subsection =
+            child != node->not_found() && child->second.find("value") == child->second.not_found();
+          AssertThrow(is_subsection,
+                      ExcMessage("--set '" + text + "': there is no subsection '" + path[depth] +
+                                 "'" + (known.empty() ? "" : " in subsection '" + known + "'") +
+                                 " (gyre --print-parameters lists them)"));
+          known += (known.empty() ? "" : "/") + path[depth];
+          node = &child->second;
+        }
+    }
     unsigned int      depth = 0;
     try
       {
@@ -311,6 +518,30 @@ namespace gyre
       prm.leave_subsection();
   }
 
+  namespace
+  {
+    /// A command-line error: named by rank 0, exit status 2.
+    struct UsageError : std::runtime_error
+    {
+      using std::runtime_error::runtime_error;
+    };
+
+    /// A count given on the command line: digits only, no sign, within
+    /// [1, limit] (std::stoul takes "-1" as 2^64 - 1 and "2abc" as 2).
+    unsigned int
+    parse_count(const std::string &flag, const std::string &text, const unsigned int limit)
+    {
+      bool digits = !text.empty() && text.size() <= 9;
+      for (const char c : text)
+        digits &= std::isdigit(static_cast<unsigned char>(c)) != 0;
+      const unsigned long value = digits ? std::stoul(text) : 0;
+      if (!digits || value < 1 || value > limit)
+        throw UsageError(flag + " takes a whole number from 1 to " + std::to_string(limit) +
+                         ", not '" + text + "'");
+      return static_cast<unsigned int>(value);
+    }
+  } // namespace
+
   int
   run_application(int argc, char **argv)
   {
@@ -321,69 +552,96 @@ namespace gyre
       "       gyre --convergence N case.prm   run N successive refinements, print the error table\n"
       "       gyre --restart case.prm         go on from the checkpoint in the case's Output/Directory\n"
       "       gyre --print-parameters         every parameter with default, pattern, documentation\n"
+      "       gyre --help                     this text\n"
       "  --set overrides one entry of the file, e.g. --set 'Time/End time=20'\n"
       "  (subsections separated by '/'; checked like the file's entries).\n";
-    std::vector<std::string> args(argv + 1, argv + argc);
     std::vector<std::string> overrides;
-    for (unsigned int k = 0; k + 1 < args.size();)
-      if (args[k] == "--set")
-        {
-          overrides.push_back(args[k + 1]);
-          args.erase(args.begin() + k, args.begin() + k + 2);
-        }
-      else
-        ++k;
-    for (unsigned int k = 0; k < args.size();)
-      if (args[k] == "--restart")
-        {
-          overrides.push_back("Output/Restart=true");
-          args.erase(args.begin() + k);
-        }
-      else
-        ++k;
-    ParameterHandler         prm;
+    std::string              file;
+    unsigned int             levels           = 0;
+    bool                     print_parameters = false;
+    try
+      {
+        const std::vector<std::string> args(argv + 1, argv + argc);
+        for (std::size_t k = 0; k < args.size(); ++k)
+          {
+            const std::string &a = args[k];
+            auto value_of = [&]() -> const std::string & {
+              if (k + 1 >= args.size())
+                throw UsageError(a + " needs a value");
+              return args[++k];
+            };
+            if (a == "--help" || a == "-h")
+              {
+                if (root)
+                  std::cout << usage;
+                return 0;
+              }
+            else if (a == "--set")
+              overrides.push_back(value_of());
+            else if (a == "--restart")
+              overrides.push_back("Output/Restart=true");
+            else if (a == "--convergence")
+              // The limit is that of Mesh/Refinements, checked again below
+              // with the case's own refinements.
+              levels = parse_count(a, value_of(), 7);
+            else if (a == "--print-parameters")
+              print_parameters = true;
+            else if (a.size() > 1 && a[0] == '-')
+              throw UsageError("unknown option '" + a + "'");
+            else if (!file.empty())
+              throw UsageError("one parameter file only, not '" + file + "' and '" + a + "'");
+            else
+              file = a;
+          }
+        if (print_parameters && (!file.empty() || levels > 0 || !overrides.empty()))
+          throw UsageError("--print-parameters takes no other argument");
+        if (!print_parameters && file.empty())
+          throw UsageError("no parameter file given");
+      }
+    catch (const UsageError &e)
+      {
+        if (root)
+          std::cerr << "gyre: error: " << e.what() << "\n" << usage;
+        return 2;
+      }
+
+    ParameterHandler prm;
     declare_all_parameters(prm);
-    if (args.size() == 1 && args[0] == "--print-parameters")
+    if (print_parameters)
       {
         if (root)
           print_parameter_reference(prm, std::cout);
         return 0;
       }
-    unsigned int levels = 0;
-    if (args.size() == 3 && args[0] == "--convergence")
-      {
-        try
-          {
-            levels = std::stoul(args[1]);
-          }
-        catch (const std::exception &)
-          {
-            levels = 0;
-          }
-        if (levels == 0)
-          {
-            if (root)
-              std::cerr << "gyre: --convergence takes a positive number of levels\n" << usage;
-            return 2;
-          }
-        args.erase(args.begin(), args.begin() + 2);
-      }
-    if (args.size() != 1 || args[0].empty() || args[0][0] == '-')
-      {
-        if (root)
-          std::cerr << usage;
-        return 2;
-      }
 
+    install_interrupt_handlers();
     try
       {
-        read_parameter_file(prm, args[0]);
+        read_parameter_file(prm, file);
         for (const std::string &o : overrides)
           apply_override(prm, o);
         const int dim = prm.get_integer("Dimension");
         if (levels > 0)
-          return dim == 2 ? run_convergence<2>(prm, levels, comm) :
-                            run_convergence<3>(prm, levels, comm);
+          {
+            AssertThrow(prm.get("Case") != "two-fluid",
+                        ExcMessage("--convergence: the two-fluid case has no convergence "
+                                   "study (the rotating-scalar and incompressible-flow cases "
+                                   "have)"));
+            prm.enter_subsection("Mesh");
+            const long refinements = prm.get_integer("Refinements");
+            const std::string type = prm.get("Type");
+            prm.leave_subsection();
+            AssertThrow(type != "gmsh",
+                        ExcMessage("--convergence refines the built-in meshes; Mesh/Type = "
+                                   "gmsh is refined in Gmsh"));
+            AssertThrow(refinements + levels - 1 <= 6,
+                        ExcMessage("--convergence " + std::to_string(levels) + " from " +
+                                   "Mesh/Refinements = " + std::to_string(refinements) +
+                                   " would need " + std::to_string(refinements + levels - 1) +
+                                   " refinements; 6 is the most"));
+            return dim == 2 ? run_convergence<2>(prm, levels, comm) :
+                              run_convergence<3>(prm, levels, comm);
+          }
         return dim == 2 ? run_case<2>(prm, comm) : run_case<3>(prm, comm);
       }
     catch (const std::exception &e)

@@ -6,7 +6,9 @@
 #include <gyre/fv/linear_solve.h>
 #include <gyre/io/composite_output.h>
 #include <gyre/io/csv_monitor.h>
+#include <gyre/io/interruption.h>
 #include <gyre/io/run_directory.h>
+#include <gyre/io/timed_run.h>
 #include <gyre/solver/run_schedule.h>
 #include <gyre/solver/two_fluid.h>
 
@@ -2057,6 +2059,80 @@ namespace gyre
   }
 
   template <int dim>
+  std::vector<double>
+  TwoFluidProblem<dim>::checkpoint_shape() const
+  {
+    return {double(Utilities::MPI::n_mpi_processes(comm)),
+            double(dim),
+            double(space.n_owned()),
+            double(space.n_local()),
+            double(space.n_global()),
+            double(space.interior_faces.size()),
+            double(space.boundary_faces.size()),
+            double(parameters.with_particles)};
+  }
+
+  template <int dim>
+  void
+  TwoFluidProblem<dim>::check_checkpoint(const CheckpointArchive &archive) const
+  {
+    const std::vector<double> mine = checkpoint_shape(), &shape = archive.stored("shape");
+    AssertThrow(shape == mine,
+                ExcMessage("the checkpoint was written for another mesh, case or number of "
+                           "ranks (" + std::to_string(int(shape.empty() ? 0 : shape[0])) +
+                           " rank(s), " + std::to_string(long(shape.size() > 4 ? shape[4] : 0)) +
+                           " cells; this run: " + std::to_string(int(mine[0])) + " rank(s), " +
+                           std::to_string(long(mine[4])) + " cells)"));
+    const unsigned int n_owned = space.n_owned();
+    auto field = [&](const std::string &name) -> const std::vector<double> & {
+      const std::vector<double> &v = archive.stored(name);
+      AssertThrow(v.size() == n_owned,
+                  ExcMessage("the checkpoint " + archive.file_name() + " holds " +
+                             std::to_string(v.size()) + " values of '" + name +
+                             "' where this run has " + std::to_string(n_owned)));
+      return v;
+    };
+    // A restored field that is out of range would fail only steps later,
+    // as a closure or solver error that does not point at the file. The
+    // lower bound of α_p is the time loop's own (it lets round-off pass).
+    auto check = [&](const std::string &name, const double lo, const double hi,
+                     const std::string &range) {
+      const std::vector<double> &v = field(name);
+      for (unsigned int i = 0; i < v.size(); ++i)
+        if (!(std::isfinite(v[i]) && v[i] >= lo && v[i] < hi))
+          {
+            std::ostringstream value;
+            value << v[i];
+            AssertThrow(false, ExcMessage("the checkpoint " + archive.file_name() +
+                                          " is corrupted: '" + name + "' of its cell " +
+                                          std::to_string(i) + " is " + value.str() + ", not " +
+                                          range));
+          }
+    };
+    const double inf = std::numeric_limits<double>::infinity();
+    const double alpha_max = parameters.with_particles ? parameters.particles.alpha_max : inf;
+    for (const std::string name : {"alpha_p", "alpha_p_old"})
+      check(name, -1e-10, alpha_max, "in [0, α_max)");
+    for (const std::string name : {"q2p", "q2p_old"})
+      check(name, 0, inf, "≥ 0");
+    check("pressure", -inf, inf, "finite");
+    for (unsigned int k = 0; k < 2; ++k)
+      for (unsigned int d = 0; d < dim; ++d)
+        {
+          const std::string tag = std::to_string(k) + "_" + std::to_string(d);
+          check("velocity_" + tag, -inf, inf, "finite");
+          check("velocity_old_" + tag, -inf, inf, "finite");
+        }
+    for (const std::string name : {"time", "rotor_time", "rotor_angle", "previous_dt"})
+      {
+        const std::vector<double> &v = archive.stored(name);
+        AssertThrow(v.size() == 1 && std::isfinite(v[0]),
+                    ExcMessage("the checkpoint " + archive.file_name() + " is corrupted: '" +
+                               name + "' is not one finite number"));
+      }
+  }
+
+  template <int dim>
   void
   TwoFluidProblem<dim>::checkpoint_state(CheckpointArchive &archive)
   {
@@ -2064,15 +2140,8 @@ namespace gyre
     // The mesh: counts and a sum over the cells' reference geometry must
     // be those of the run that wrote the checkpoint.
     {
-      std::vector<double> shape = {double(Utilities::MPI::n_mpi_processes(comm)),
-                                   double(dim),
-                                   double(n_owned),
-                                   double(space.n_local()),
-                                   double(space.n_global()),
-                                   double(space.interior_faces.size()),
-                                   double(space.boundary_faces.size()),
-                                   double(parameters.with_particles)};
-      const std::vector<double> mine = shape;
+      std::vector<double>       shape = checkpoint_shape();
+      const std::vector<double> mine  = shape;
       archive.io("shape", shape);
       double volume = 0;
       for (unsigned int i = 0; i < n_owned; ++i)
@@ -2278,7 +2347,13 @@ namespace gyre
   TwoFluidSummary
   TwoFluidProblem<dim>::run(const ParameterHandler *echo)
   {
-    TimerOutput timer(comm, pcout, TimerOutput::summary, TimerOutput::wall_times);
+    return timed_run(comm, pcout, [&](TimerOutput &timer) { return run_steps(timer, echo); });
+  }
+
+  template <int dim>
+  TwoFluidSummary
+  TwoFluidProblem<dim>::run_steps(TimerOutput &timer, const ParameterHandler *echo)
+  {
     {
       TimerOutput::Scope scope(timer, "setup");
       setup_system();
@@ -2327,20 +2402,38 @@ namespace gyre
     const bool restart = parameters.gas.restart;
     if (restart)
       {
+        // Restoring exchanges ghost values: every rank must have found its
+        // file whole before any rank starts.
+        CheckpointArchive archive;
         on_all_ranks_collectively(comm, [&]() {
-          CheckpointArchive archive;
           archive.read(checkpoint_file);
-          loop_state(archive);
+          check_checkpoint(archive);
         });
+        on_all_ranks_collectively(comm, [&]() { loop_state(archive); });
         last_checkpoint_step = step;
         last_checkpoint_time = t;
         // Every rank's file must be of the same step.
         AssertThrow(Utilities::MPI::min(step, comm) == Utilities::MPI::max(step, comm),
                     ExcMessage("the checkpoint files in " + checkpoint_dir +
                                " are of different steps (a run stopped while writing them?)"));
+        std::ostringstream when;
+        when << "t = " << t << " s; Time/End time = " << parameters.gas.end_time << " s";
+        AssertThrow(!RunSchedule(parameters.gas).finished(t, step),
+                    ExcMessage("Output/Restart: the checkpoint in " + checkpoint_dir +
+                               " is of step " + std::to_string(step) + ", " + when.str() +
+                               (parameters.gas.max_steps > 0 ?
+                                  " or Time/Maximum steps = " +
+                                    std::to_string(parameters.gas.max_steps) :
+                                  std::string()) +
+                               " leaves nothing to run: set a later End time"));
       }
+    // Anything in the way of the checkpoints is found before the folder
+    // is touched, not at the first output instant.
+    std::vector<std::string> subdirectories;
+    if (parameters.gas.checkpoint)
+      subdirectories.push_back("checkpoint");
     open_run_directory(comm, parameters.gas.output_directory, echo, columns, monitor,
-                       restart ? double(step) : -1.);
+                       restart ? double(step) : -1., subdirectories);
     if (restart)
       on_root_collectively(comm, [&]() {
         pvd.resume(parameters.gas.output_directory + "/solution.pvd", t);
@@ -2354,6 +2447,24 @@ namespace gyre
             << "D: " << mesh.stator.n_global_active_cells() << " stator + "
             << mesh.rotor.n_global_active_cells() << " rotor cells, "
             << Utilities::MPI::n_mpi_processes(comm) << " rank(s)\n";
+    if (!restart && parameters.gas.checkpoint)
+      {
+        std::string replaced;
+        if (Utilities::MPI::this_mpi_process(comm) == 0)
+          {
+            std::ifstream info(checkpoint_dir + "/info");
+            std::string   word, value, what;
+            while (info >> word >> value && (word == "step" || word == "time"))
+              what += (what.empty() ? "" : ", ") +
+                      (word == "time" ? "t = " + value + " s" : word + " " + value);
+            if (info.is_open())
+              replaced = what.empty() ? checkpoint_dir : checkpoint_dir + " (" + what + ")";
+          }
+        if (!replaced.empty())
+          pcout << "note: a fresh run (no --restart): its first output instant replaces the "
+                   "checkpoint in "
+                << replaced << "\n";
+      }
     flow = FlowSummary();
     // The speed that says a flow run diverges, and the polar components of
     // the gas velocity before each step (its steadiness).
@@ -2527,6 +2638,8 @@ namespace gyre
         previous_rotation = step_rotation;
         ++step;
         dt_sum += dt;
+        // Asked once per step: the question restarts the wall-clock interval.
+        const bool         report_progress = schedule.progress_due(t, step);
         std::ostringstream progress; // the progress line's tail
         if (!particles)
           {
@@ -2540,7 +2653,7 @@ namespace gyre
             if (parameters.gas.exact_solution == "couette")
               row.push_back(flow.u_theta_error);
             monitor.row(row);
-            if (schedule.progress_due(t, step))
+            if (report_progress)
               {
                 progress << std::setprecision(3) << "  div " << flow.max_divergence
                          << "  steady " << flow.steadiness;
@@ -2611,7 +2724,7 @@ namespace gyre
             summary.max_packed_gas_speed = upacked[0];
             summary.max_q2p   = qmax;
             summary.min_q2p   = qmin;
-            if (schedule.progress_due(t, step))
+            if (report_progress)
               progress << std::setprecision(4) << "  alpha_p [" << lo << ", " << global_hi
                        << "]  max q2p " << qmax << "  max |U_p| " << umax[1];
           }
@@ -2630,13 +2743,26 @@ namespace gyre
               write_output(t);
             write_checkpoint();
           }
-        if (schedule.progress_due(t, step))
+        if (report_progress)
           pcout << schedule.progress_line(step, t, dt,
                                           binding == 0 ? "maximum" :
                                           binding == 1 ? "cfl" :
                                           binding == 2 ? "rotation" :
                                           binding == 3 ? "profile" : "end")
                 << progress.str() << std::endl;
+        if (const int signal = interrupt_signal(comm); signal != 0)
+          {
+            if (last_checkpoint_step != int(step))
+              write_checkpoint();
+            AssertThrow(false,
+                        ExcMessage("stopped by " + signal_name(signal) + " after step " +
+                                   std::to_string(step) + ", t = " + std::to_string(t) +
+                                   " s: " +
+                                   (parameters.gas.checkpoint ?
+                                      "its checkpoint is in " + checkpoint_dir +
+                                        " (gyre --restart goes on from it)" :
+                                      std::string("no checkpoint (Output/Checkpoint = false)"))));
+          }
       }
     summary.n_steps = step;
     summary.time    = t;
