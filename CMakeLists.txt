@@ -15,6 +15,14 @@ project(gyre CXX)
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
+# AddressSanitizer and UBSan over Gyre's own code (scripts/sanitize.sh);
+# deal.II and Trilinos stay as installed.
+option(GYRE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(GYRE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 file(GLOB_RECURSE GYRE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/source/*/*.cc)
 add_library(gyre_lib ${GYRE_SOURCES})
 target_include_directories(gyre_lib PUBLIC ${CMAKE_SOURCE_DIR}/include)
