@@ -1,17 +1,19 @@
 #!/usr/bin/env bash
 # The monitor series of a run on 2 ranks must equal the serial one to a
 # relative tolerance (default 1e-10; the solver tolerance for implicit runs).
+#   compare_serial_parallel.sh gyre mpirun case.prm [rel [abs [gyre options…]]]
 set -eu
 gyre=$1
 mpirun=$2
 prm=$3
 tol=${4:-1e-10}
 abs=${5:-1e-14}
+shift $(( $# < 5 ? $# : 5 ))
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 mkdir -p "$work/serial" "$work/parallel"
-(cd "$work/serial" && "$gyre" "$prm" | tail -n 3)
-(cd "$work/parallel" && "$mpirun" -np 2 "$gyre" "$prm" | tail -n 3)
+(cd "$work/serial" && "$gyre" "$@" "$prm" | tail -n 3)
+(cd "$work/parallel" && "$mpirun" -np 2 "$gyre" "$@" "$prm" | tail -n 3)
 rows=$(wc -l < "$work/serial/output/monitor.csv")
 echo "comparing $rows rows of monitor.csv (serial vs 2 ranks)"
 numdiff -q -s ' \t\n,' -r "$tol" -a "$abs" "$work/serial/output/monitor.csv" "$work/parallel/output/monitor.csv"

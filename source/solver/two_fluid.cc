@@ -1462,7 +1462,10 @@ namespace gyre
       }
     const unsigned int max_iterations = whole ? 30 : 1;
     constexpr double   tolerance      = 1e-7; // of α_p
-    DistributedVector  iterate(alpha_p), a_new(alpha_p);
+    // (A copy of a distributed vector has its ghost values zeroed: the
+    // faces between ranks need them.)
+    DistributedVector iterate(alpha_p), a_new(alpha_p);
+    iterate.update_ghost_values();
     unsigned int       m = 0;
     for (;; ++m)
       {
