@@ -155,6 +155,11 @@ add_test(NAME run.progress_lines_two_fluid
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/progress_lines.sh $<TARGET_FILE:gyre>
   ${CMAKE_CURRENT_SOURCE_DIR}/prm/mpi-two-fluid.prm)
 
+# A settled bed runs on: 30 s of the closed drum without a solver failure.
+add_test(NAME run.settled_bed_runs_on
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/settled_bed_runs_on.sh $<TARGET_FILE:gyre>
+  ${CMAKE_SOURCE_DIR}/prm/two-fluid/settling-drum.prm 30)
+
 # The bad-input catalogue: each case a non-zero exit, one "gyre: error:"
 # line naming the problem, the earlier output byte for byte as it was.
 add_test(NAME input.catalogue

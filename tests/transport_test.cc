@@ -655,3 +655,45 @@ TEST(KrylovSolve, a_bicgstab_breakdown_is_solved_by_gmres)
   for (const auto i : owned)
     EXPECT_NEAR(x[i], i % 2 == 0 ? 0. : 1., 1e-12) << "row " << i;
 }
+
+TEST(KrylovSolve, a_stale_preconditioner_is_rebuilt_once)
+{
+  // A diagonal system with nine distinct scales (1 … 1e8): GMRES needs nine
+  // iterations with a preconditioner built on another matrix (the identity
+  // here), one with Jacobi built on this one. With five allowed, the stale
+  // solve fails; given `rebuild`, the solve succeeds after one rebuild.
+  const unsigned int n_ranks = Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD);
+  const IndexSet     owned   = Utilities::create_evenly_distributed_partitioning(
+    Utilities::MPI::this_mpi_process(MPI_COMM_WORLD), n_ranks, 18 * n_ranks);
+  TrilinosWrappers::SparsityPattern sp(owned, MPI_COMM_WORLD, 1);
+  for (const auto i : owned)
+    sp.add(i, i);
+  sp.compress();
+  TrilinosWrappers::SparseMatrix A(sp), I(sp);
+  for (const auto i : owned)
+    {
+      A.set(i, i, std::pow(10., double(i % 9)));
+      I.set(i, i, 1.);
+    }
+  A.compress(VectorOperation::insert);
+  I.compress(VectorOperation::insert);
+  auto partitioner = std::make_shared<Utilities::MPI::Partitioner>(owned, MPI_COMM_WORLD);
+  DistributedVector b(partitioner), x(partitioner);
+  for (const auto i : owned)
+    b[i] = 1.;
+  TrilinosWrappers::PreconditionJacobi jacobi;
+  jacobi.initialize(I);
+  EXPECT_ANY_THROW(
+    krylov_solve<TrilinosWrappers::SolverGMRES>("stale", 0., A, b, x, jacobi, 1e-12, 5));
+  unsigned int rebuilds = 0;
+  x                     = 0;
+  const unsigned int iterations = krylov_solve<TrilinosWrappers::SolverGMRES>(
+    "rebuilt", 0., A, b, x, jacobi, 1e-12, 5, 0., [&]() {
+      ++rebuilds;
+      jacobi.initialize(A);
+    });
+  EXPECT_EQ(rebuilds, 1u);
+  EXPECT_LE(iterations, 2u);
+  for (const auto i : owned)
+    EXPECT_NEAR(x[i] * std::pow(10., double(i % 9)), 1., 1e-10) << "row " << i;
+}

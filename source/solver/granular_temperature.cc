@@ -159,10 +159,24 @@ namespace gyre
     (shared_structure ? *shared_structure : structure)
       .assemble_matrix(diagonal, coupling[0], coupling[1], matrix);
 
+    // The residual's scale: the larger of |b| and the size of the terms
+    // that balance in each row, |diag(A) q| (q at least the agitation
+    // floor, below which q2p does not reach the closures). A target
+    // relative to |b| alone fell below round-off twice in a bed settled
+    // in the closed drum: once q2p decayed (b → 0; 9 s), and once the
+    // conduction between packed cells outweighed b (20 s).
+    double scale = 0;
+    for (unsigned int i = 0; i < space.n_owned(); ++i)
+      scale += std::pow(matrix.diag_element(space.get_partitioner()->local_to_global(i)) *
+                          std::max(std::abs(q_iterate.local_element(i)), particles.agitation_floor),
+                        2);
+    scale = std::sqrt(Utilities::MPI::sum(scale, space.get_communicator()));
+
     const auto &P = new_preconditioner ? ilu.get(matrix) : ilu.current();
     q_new = q_iterate;
     const unsigned int iterations = krylov_solve<TrilinosWrappers::SolverBicgstab>(
-      "agitation (q2p)", state.time, matrix, rhs, q_new, P, tolerance, 1000);
+      "agitation (q2p)", state.time, matrix, rhs, q_new, P, tolerance, 1000, scale,
+      [&]() { ilu.rebuild(matrix); });
     if (new_preconditioner)
       ilu.record(iterations);
     return iterations;
@@ -207,7 +221,8 @@ namespace gyre
           size      = Utilities::MPI::max(size, space.get_communicator());
           increment = Utilities::MPI::max(increment, space.get_communicator());
           iterate   = next;
-          if (change <= std::max(particles.agitation_tolerance * increment, 1e-12 * size))
+          if (change <= std::max({particles.agitation_tolerance * increment, 1e-12 * size,
+                                  particles.agitation_tolerance * particles.agitation_floor}))
             break;
         }
       double smallest = std::numeric_limits<double>::max();

@@ -782,7 +782,13 @@ namespace gyre
                                                       t, matrix, rhs, predicted[k][d], ilu,
                                                       parameters.gas.solver_tolerance,
                                                       parameters.gas.solver_max_iterations,
-                                                      scale);
+                                                      scale, [&]() {
+                                                        momentum_ilu[k].rebuild(
+                                                          matrix,
+                                                          TrilinosWrappers::PreconditionILU::
+                                                            AdditionalData(
+                                                              parameters.momentum_ilu_fill));
+                                                      });
         add_symmetry_diagonal(-1.);
         momentum_iterations[k] += it;
         most = std::max(most, it);
@@ -1266,7 +1272,8 @@ namespace gyre
     const unsigned int iterations =
       krylov_solve<TrilinosWrappers::SolverCG>("pressure", t, matrix, rhs, p_new, amg,
                                                parameters.gas.pressure_tolerance,
-                                               parameters.gas.solver_max_iterations, gross_norm);
+                                               parameters.gas.solver_max_iterations, gross_norm,
+                                               [&]() { pressure_amg.rebuild(matrix, data); });
     pressure_amg.record(iterations);
     pressure_iterations += iterations;
     // Corrected fluxes.
@@ -1492,7 +1499,8 @@ namespace gyre
         alpha_ilu.record(
           krylov_solve<TrilinosWrappers::SolverGMRES>("volume fraction", t, matrix, rhs, a_new, ilu,
                                                       parameters.gas.solver_tolerance,
-                                                      parameters.gas.solver_max_iterations, scale));
+                                                      parameters.gas.solver_max_iterations, scale,
+                                                      [&]() { alpha_ilu.rebuild(matrix); }));
         // A Newton step from below on the convex p_c overshoots its root:
         // no cell goes more than halfway to α_max in one iteration (one
         // factor for all cells: a combination of two conservative states is

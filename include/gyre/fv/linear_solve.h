@@ -4,7 +4,9 @@
  * distributed vectors; non-convergence becomes a message that names the
  * system and the time. Returns the number of iterations. The target
  * residual is tolerance × max(|b|, reference_norm). A solver other than
- * GMRES that breaks down is retried once with GMRES.
+ * GMRES that breaks down or does not converge is retried once with GMRES;
+ * a solve given `rebuild` (which makes its preconditioner anew on this
+ * matrix) is retried once with a fresh preconditioner.
  */
 #ifndef gyre_fv_linear_solve_h
 #define gyre_fv_linear_solve_h
@@ -17,11 +19,22 @@
 #include <gyre/fv/scalar_operators.h>
 
 #include <algorithm>
+#include <functional>
+#include <cstdio>
 #include <string>
 #include <type_traits>
 
 namespace gyre
 {
+  /// A number in %g form (std::to_string prints 1e-9 as 0.000000).
+  inline std::string
+  to_string_g(const double x)
+  {
+    char buffer[32];
+    std::snprintf(buffer, sizeof buffer, "%g", x);
+    return buffer;
+  }
+
   template <typename Solver, typename Preconditioner>
   unsigned int
   krylov_solve(const std::string                    &what,
@@ -32,7 +45,8 @@ namespace gyre
         const Preconditioner                 &preconditioner,
         const double                          tolerance,
         const unsigned int                    max_iterations,
-        const double                          reference_norm = 0)
+        const double                          reference_norm = 0,
+        const std::function<void()>          &rebuild        = {})
   {
     const auto                   &part = *solution.get_partitioner();
     TrilinosWrappers::MPI::Vector x(part.locally_owned_range(), part.get_mpi_communicator()),
@@ -54,8 +68,9 @@ namespace gyre
                           std::max(tolerance * std::max(b.l2_norm(), reference_norm), 1e-300));
     auto no_convergence = [&](const SolverControl::NoConvergence &e) {
       return ExcMessage("the " + what + " solve did not converge at t = " + std::to_string(t) +
-                        " s: residual " + std::to_string(e.last_residual) + " after " +
-                        std::to_string(e.last_step) + " iterations");
+                        " s: residual " + to_string_g(e.last_residual) + " after " +
+                        std::to_string(e.last_step) + " iterations (target " +
+                        to_string_g(control.tolerance()) + ")");
     };
     try
       {
@@ -64,7 +79,26 @@ namespace gyre
       }
     catch (const SolverControl::NoConvergence &e)
       {
-        AssertThrow(false, no_convergence(e));
+        // A preconditioner kept from earlier systems (ReusedPreconditioner)
+        // can be too far from this one (a bed whose frictional viscosity
+        // grew by orders of magnitude since it was built): `rebuild` makes
+        // it anew on this matrix, and the solve starts again from the same
+        // start, with GMRES, which does not stagnate as BiCGStab can.
+        // Without `rebuild`, a solver other than GMRES still gets GMRES.
+        if (!rebuild && std::is_same<Solver, TrilinosWrappers::SolverGMRES>::value)
+          AssertThrow(false, no_convergence(e));
+        if (rebuild)
+          rebuild();
+        load(x, solution);
+        try
+          {
+            TrilinosWrappers::SolverGMRES gmres(control);
+            gmres.solve(matrix, x, b, preconditioner);
+          }
+        catch (const SolverControl::NoConvergence &e2)
+          {
+            AssertThrow(false, no_convergence(e2));
+          }
       }
     catch (const dealii::ExceptionBase &e)
       {
@@ -151,6 +185,17 @@ namespace gyre
     reset()
     {
       ready = false;
+    }
+
+    /// Build the preconditioner anew on `matrix` now (a solve that did
+    /// not converge with the kept one); the object get() returned is the
+    /// one rebuilt.
+    void
+    rebuild(const TrilinosWrappers::SparseMatrix          &matrix,
+            const typename Preconditioner::AdditionalData &data = {})
+    {
+      ready = false;
+      get(matrix, data);
     }
 
     /// The preconditioner of the last get(), for further solves that
