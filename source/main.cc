@@ -1,6 +1,6 @@
 #include <deal.II/base/mpi.h>
 
-#include <gyre/io/application.h>
+#include <gyre/app/application.h>
 
 int
 main(int argc, char **argv)

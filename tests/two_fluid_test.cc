@@ -7,7 +7,7 @@
 #include <deal.II/base/mpi.h>
 
 #include <gtest/gtest.h>
-#include <gyre/io/application.h>
+#include <gyre/app/application.h>
 #include <gyre/physics/drag.h>
 #include <gyre/physics/friction.h>
 #include <gyre/physics/kinetic_theory.h>

@@ -5,11 +5,11 @@
 #include <deal.II/lac/trilinos_vector.h>
 #include <deal.II/numerics/data_out.h>
 
-#include <gyre/io/composite_output.h>
-#include <gyre/io/csv_monitor.h>
-#include <gyre/io/interruption.h>
-#include <gyre/io/run_directory.h>
-#include <gyre/io/timed_run.h>
+#include <gyre/base/composite_output.h>
+#include <gyre/base/csv_monitor.h>
+#include <gyre/base/interruption.h>
+#include <gyre/base/run_directory.h>
+#include <gyre/base/timed_run.h>
 #include <gyre/solver/passive_scalar.h>
 #include <gyre/solver/run_schedule.h>
 

@@ -11,9 +11,9 @@
 #include <deal.II/base/timer.h>
 #include <deal.II/base/point.h>
 
+#include <gyre/base/pvd_writer.h>
 #include <gyre/fv/scalar_operators.h>
 #include <gyre/mesh/composite_mesh.h>
-#include <gyre/io/pvd_writer.h>
 #include <gyre/mesh/rotor_motion.h>
 #include <gyre/solver/run_parameters.h>
 

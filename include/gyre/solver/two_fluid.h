@@ -52,15 +52,15 @@
 #include <deal.II/base/timer.h>
 #include <deal.II/lac/trilinos_sparse_matrix.h>
 
+#include <gyre/base/checkpoint.h>
+#include <gyre/base/pvd_writer.h>
 #include <gyre/fv/linear_solve.h>
 #include <gyre/fv/scalar_operators.h>
-#include <gyre/io/checkpoint.h>
-#include <gyre/io/pvd_writer.h>
 #include <gyre/mesh/composite_mesh.h>
 #include <gyre/mesh/rotor_motion.h>
 #include <gyre/physics/particle_parameters.h>
-#include <gyre/solver/granular_temperature.h>
 #include <gyre/solver/flow_parameters.h>
+#include <gyre/solver/granular_temperature.h>
 
 #include <array>
 #include <functional>

@@ -1,4 +1,4 @@
-#include <gyre/io/pvd_writer.h>
+#include <gyre/base/pvd_writer.h>
 
 #include <fstream>
 #include <iomanip>

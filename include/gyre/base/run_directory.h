@@ -2,14 +2,14 @@
  * @file
  * The output folder of a run, prepared on rank 0 with errors seen by all.
  */
-#ifndef gyre_io_run_directory_h
-#define gyre_io_run_directory_h
+#ifndef gyre_base_run_directory_h
+#define gyre_base_run_directory_h
 
 #include <deal.II/base/exceptions.h>
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/parameter_handler.h>
 
-#include <gyre/io/csv_monitor.h>
+#include <gyre/base/csv_monitor.h>
 
 #include <cctype>
 #include <sstream>

@@ -1,4 +1,4 @@
-#include <gyre/io/interruption.h>
+#include <gyre/base/interruption.h>
 
 #include <csignal>
 

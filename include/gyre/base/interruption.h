@@ -3,8 +3,8 @@
  * SIGINT and SIGTERM as a request to stop: the first lets the time loop
  * finish its step and write a checkpoint, the second stops at once.
  */
-#ifndef gyre_io_interruption_h
-#define gyre_io_interruption_h
+#ifndef gyre_base_interruption_h
+#define gyre_base_interruption_h
 
 #include <deal.II/base/mpi.h>
 

@@ -1,6 +1,6 @@
 #include <deal.II/numerics/data_out.h>
 
-#include <gyre/io/composite_output.h>
+#include <gyre/base/composite_output.h>
 
 namespace gyre
 {

@@ -4,8 +4,8 @@
  * to a temporary file and renamed, so that a run stopped while writing
  * keeps its previous checkpoint whole.
  */
-#ifndef gyre_io_checkpoint_h
-#define gyre_io_checkpoint_h
+#ifndef gyre_base_checkpoint_h
+#define gyre_base_checkpoint_h
 
 #include <map>
 #include <string>

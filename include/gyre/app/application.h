@@ -2,8 +2,8 @@
  * @file
  * The `gyre` command line: parameter declaration, checking and dispatch.
  */
-#ifndef gyre_io_application_h
-#define gyre_io_application_h
+#ifndef gyre_app_application_h
+#define gyre_app_application_h
 
 #include <deal.II/base/parameter_handler.h>
 

@@ -3,9 +3,9 @@
 #include <boost/property_tree/ptree.hpp>
 #include <boost/property_tree/xml_parser.hpp>
 
-#include <gyre/io/application.h>
-#include <gyre/io/interruption.h>
-#include <gyre/io/run_directory.h>
+#include <gyre/app/application.h>
+#include <gyre/base/interruption.h>
+#include <gyre/base/run_directory.h>
 #include <gyre/physics/particle_parameters.h>
 #include <gyre/solver/incompressible_flow.h>
 #include <gyre/solver/passive_scalar.h>

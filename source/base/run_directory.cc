@@ -1,4 +1,4 @@
-#include <gyre/io/run_directory.h>
+#include <gyre/base/run_directory.h>
 
 #include <cerrno>
 #include <cstdio>

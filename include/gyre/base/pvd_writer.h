@@ -2,8 +2,8 @@
  * @file
  * A ParaView collection (.pvd) of several parts per time step.
  */
-#ifndef gyre_io_pvd_writer_h
-#define gyre_io_pvd_writer_h
+#ifndef gyre_base_pvd_writer_h
+#define gyre_base_pvd_writer_h
 
 #include <string>
 #include <vector>

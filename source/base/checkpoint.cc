@@ -1,4 +1,4 @@
-#include <gyre/io/checkpoint.h>
+#include <gyre/base/checkpoint.h>
 
 #include <cmath>
 #include <cstdint>

@@ -1,4 +1,4 @@
-#include <gyre/io/csv_monitor.h>
+#include <gyre/base/csv_monitor.h>
 
 #include <fstream>
 #include <iomanip>

@@ -2,8 +2,8 @@
  * @file
  * A CSV time series written as the run goes.
  */
-#ifndef gyre_io_csv_monitor_h
-#define gyre_io_csv_monitor_h
+#ifndef gyre_base_csv_monitor_h
+#define gyre_base_csv_monitor_h
 
 #include <fstream>
 #include <string>

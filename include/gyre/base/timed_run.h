@@ -2,8 +2,8 @@
  * @file
  * A run with a timer table that is printed only when the run succeeds.
  */
-#ifndef gyre_io_timed_run_h
-#define gyre_io_timed_run_h
+#ifndef gyre_base_timed_run_h
+#define gyre_base_timed_run_h
 
 #include <deal.II/base/conditional_ostream.h>
 #include <deal.II/base/mpi.h>

@@ -3,8 +3,8 @@
  * VTU output of cell fields on both parts of a composite mesh, each part
  * drawn at its current position.
  */
-#ifndef gyre_io_composite_output_h
-#define gyre_io_composite_output_h
+#ifndef gyre_base_composite_output_h
+#define gyre_base_composite_output_h
 
 #include <gyre/fv/finite_volume_space.h>
 
