@@ -23,13 +23,38 @@ if(GYRE_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-file(GLOB_RECURSE GYRE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/source/*/*.cc)
-add_library(gyre_lib ${GYRE_SOURCES})
-target_include_directories(gyre_lib PUBLIC ${CMAKE_SOURCE_DIR}/include)
-deal_ii_setup_target(gyre_lib)
+# The layers, each a static library of its folder (include/gyre/<layer>,
+# source/<layer>), from the bottom up, with the layers each one uses
+# directly. This is the one place the graph is written.
+set(GYRE_LAYERS physics mesh interface fv base solver app)
+set(GYRE_USES_physics)
+set(GYRE_USES_mesh)
+set(GYRE_USES_interface mesh)
+set(GYRE_USES_fv interface mesh)
+set(GYRE_USES_base fv)
+set(GYRE_USES_solver base fv mesh physics)
+set(GYRE_USES_app base physics solver)
+
+foreach(layer ${GYRE_LAYERS})
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/source/${layer}/*.cc)
+  add_library(gyre_${layer} STATIC ${sources})
+  target_include_directories(gyre_${layer} PUBLIC ${CMAKE_SOURCE_DIR}/include)
+  set(uses)
+  foreach(used ${GYRE_USES_${layer}})
+    list(APPEND uses gyre_${used})
+  endforeach()
+  # The plain signature, as deal_ii_setup_target uses it on the same target
+  # (CMake refuses a mix); for a library it is transitive, like PUBLIC.
+  target_link_libraries(gyre_${layer} ${uses})
+  deal_ii_setup_target(gyre_${layer})
+endforeach()
+
+# All of Gyre, for the tests and benchmarks.
+add_library(gyre_lib INTERFACE)
+target_link_libraries(gyre_lib INTERFACE gyre_app)
 
 add_executable(gyre source/main.cc)
-target_link_libraries(gyre gyre_lib)
+target_link_libraries(gyre gyre_app)
 deal_ii_setup_target(gyre)
 
 enable_testing()
