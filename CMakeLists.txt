@@ -25,7 +25,10 @@ endif()
 
 # The layers, each a static library of its folder (include/gyre/<layer>,
 # source/<layer>), from the bottom up, with the layers each one uses
-# directly. This is the one place the graph is written.
+# directly. This is the one place the graph is written: the libraries are
+# linked from it and the test unit.layering checks every #include against
+# it (a layer may include itself and what it reaches through these arrows).
+# doc/developer/architecture.md draws it.
 set(GYRE_LAYERS physics mesh interface fv base solver app)
 set(GYRE_USES_physics)
 set(GYRE_USES_mesh)
@@ -34,7 +37,10 @@ set(GYRE_USES_fv interface mesh)
 set(GYRE_USES_base fv)
 set(GYRE_USES_solver base fv mesh physics)
 set(GYRE_USES_app base physics solver)
+# The gyre executable (source/main.cc).
+set(GYRE_USES_main app)
 
+set(GYRE_LAYER_GRAPH)
 foreach(layer ${GYRE_LAYERS})
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/source/${layer}/*.cc)
   add_library(gyre_${layer} STATIC ${sources})
@@ -47,7 +53,11 @@ foreach(layer ${GYRE_LAYERS})
   # (CMake refuses a mix); for a library it is transitive, like PUBLIC.
   target_link_libraries(gyre_${layer} ${uses})
   deal_ii_setup_target(gyre_${layer})
+  string(REPLACE ";" "," uses "${GYRE_USES_${layer}}")
+  list(APPEND GYRE_LAYER_GRAPH "${layer}:${uses}")
 endforeach()
+string(REPLACE ";" "," uses "${GYRE_USES_main}")
+list(APPEND GYRE_LAYER_GRAPH "main:${uses}")
 
 # All of Gyre, for the tests and benchmarks.
 add_library(gyre_lib INTERFACE)

@@ -40,6 +40,14 @@ add_test(NAME unit.couette COMMAND unit_tests --gtest_filter=${FILTER_COUETTE})
 add_test(NAME unit.every_case_has_an_entry
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_every_case_runs.sh $<TARGET_FILE:unit_tests>
   "${FILTER_GEOMETRY}:${FILTER_CLOSURES}:${FILTER_AGITATION}:${FILTER_TWO_FLUID}:${FILTER_TRANSPORT}:${FILTER_COUETTE}")
+# The layers: every #include of a Gyre header follows the graph that
+# CMakeLists.txt links the libraries from (GYRE_USES_*). A static library
+# links even with a back-arrow, and the headers are templates, so only this
+# check sees one.
+find_program(PYTHON3_EXECUTABLE NAMES python3 HINTS /usr/bin REQUIRED)
+add_test(NAME unit.layering
+  COMMAND ${PYTHON3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_layering.py ${CMAKE_SOURCE_DIR}
+  ${GYRE_LAYER_GRAPH})
 # The same invariants with the mesh split over two ranks.
 add_test(NAME mpi2.unit
   COMMAND ${MPIEXEC_EXECUTABLE} -np 2 $<TARGET_FILE:unit_tests>
