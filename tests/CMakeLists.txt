@@ -163,6 +163,13 @@ add_test(NAME run.progress_lines_two_fluid
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/progress_lines.sh $<TARGET_FILE:gyre>
   ${CMAKE_CURRENT_SOURCE_DIR}/prm/mpi-two-fluid.prm)
 
+# The flow case reads what of subsection Two-fluid applies to one phase:
+# with Preconditioner reuse = 1 every one of 6 steps builds its AMG (3
+# builds at the default 10).
+add_test(NAME run.flow_reads_preconditioner_reuse
+  COMMAND bash -c "$<TARGET_FILE:gyre> --set 'Two-fluid/Preconditioner reuse=1' --set 'Time/Maximum steps=6' --set Output/Directory=reuse ${CMAKE_CURRENT_SOURCE_DIR}/prm/mpi-couette.prm | grep -q ', 6 AMG builds;'")
+set_tests_properties(run.flow_reads_preconditioner_reuse PROPERTIES ENVIRONMENT "${MPI_ENV}")
+
 # A settled bed runs on: 30 s of the closed drum without a solver failure.
 add_test(NAME run.settled_bed_runs_on
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/settled_bed_runs_on.sh $<TARGET_FILE:gyre>

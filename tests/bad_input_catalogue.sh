@@ -121,6 +121,8 @@ new set-unknown-subsection; expect "--set 'Nope/CFL=1': there is no subsection '
 new set-unknown-nested;    expect "there is no subsection 'Nope' in subsection 'Time'" -- "$gyre" --set "Time/Nope/CFL=1" "$SCALAR"
 new set-unknown-key;       expect "--set 'Time/Nope=1'.*Nope" -- "$gyre" --set "Time/Nope=1" "$SCALAR"
 new set-bad-value;         expect "End time=soon.*does not match" -- "$gyre" --set "Time/End time=soon" "$SCALAR"
+new flow-gravity;          expect "Two-fluid/Gravity does not apply to Case = incompressible-flow" -- "$gyre" "${O[@]}" --set "Two-fluid/Gravity=0,-9.81,0" "$prm/mpi-couette.prm"
+new flow-particle-force;   expect "Two-fluid/Particle pressure force does not apply to Case = incompressible-flow" -- "$gyre" "${O[@]}" --set "Two-fluid/Particle pressure force=whole" "$prm/mpi-couette.prm"
 new restart-scalar;        expect "rotating-scalar case has no checkpoints" -- "$gyre" "${O[@]}" --restart "$SCALAR"
 
 # ---- the parameter file itself

@@ -52,7 +52,9 @@ namespace gyre
           FlowParameters fp;
           mp.parse(prm);
           fp.parse(prm);
-          IncompressibleFlowProblem<dim> problem(mp, fp, comm);
+          GasAloneSettings settings;
+          settings.parse(prm);
+          IncompressibleFlowProblem<dim> problem(mp, fp, comm, settings);
           problem.run(&prm);
           return 0;
         }
@@ -79,6 +81,8 @@ namespace gyre
       FlowParameters fp;
       mp.parse(prm);
       fp.parse(prm);
+      GasAloneSettings settings;
+      settings.parse(prm);
       const bool         exact = fp.exact_solution != "none";
       std::ostringstream table;
       table << std::setw(6) << "level" << std::setw(10) << "cells" << std::setw(8) << "steps"
@@ -91,7 +95,7 @@ namespace gyre
           FlowParameters f = fp;
           m.refinements += k;
           f.output_directory = fp.output_directory + "/level-" + std::to_string(m.refinements);
-          IncompressibleFlowProblem<dim> problem(m, f, comm);
+          IncompressibleFlowProblem<dim> problem(m, f, comm, settings);
           runs.push_back(problem.run(&prm));
         }
       for (const auto &[id, torque] : runs[0].torque)

@@ -1,5 +1,8 @@
 #include <gyre/solver/incompressible_flow.h>
 
+#include <algorithm>
+#include <vector>
+
 namespace gyre
 {
   namespace
@@ -9,21 +12,45 @@ namespace gyre
     /// rotor cell, and backward Euler would leave an O(ω Δt) error in its
     /// steady state).
     TwoFluidParameters
-    gas_alone(const FlowParameters &p)
+    gas_alone(const FlowParameters &p, const GasAloneSettings &s)
     {
       TwoFluidParameters t;
-      t.gas            = p;
-      t.with_particles = false;
-      t.bdf2           = true;
+      t.gas                  = p;
+      t.with_particles       = false;
+      t.bdf2                 = s.bdf2;
+      t.preconditioner_reuse = s.preconditioner_reuse;
+      t.momentum_ilu_fill    = s.momentum_ilu_fill;
       return t;
     }
   } // namespace
 
+  void
+  GasAloneSettings::parse(ParameterHandler &prm)
+  {
+    prm.enter_subsection("Two-fluid");
+    preconditioner_reuse = prm.get_integer("Preconditioner reuse");
+    momentum_ilu_fill    = prm.get_integer("Momentum ILU fill");
+    bdf2                 = prm.get("Momentum time scheme") == "bdf2";
+    const std::vector<double> g =
+      Utilities::string_to_double(Utilities::split_string_list(prm.get("Gravity")));
+    const bool no_gravity = std::all_of(g.begin(), g.end(), [](double x) { return x == 0; });
+    const std::string force = prm.get("Particle pressure force");
+    prm.leave_subsection();
+    AssertThrow(no_gravity,
+                ExcMessage("Two-fluid/Gravity does not apply to Case = incompressible-flow: one "
+                           "phase of constant density, on which gravity only adds a hydrostatic "
+                           "pressure; set it to 0, 0, 0 or use Case = two-fluid"));
+    AssertThrow(force == "alpha-part",
+                ExcMessage("Two-fluid/Particle pressure force does not apply to Case = "
+                           "incompressible-flow, which has no particles"));
+  }
+
   template <int dim>
-  IncompressibleFlowProblem<dim>::IncompressibleFlowProblem(const MeshParameters &mp,
-                                                            const FlowParameters &p,
-                                                            const MPI_Comm        comm)
-    : problem(mp, gas_alone(p), comm)
+  IncompressibleFlowProblem<dim>::IncompressibleFlowProblem(const MeshParameters   &mp,
+                                                            const FlowParameters   &p,
+                                                            const MPI_Comm          comm,
+                                                            const GasAloneSettings &s)
+    : problem(mp, gas_alone(p, s), comm)
   {}
 
   template <int dim>

@@ -15,13 +15,31 @@
 
 namespace gyre
 {
+  /**
+   * What of subsection Two-fluid applies to one phase alone: the
+   * preconditioner reuse, the momentum ILU fill and the momentum time
+   * scheme are read; Gravity and Particle pressure force do not apply (one
+   * phase of constant density: gravity would only add a hydrostatic
+   * pressure) and are refused unless left at their defaults.
+   */
+  struct GasAloneSettings
+  {
+    unsigned int preconditioner_reuse = 10;
+    unsigned int momentum_ilu_fill    = 1;
+    bool         bdf2                 = true;
+
+    void
+    parse(ParameterHandler &prm);
+  };
+
   template <int dim>
   class IncompressibleFlowProblem
   {
   public:
-    IncompressibleFlowProblem(const MeshParameters &mesh_parameters,
-                              const FlowParameters &parameters,
-                              const MPI_Comm        comm);
+    IncompressibleFlowProblem(const MeshParameters   &mesh_parameters,
+                              const FlowParameters   &parameters,
+                              const MPI_Comm          comm,
+                              const GasAloneSettings &settings = {});
 
     FlowSummary
     run(const ParameterHandler *echo = nullptr);
