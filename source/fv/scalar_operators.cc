@@ -273,7 +273,7 @@ namespace gyre
       const unsigned int    l = face.cell[0], r = face.cell[1];
       const Tensor<1, dim> &S = face.area_vector;
       const Tensor<1, dim>  d = space.centroid[r] - space.centroid[l];
-      const double          alpha = S.norm_square() / (S * d);
+      const double          alpha = two_point_coefficient(S, d);
       // Over-relaxed split S = alpha d + k: the k part is the correction.
       const Tensor<1, dim> k     = S - alpha * d;
       double               gradient_flux = 0.5 * (gradient[l] + gradient[r]) * k;
@@ -476,7 +476,7 @@ namespace gyre
       if (kappa != 0)
         {
           const Tensor<1, dim> d = space.centroid[r] - space.centroid[l];
-          alpha = kappa * face.area_vector.norm_square() / (face.area_vector * d);
+          alpha = kappa * two_point_coefficient(face.area_vector, d);
         }
       const double cl = std::max(F, 0.) + alpha, cr = std::min(F, 0.) - alpha;
       const auto  &at = face_position[face_index++];

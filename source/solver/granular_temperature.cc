@@ -1,6 +1,7 @@
 #include <deal.II/lac/trilinos_precondition.h>
 #include <deal.II/lac/trilinos_solver.h>
 
+#include <gyre/fv/bdf.h>
 #include <gyre/fv/linear_solve.h>
 #include <gyre/solver/granular_temperature.h>
 
@@ -144,7 +145,7 @@ namespace gyre
           const double       F = phi[f];
           const double       m = F * (F >= 0 ? mass[l] : mass[r]);
           const Tensor<1, dim> d = space.centroid[r] - space.centroid[l];
-          const double alpha = face.area_vector.norm_square() / (face.area_vector * d);
+          const double alpha = two_point_coefficient(face.area_vector, d);
           const double kl = diffusivity[l], kr = diffusivity[r];
           const double D  = (kl + kr > 0 ? 2 * kl * kr / (kl + kr) : 0.) * alpha;
           // Cell l: inflow when m < 0, from r. Cell r: inflow when m > 0.
@@ -196,8 +197,8 @@ namespace gyre
       velocity_operators[d].compute_gradients((*state.velocity)[d], false);
 
     auto run = [&](const bool bdf2) {
-      const double r  = bdf2 ? dt / previous_dt : 0.;
-      const double a0 = (1 + 2 * r) / (1 + r), a1 = -(1 + r), a2 = r * r / (1 + r);
+      const BdfCoefficients bdf = bdf2_coefficients(bdf2 ? dt / previous_dt : 0.);
+      const double          a0 = bdf.a0, a1 = bdf.a1, a2 = bdf.a2;
       DistributedVector iterate(q2p), next(space.get_partitioner());
       bool              positive = true;
       report.picard_iterations = 0;

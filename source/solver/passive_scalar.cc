@@ -181,8 +181,9 @@ namespace gyre
           for (const auto &f : *faces)
             {
               const double alpha =
-                parameters.diffusivity * f.area_vector.norm_square() /
-                (f.area_vector * (space.centroid[f.cell[1]] - space.centroid[f.cell[0]]));
+                parameters.diffusivity *
+                two_point_coefficient(f.area_vector,
+                                      space.centroid[f.cell[1]] - space.centroid[f.cell[0]]);
               for (const unsigned int c : f.cell)
                 if (c < space.n_owned())
                   d[c] += alpha;

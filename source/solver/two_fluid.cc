@@ -8,6 +8,7 @@
 #include <gyre/base/interruption.h>
 #include <gyre/base/run_directory.h>
 #include <gyre/base/timed_run.h>
+#include <gyre/fv/bdf.h>
 #include <gyre/fv/linear_solve.h>
 #include <gyre/solver/run_schedule.h>
 #include <gyre/solver/two_fluid.h>
@@ -33,12 +34,12 @@ namespace gyre
     /// and drag, so that its equation stays regular where it is absent.
     constexpr double alpha_floor = 1e-8;
 
-    /// |S|²/(S·d): the two-point coefficient of a face between x_l and x_r.
+    /// The two-point coefficient of a face between x_l and x_r.
     template <int dim>
     double
     two_point(const FvFace<dim> &face, const Point<dim> &xl, const Point<dim> &xr)
     {
-      return face.area_vector.norm_square() / (face.area_vector * (xr - xl));
+      return two_point_coefficient(face.area_vector, xr - xl);
     }
 
     /// v minimising Σ_f (v·S_f − ψ_f)²/|S_f| over a cell's faces (M v = b)
@@ -477,8 +478,8 @@ namespace gyre
     // frame but turns in a rotor cell, where backward Euler would put an
     // O(ω Δt) tangential error on its centripetal acceleration.
     const double ratio = parameters.bdf2 && previous_dt > 0 ? dt / previous_dt : 0.;
-    const double a0 = (1 + 2 * ratio) / (1 + ratio), a1 = -(1 + ratio),
-                 a2 = ratio * ratio / (1 + ratio);
+    const BdfCoefficients bdf = bdf2_coefficients(ratio);
+    const double          a0 = bdf.a0, a1 = bdf.a1, a2 = bdf.a2;
     const unsigned int n_owned = space.n_owned(), n_local = space.n_local();
     const unsigned int other   = 1 - k;
     std::vector<double> alpha(n_local), mu(n_local);
@@ -979,9 +980,8 @@ namespace gyre
           {
             const FvFace<dim> &face = space.mortar_faces[f];
             const unsigned int l = face.cell[0], r = face.cell[1];
-            const double       dl = (face.centroid - space.centroid[l]).norm();
-            const double       dr = (face.centroid - space.centroid[r]).norm();
-            const double       wl = dr / (dl + dr);
+            const double       wl =
+              interpolation_weight(face.centroid, space.centroid[l], space.centroid[r]);
             Tensor<1, dim>     u;
             for (const unsigned int c : {l, r})
               {
@@ -1118,9 +1118,8 @@ namespace gyre
         {
           const FvFace<dim> &face = faces[f];
           const unsigned int l = face.cell[0], r = face.cell[1];
-          const double dl = (face.centroid - space.centroid[l]).norm();
-          const double dr = (face.centroid - space.centroid[r]).norm();
-          const double wl = dr / (dl + dr);
+          const double wl =
+            interpolation_weight(face.centroid, space.centroid[l], space.centroid[r]);
           const double a  = two_point(face, space.centroid[l], space.centroid[r]);
           const Tensor<1, dim> kvec =
             face.area_vector - a * (space.centroid[r] - space.centroid[l]);
@@ -1592,9 +1591,8 @@ namespace gyre
         };
         auto face_velocity = [&](const FvFace<dim> &face) {
           const unsigned int l = face.cell[0], r = face.cell[1];
-          const double dl = (face.centroid - space.centroid[l]).norm();
-          const double dr = (face.centroid - space.centroid[r]).norm();
-          const double wl = dr / (dl + dr);
+          const double wl =
+            interpolation_weight(face.centroid, space.centroid[l], space.centroid[r]);
           Tensor<1, dim> u;
           for (unsigned int d = 0; d < dim; ++d)
             u[d] = wl * base(d, l) + (1 - wl) * base(d, r);
@@ -1718,7 +1716,7 @@ namespace gyre
           continue;
         const unsigned int   i = face.cell[0];
         const Tensor<1, dim> d = face.centroid - space.centroid[i];
-        const double alpha = mu * face.area_vector.norm_square() / (face.area_vector * d);
+        const double alpha = mu * two_point_coefficient(face.area_vector, d);
         // Rigid rotation carries no stress, so the traction is that of the
         // velocity relative to the wall's rigid rotation, which vanishes on
         // the wall: take that rotation at the cell's centroid.

@@ -43,6 +43,28 @@ namespace gyre
     bool on_rotor = false;
   };
 
+  /// The two-point coefficient |S|²/(S·d) of a face with area vector S,
+  /// d the vector between the two points whose values it couples (the
+  /// centroids of its cells; a cell's and the face's on a boundary). The
+  /// diffusive flux is κ × it × (u_r − u_l), exact for the part of S
+  /// along d (over-relaxed split S = coefficient d + k).
+  template <int dim>
+  inline double
+  two_point_coefficient(const Tensor<1, dim> &S, const Tensor<1, dim> &d)
+  {
+    return S.norm_square() / (S * d);
+  }
+
+  /// The weight of the value at x_l in the linear interpolation to a face
+  /// centroid between x_l and x_r, by distances: d_r/(d_l + d_r).
+  template <int dim>
+  inline double
+  interpolation_weight(const Point<dim> &face_centroid, const Point<dim> &xl, const Point<dim> &xr)
+  {
+    const double dl = (face_centroid - xl).norm(), dr = (face_centroid - xr).norm();
+    return dr / (dl + dr);
+  }
+
   /**
    * The unknowns are cell averages, one per active cell of each part, i.e.
    * the degrees of freedom of an FE_DGQ(0) space on each triangulation.
