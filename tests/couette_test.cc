@@ -37,7 +37,7 @@ namespace
   couette(const std::string &method, const double cfl, const bool outer_turns = false)
   {
     FlowParameters p;
-    p.method             = method;
+    p.method             = rotation_method_from_name(method);
     p.rotor_omega        = "1";
     p.viscosity          = 1e-3;
     p.density            = 1.2;

@@ -26,6 +26,23 @@ namespace gyre
 
   } // namespace
 
+  std::string
+  name_of(const RotationMethod method)
+  {
+    return method == RotationMethod::rotor_stator ? "rotor-stator" : "sliding-wall";
+  }
+
+  RotationMethod
+  rotation_method_from_name(const std::string &name)
+  {
+    if (name == "rotor-stator")
+      return RotationMethod::rotor_stator;
+    AssertThrow(name == "sliding-wall",
+                ExcMessage("unknown Flow/Rotation method '" + name +
+                           "': use rotor-stator or sliding-wall"));
+    return RotationMethod::sliding_wall;
+  }
+
   void
   FlowParameters::declare(ParameterHandler &prm)
   {
@@ -118,7 +135,7 @@ namespace gyre
   {
     RunParameters::parse(prm);
     prm.enter_subsection("Flow");
-    method         = prm.get("Rotation method");
+    method         = rotation_method_from_name(prm.get("Rotation method"));
     density        = prm.get_double("Density");
     viscosity      = prm.get_double("Viscosity");
     reconstruction = prm.get("Reconstruction");

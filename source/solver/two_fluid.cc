@@ -192,7 +192,7 @@ namespace gyre
     , operators(space)
     , motion(p.gas.rotor_omega)
     , walls(p.gas.boundaries, p.gas.wall_velocities, p.gas.wall_angular_velocities,
-            p.gas.method == "rotor-stator", motion)
+            p.gas.method == RotationMethod::rotor_stator, motion)
     , drag(p.particles.make_drag())
     , g0(p.particles.make_radial_distribution())
     , friction(p.particles.make_friction())
@@ -1102,7 +1102,7 @@ namespace gyre
               carried_gas[i] = RotorMotion::rotate<dim>(carried_gas[i], step_rotation);
           }
       }
-    const bool moving_mortar = with_memory && parameters.gas.method == "rotor-stator";
+    const bool moving_mortar = with_memory && parameters.gas.method == RotationMethod::rotor_stator;
     // The pressure coefficient of the flux's implicit compact part.
     auto implicit_coefficient = [&](const int kind, const unsigned int l, const unsigned int r,
                                     const unsigned int k) {
@@ -2171,7 +2171,7 @@ namespace gyre
     if (archive.restoring())
       {
         motion.restore(time, angle);
-        if (parameters.gas.method == "rotor-stator")
+        if (parameters.gas.method == RotationMethod::rotor_stator)
           space.set_rotor_angle(angle);
       }
     double mortar = space.mortar_faces.size();
@@ -2326,7 +2326,7 @@ namespace gyre
     const double                                     angle)
   {
     setup_system();
-    if (parameters.gas.method == "rotor-stator")
+    if (parameters.gas.method == RotationMethod::rotor_stator)
       space.set_rotor_angle(angle);
     for (unsigned int i = 0; i < space.n_local(); ++i)
       {
@@ -2448,11 +2448,11 @@ namespace gyre
         pvd.resume(parameters.gas.output_directory + "/solution.pvd", t);
       });
     if (particles)
-      pcout << "Gyre two-fluid (" << parameters.gas.method << "), " << dim
+      pcout << "Gyre two-fluid (" << name_of(parameters.gas.method) << "), " << dim
             << "D: " << space.n_global() << " cells, " << Utilities::MPI::n_mpi_processes(comm)
             << " rank(s)\n";
     else
-      pcout << "Gyre incompressible flow (" << parameters.gas.method << "), " << dim
+      pcout << "Gyre incompressible flow (" << name_of(parameters.gas.method) << "), " << dim
             << "D: " << mesh.stator.n_global_active_cells() << " stator + "
             << mesh.rotor.n_global_active_cells() << " rotor cells, "
             << Utilities::MPI::n_mpi_processes(comm) << " rank(s)\n";
@@ -2549,7 +2549,7 @@ namespace gyre
         const double dt      = choose_time_step(t, binding);
         AssertThrow(dt > 0 && std::isfinite(dt),
                     ExcMessage("no positive time step at t = " + std::to_string(t) + " s"));
-        if (parameters.gas.method == "rotor-stator")
+        if (parameters.gas.method == RotationMethod::rotor_stator)
           max_rotation_ratio =
             std::max(max_rotation_ratio, motion.max_abs_omega(t, t + dt) * space.interface_radius() *
                                            dt / space.min_interface_tangential_size());
@@ -2569,7 +2569,7 @@ namespace gyre
           TimerOutput::Scope scope(timer, "rotation + interface rebuild");
           const double theta_old = motion.angle();
           const double theta     = motion.advance_to(t + dt);
-          if (parameters.gas.method == "rotor-stator")
+          if (parameters.gas.method == RotationMethod::rotor_stator)
             {
               space.set_rotor_angle(theta);
               step_rotation = theta - theta_old;

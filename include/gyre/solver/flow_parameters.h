@@ -19,10 +19,25 @@ namespace gyre
 {
   using namespace dealii;
 
+  /// How the rotor's rotation enters the flow (Flow/Rotation method).
+  enum class RotationMethod
+  {
+    rotor_stator, ///< the rotor mesh turns; mortar faces couple it
+    sliding_wall  ///< no mesh moves; moving walls have ω e_z × x
+  };
+
+  /// The parameter's name of a method ("rotor-stator", "sliding-wall").
+  std::string
+  name_of(RotationMethod method);
+
+  /// The method of a name; an unknown name is an error naming it.
+  RotationMethod
+  rotation_method_from_name(const std::string &name);
+
   /// Parameters of subsection Flow, on top of the run control.
   struct FlowParameters : RunParameters
   {
-    std::string                                  method    = "rotor-stator";
+    RotationMethod                               method    = RotationMethod::rotor_stator;
     double                                       density   = 1.2;
     double                                       viscosity = 1.85e-5;
     std::map<types::boundary_id, FlowBoundary>   boundaries;
