@@ -163,6 +163,8 @@ namespace gyre
     auto        take     = [&](void *target, const std::uint64_t n) {
       if (n > size - position)
         throw corrupted("inconsistent (a count exceeds the file)");
+      if (n == 0) // an empty array: its data() may be null, which memcpy may not take
+        return;
       std::memcpy(target, payload + position, n);
       position += n;
     };
