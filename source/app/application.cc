@@ -26,6 +26,20 @@ namespace gyre
 {
   namespace
   {
+    /// The parameters of the incompressible-flow case, parsed.
+    struct FlowCase
+    {
+      MeshParameters   mesh;
+      FlowParameters   flow;
+      GasAloneSettings settings;
+
+      explicit FlowCase(ParameterHandler &prm)
+      {
+        mesh.parse(prm);
+        flow.parse(prm);
+        settings.parse(prm);
+      }
+    };
 
     template <int dim>
     int
@@ -48,13 +62,8 @@ namespace gyre
         }
       if (prm.get("Case") == "incompressible-flow")
         {
-          MeshParameters mp;
-          FlowParameters fp;
-          mp.parse(prm);
-          fp.parse(prm);
-          GasAloneSettings settings;
-          settings.parse(prm);
-          IncompressibleFlowProblem<dim> problem(mp, fp, comm, settings);
+          const FlowCase                 c(prm);
+          IncompressibleFlowProblem<dim> problem(c.mesh, c.flow, comm, c.settings);
           problem.run(&prm);
           return 0;
         }
@@ -77,13 +86,10 @@ namespace gyre
     int
     run_flow_convergence(ParameterHandler &prm, const unsigned int n_levels, const MPI_Comm comm)
     {
-      MeshParameters mp;
-      FlowParameters fp;
-      mp.parse(prm);
-      fp.parse(prm);
-      GasAloneSettings settings;
-      settings.parse(prm);
-      const bool         exact = fp.exact_solution != "none";
+      const FlowCase        c(prm);
+      const MeshParameters &mp    = c.mesh;
+      const FlowParameters &fp    = c.flow;
+      const bool            exact = fp.exact_solution != "none";
       std::ostringstream table;
       table << std::setw(6) << "level" << std::setw(10) << "cells" << std::setw(8) << "steps"
             << std::setw(13) << "mean dt" << std::setw(18)
@@ -95,7 +101,7 @@ namespace gyre
           FlowParameters f = fp;
           m.refinements += k;
           f.output_directory = fp.output_directory + "/level-" + std::to_string(m.refinements);
-          IncompressibleFlowProblem<dim> problem(m, f, comm, settings);
+          IncompressibleFlowProblem<dim> problem(m, f, comm, c.settings);
           runs.push_back(problem.run(&prm));
         }
       for (const auto &[id, torque] : runs[0].torque)

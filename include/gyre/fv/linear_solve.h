@@ -72,6 +72,27 @@ namespace gyre
                         std::to_string(e.last_step) + " iterations (target " +
                         to_string_g(control.tolerance()) + ")");
     };
+    // One more try with GMRES from the same start, after the first solver's
+    // failure `first`.
+    auto retry_with_gmres = [&](const std::string &first) {
+      load(x, solution);
+      try
+        {
+          TrilinosWrappers::SolverGMRES gmres(control);
+          gmres.solve(matrix, x, b, preconditioner);
+        }
+      catch (const SolverControl::NoConvergence &e)
+        {
+          AssertThrow(false, no_convergence(e));
+        }
+      catch (const dealii::ExceptionBase &e)
+        {
+          AssertThrow(false,
+                      ExcMessage("the " + what + " solve failed at t = " + std::to_string(t) +
+                                 " s: " + first + ", then with GMRES " + e.get_exc_name()));
+        }
+    };
+    constexpr bool is_gmres = std::is_same<Solver, TrilinosWrappers::SolverGMRES>::value;
     try
       {
         Solver solver(control);
@@ -85,20 +106,11 @@ namespace gyre
         // it anew on this matrix, and the solve starts again from the same
         // start, with GMRES, which does not stagnate as BiCGStab can.
         // Without `rebuild`, a solver other than GMRES still gets GMRES.
-        if (!rebuild && std::is_same<Solver, TrilinosWrappers::SolverGMRES>::value)
+        if (!rebuild && is_gmres)
           AssertThrow(false, no_convergence(e));
         if (rebuild)
           rebuild();
-        load(x, solution);
-        try
-          {
-            TrilinosWrappers::SolverGMRES gmres(control);
-            gmres.solve(matrix, x, b, preconditioner);
-          }
-        catch (const SolverControl::NoConvergence &e2)
-          {
-            AssertThrow(false, no_convergence(e2));
-          }
+        retry_with_gmres("no convergence");
       }
     catch (const dealii::ExceptionBase &e)
       {
@@ -108,27 +120,10 @@ namespace gyre
         // (seen at the first q2p solve of a drum whose interface faces
         // match one to one); GMRES cannot, so it is tried once from the
         // same start before giving up.
-        const std::string first = e.get_exc_name();
-        if (std::is_same<Solver, TrilinosWrappers::SolverGMRES>::value)
-          AssertThrow(false,
-                      ExcMessage("the " + what + " solve failed at t = " + std::to_string(t) +
-                                 " s: " + first));
-        load(x, solution);
-        try
-          {
-            TrilinosWrappers::SolverGMRES gmres(control);
-            gmres.solve(matrix, x, b, preconditioner);
-          }
-        catch (const SolverControl::NoConvergence &e)
-          {
-            AssertThrow(false, no_convergence(e));
-          }
-        catch (const dealii::ExceptionBase &e2)
-          {
-            AssertThrow(false,
-                        ExcMessage("the " + what + " solve failed at t = " + std::to_string(t) +
-                                   " s: " + first + ", then with GMRES " + e2.get_exc_name()));
-          }
+        AssertThrow(!is_gmres,
+                    ExcMessage("the " + what + " solve failed at t = " + std::to_string(t) +
+                               " s: " + e.get_exc_name()));
+        retry_with_gmres(e.get_exc_name());
       }
     for (unsigned int i = 0; i < part.locally_owned_size(); ++i)
       solution.local_element(i) = x[part.local_to_global(i)];
