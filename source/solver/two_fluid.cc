@@ -141,6 +141,15 @@ namespace gyre
                       "because with whole the V4 bed is packed 0.009 beyond its static "
                       "balance by its hot impact and still creeps at 9e-4 m/s at 3 s, "
                       "see doc/verification/v4-two-fluid.md).");
+    prm.declare_entry("Diverging speed factor",
+                      "50",
+                      Patterns::Double(0),
+                      "A two-fluid run stops as diverging, saying which field, where "
+                      "and when, as soon as a speed of either phase or √q2p exceeds this "
+                      "many times the run's speed scale max(ω R, √(|g| L)) (R the outer "
+                      "radius, L the size of the domain). The settling drum's beads fall "
+                      "at up to 1.4 m/s against a scale of 1.5 m/s; a runaway of q2p in "
+                      "nearly empty cells reached 137 m/s and more.");
     prm.declare_entry("Preconditioner reuse",
                       "10",
                       Patterns::Integer(1),
@@ -171,6 +180,7 @@ namespace gyre
     preconditioner_reuse = prm.get_integer("Preconditioner reuse");
     momentum_ilu_fill    = prm.get_integer("Momentum ILU fill");
     whole_particle_pressure = prm.get("Particle pressure force") == "whole";
+    diverging_speed_factor  = prm.get_double("Diverging speed factor");
     prm.leave_subsection();
     for (const auto &[id, type] : gas.boundaries)
       AssertThrow(type != FlowBoundary::outlet,
@@ -2279,6 +2289,20 @@ namespace gyre
       for (unsigned int i = 0; i < space.n_owned(); ++i)
         inverse_cell_size = std::max(inverse_cell_size, surface[i] / (2 * space.volume[i]));
       inverse_cell_size = Utilities::MPI::max(inverse_cell_size, comm);
+      Point<dim> lower, upper;
+      for (unsigned int d = 0; d < dim; ++d)
+        lower[d] = 1e300, upper[d] = -1e300;
+      for (unsigned int i = 0; i < space.n_owned(); ++i)
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            lower[d] = std::min(lower[d], space.centroid[i][d]);
+            upper[d] = std::max(upper[d], space.centroid[i][d]);
+          }
+      double extent = 0;
+      for (unsigned int d = 0; d < dim; ++d)
+        extent += std::pow(Utilities::MPI::max(upper[d], comm) + Utilities::MPI::max(-lower[d], comm),
+                           2);
+      domain_size = std::sqrt(extent);
     }
     for (const auto &face : space.boundary_faces)
       boundary_type(face.boundary_id);
@@ -2728,6 +2752,43 @@ namespace gyre
                          "the last good output is in " + parameters.gas.output_directory +
                            checkpoint_note());
               }
+            {
+              // A runaway (of q2p in nearly empty cells, say) is stopped
+              // where it shows, with the phase and the speeds.
+              double g2 = 0;
+              for (unsigned int d = 0; d < dim; ++d)
+                g2 += parameters.gravity[d] * parameters.gravity[d];
+              // The speeds the run is given: the rotor's and the walls'
+              // (ω R, translations), the fall across the domain √(|g| L),
+              // the initial agitation √q2p(0).
+              double scale = std::max({std::abs(motion.omega(t)) * mesh_parameters.outer_radius,
+                                       std::sqrt(std::sqrt(g2) * domain_size),
+                                       std::sqrt(1.5 * parameters.particles.initial_temperature)});
+              for (const auto &[id, w] : parameters.gas.wall_angular_velocities)
+                scale = std::max(scale, std::abs(w) * mesh_parameters.outer_radius);
+              for (const auto &[id, v] : parameters.gas.wall_velocities)
+                {
+                  double v2 = 0;
+                  for (const double c : v)
+                    v2 += c * c;
+                  scale = std::max(scale, std::sqrt(v2));
+                }
+              const double agitation = std::sqrt(std::max(qmax, 0.));
+              const double worst     = std::max({umax[0], umax[1], agitation});
+              if (scale > 0 && worst > parameters.diverging_speed_factor * scale)
+                {
+                  std::ostringstream what;
+                  what << "the two-fluid run diverges at step " << step << ", t = " << t
+                       << " s: " << (worst == umax[1] ? "|U_p|" : worst == umax[0] ? "|U_g|" : "√q2p")
+                       << " = " << worst << " m/s, over " << parameters.diverging_speed_factor
+                       << " times the run's speed scale " << scale
+                       << " m/s (largest |U_g| " << umax[0] << ", |U_p| " << umax[1]
+                       << ", √q2p " << agitation << " m/s; Two-fluid/Diverging speed factor); "
+                       << "the last good output is in " << parameters.gas.output_directory
+                       << checkpoint_note();
+                  AssertThrow(false, ExcMessage(what.str()));
+                }
+            }
             summary.max_speed        = std::max(umax[0], umax[1]);
             summary.max_packed_speed     = upacked[1];
             summary.max_packed_gas_speed = upacked[0];

@@ -84,6 +84,9 @@ namespace gyre
     /// Two-fluid/Particle pressure force = whole: the faces carry the whole
     /// ΔΠ (its q2p part too); alpha-part: ∂Π/∂α_p Δα_p alone.
     bool               whole_particle_pressure = false;
+    /// A two-fluid run stops as diverging when a speed of either phase, or
+    /// √q2p, exceeds this many times max(ω R, √(|g| L)), L the domain's size.
+    double             diverging_speed_factor = 50;
     /// false: the gas alone (volume fraction 1, no particle equations):
     /// the incompressible flow of Case = incompressible-flow, with its
     /// measures (FlowSummary) and outlets.
@@ -378,6 +381,8 @@ namespace gyre
     std::array<double, 2>               density;
     /// Largest Σ_f |S_f| / (2V) of a cell (the time step's gravity bound).
     double                              inverse_cell_size = 0;
+    /// The diagonal of the cell centroids' bounding box (all ranks).
+    double                              domain_size = 0;
 
     DistributedVector alpha_p, alpha_p_old, pressure, q2p, q2p_old;
     std::array<std::array<DistributedVector, dim>, 2> velocity; ///< U_k
