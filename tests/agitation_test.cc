@@ -158,10 +158,12 @@ TEST(Agitation, homogeneous_shear_balances_production_and_dissipation)
   build_composite_mesh(small_drum(), mesh);
   FiniteVolumeSpace<2> space(mesh, MPI_COMM_WORLD);
   space.setup();
-  ParticleParameters particles;
-  const double       gamma = 10; // 1/s
-  for (const double alpha : {0.44, 0.55})
+  const double gamma = 10; // 1/s
+  for (const bool anisotropic : {false, true})
+    for (const double alpha : {0.44, 0.55})
     {
+      ParticleParameters particles;
+      particles.kinetic_anisotropy = anisotropic;
       GranularTemperature<2> agitation(space, particles);
       agitation.reinit();
       Fields f;
@@ -178,7 +180,7 @@ TEST(Agitation, homogeneous_shear_balances_production_and_dissipation)
           gamma * space.mortar_faces[k].centroid[1] * space.mortar_faces[k].area_vector[0];
 
       auto balance = [&](const double q) {
-        const auto k = agitation.closures(alpha, q, 0.);
+        const auto k = agitation.closures(alpha, q, 0., gamma * gamma);
         return k.viscosity * gamma * gamma - k.dissipation;
       };
       double lo = 1e-12, hi = 10;
@@ -203,15 +205,72 @@ TEST(Agitation, homogeneous_shear_balances_production_and_dissipation)
       for (unsigned int i = 0; i < space.n_owned(); ++i)
         worst = std::max(worst, std::abs(f.q.local_element(i) / q_root - 1));
       worst = Utilities::MPI::max(worst, MPI_COMM_WORLD);
-      const auto k = agitation.closures(alpha, q_root, 0.);
+      const auto k = agitation.closures(alpha, q_root, 0., gamma * gamma);
       if (root())
-        std::cout << "alpha_p = " << alpha << ": Theta/(gamma d_p)^2 = "
+        std::cout << (anisotropic ? "anisotropic " : "") << "alpha_p = " << alpha
+                  << ": Theta/(gamma d_p)^2 = "
                   << 2. / 3. * q_root / std::pow(gamma * particles.diameter, 2)
                   << " (balance root), largest cell deviation " << worst
                   << "; kinetic-collisional shear/normal stress mu_p gamma / P_p = "
                   << k.viscosity * gamma / k.pressure << " (sin phi = "
-                  << std::sin(particles.friction_angle * numbers::PI / 180) << ")" << std::endl;
-      EXPECT_LE(worst, 1e-6) << "alpha_p = " << alpha;
+                  << std::sin(particles.friction_angle * numbers::PI / 180) << "), beta "
+                  << k.anisotropy << std::endl;
+      EXPECT_LE(worst, 1e-6) << "alpha_p = " << alpha << (anisotropic ? ", anisotropic" : "");
+    }
+}
+
+// Nearly absent particles (α_p = 1e-7) in a simple shear of 0.5/s with a
+// laminar gas's drag, τ_F = 60 s, as in the freeboard of a settled drum.
+// The isotropic ν_kin = q2p τ_F/3 makes the shear feed q2p at
+// τ_F γ²/3 − 2/τ_F ≈ 5/s: q2p grows about 150-fold in 1 s. With the
+// anisotropy factor the collisions (1/τ_c ~ 1e-5/s) restore almost no
+// cross-stream agitation, and the drag wins: q2p decays.
+TEST(Agitation, dilute_shear_cannot_feed_agitation_that_the_drag_removes)
+{
+  CompositeMesh<2> mesh(MPI_COMM_WORLD);
+  build_composite_mesh(small_drum(), mesh);
+  FiniteVolumeSpace<2> space(mesh, MPI_COMM_WORLD);
+  space.setup();
+  const double gamma = 0.5, q0 = 1e-3;
+  for (const bool anisotropic : {false, true})
+    {
+      ParticleParameters particles;
+      particles.kinetic_anisotropy = anisotropic;
+      GranularTemperature<2> agitation(space, particles);
+      agitation.reinit();
+      Fields f;
+      initialise(space, f, 1e-7, q0);
+      for (unsigned int i = 0; i < space.n_local(); ++i)
+        f.u[0].local_element(i) = gamma * space.centroid[i][1];
+      for (unsigned int k = 0; k < space.interior_faces.size(); ++k)
+        f.flux.interior[k] =
+          gamma * space.interior_faces[k].centroid[1] * space.interior_faces[k].area_vector[0];
+      for (unsigned int k = 0; k < space.mortar_faces.size(); ++k)
+        f.flux.mortar[k] =
+          gamma * space.mortar_faces[k].centroid[1] * space.mortar_faces[k].area_vector[0];
+      const std::vector<double> inverse_tau(space.n_local(), 1. / 60);
+      ParticleState<2>          state;
+      state.alpha            = &f.alpha;
+      state.velocity         = &f.u;
+      state.flux             = &f.flux;
+      state.inverse_tau_drag = &inverse_tau;
+      double previous_dt     = 0;
+      for (unsigned int step = 0; step < 100; ++step)
+        {
+          agitation.advance(state, 0.01, previous_dt, f.q, f.q_old);
+          previous_dt = 0.01;
+        }
+      double largest = 0;
+      for (unsigned int i = 0; i < space.n_owned(); ++i)
+        largest = std::max(largest, f.q.local_element(i));
+      largest = Utilities::MPI::max(largest, MPI_COMM_WORLD);
+      if (root())
+        std::cout << (anisotropic ? "anisotropic" : "isotropic")
+                  << " nu_kin: largest q2p(1 s)/q2p(0) = " << largest / q0 << std::endl;
+      if (anisotropic)
+        EXPECT_LT(largest, q0);
+      else
+        EXPECT_GT(largest, 50 * q0);
     }
 }
 

@@ -198,6 +198,43 @@ TEST(KineticTheory, simonin_closures_at_three_states)
     }
 }
 
+// The anisotropy factor β of ν_kin (Particles/Kinetic stress anisotropy):
+// the root in (0, 1] of β (β ν⁰ γ² + σ_c q/τ_c) = σ_c q/τ_c at three
+// states; 1 without shear; → 1 in a dense bed under a slow shear and → 0
+// where the particles are nearly absent.
+TEST(KineticTheory, anisotropy_factor_solves_the_cross_stream_balance)
+{
+  const double e = 0.9, rho = 2500, d = 3e-3, sigma = (1 + e) * (3 - e) / 5;
+  for (const auto &[a, q, inv_tf, gamma] :
+       {std::make_tuple(0.1, 0.015, 50., 30.), std::make_tuple(0.44, 1e-4, 0., 5.),
+        std::make_tuple(0.58, 2e-4, 1e3, 1.)})
+    {
+      const double g0    = std::pow(1 - a / 0.64, -1.6);
+      const auto   plain = simonin_kinetic_theory({a, rho, d, e, q, g0, inv_tf});
+      EXPECT_EQ(plain.anisotropy, 1.);
+      const auto sheared = simonin_kinetic_theory({a, rho, d, e, q, g0, inv_tf, gamma * gamma});
+      const double nu0 = plain.nu_kinetic, r = sigma * plain.inverse_tau_c;
+      const double beta = sheared.anisotropy;
+      // β solves the balance of the cross-stream agitation, and lies in (0, 1).
+      EXPECT_NEAR(beta * (beta * nu0 * gamma * gamma + r * q), r * q, 1e-12 * r * q);
+      EXPECT_GT(beta, 0.);
+      EXPECT_LT(beta, 1.);
+      EXPECT_NEAR(sheared.nu_kinetic, beta * nu0, 1e-12 * nu0);
+      // What does not depend on the kinetic stress stays as it was.
+      EXPECT_EQ(sheared.pressure, plain.pressure);
+      EXPECT_EQ(sheared.K_kinetic, plain.K_kinetic);
+      EXPECT_EQ(sheared.dissipation, plain.dissipation);
+    }
+  // A packed bed sheared slowly: the collisions keep the stress isotropic.
+  const double g0_dense = std::pow(1 - 0.55 / 0.64, -1.6);
+  EXPECT_GT(simonin_kinetic_theory({0.55, rho, d, e, 1e-3, g0_dense, 10., 1.}).anisotropy, 0.99);
+  // The freeboard of a settled drum (α_p 1e-9, τ_F 60 s, a shear of 5/s):
+  // the collisions restore almost none of it.
+  EXPECT_LT(simonin_kinetic_theory({1e-9, rho, d, e, 0.05, 1., 1. / 60, 25.}).anisotropy, 1e-3);
+  // No collisions at all: no shear production through ν_kin.
+  EXPECT_EQ(simonin_kinetic_theory({0., rho, d, e, 0.05, 1., 1. / 60, 25.}).nu_kinetic, 0.);
+}
+
 TEST(KineticTheory, haff_time_of_the_v3_case)
 {
   // V3: α_p 0.44, e_c 0.9, d_p 3 mm, Θ0 = 2 q2p/3 = 0.01: the dissipation

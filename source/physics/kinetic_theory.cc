@@ -21,7 +21,14 @@ namespace gyre
     // Written with 1/τ^F_gp, so that the limit without drag (1/τ^F → 0)
     // is the plain kinetic theory rather than 0/0.
     const double inv_tf = in.inverse_tau, inv_tc = out.inverse_tau_c;
-    out.nu_kinetic      = (1. / 3. * q * (1 + a * g0 * Phi_c)) / (inv_tf + sigma_c / 2 * inv_tc);
+    const double nu0    = (1. / 3. * q * (1 + a * g0 * Phi_c)) / (inv_tf + sigma_c / 2 * inv_tc);
+    // x = ν⁰ γ² τ_c/(σ_c q), written with 1/τ_c (→ 0 without collisions);
+    // β = 2/(1 + √(1 + 4x)) has no cancellation as x → 0.
+    const double restoring = sigma_c * inv_tc * q, producing = nu0 * in.shear_rate_squared;
+    out.anisotropy         = producing <= 0 ? 1. :
+                             restoring <= 0 ? 0. :
+                                              2. / (1 + std::sqrt(1 + 4 * producing / restoring));
+    out.nu_kinetic         = out.anisotropy * nu0;
     out.nu_collisional = 4. / 5. * a * g0 * (1 + e) * (out.nu_kinetic + d * std::sqrt(2 * q / (3 * pi)));
     out.viscosity      = a * in.rho_p * (out.nu_kinetic + out.nu_collisional);
     out.K_kinetic =

@@ -49,6 +49,17 @@ namespace gyre
                       "0",
                       Patterns::Double(),
                       "Uniform Θ0 = 2 q2p(0)/3 at t = 0 [m²/s²], not negative.");
+    prm.declare_entry("Kinetic stress anisotropy",
+                      "false",
+                      Patterns::Bool(),
+                      "false: Simonin's kinetic viscosity ν_kin, as in the reference paper "
+                      "(the kinetic stress taken as nearly isotropic). true: ν_kin times "
+                      "β = 2/(1 + √(1 + 4x)), x = ν_kin γ² τ_c/(σ_c q2p), the share of the "
+                      "anisotropy produced by the shear that the collisions restore "
+                      "(γ² = S_p:S_p/2). β → 1 where collisions dominate; β → 0 where the "
+                      "particles are nearly absent, where the isotropic ν_kin = q2p τ_F/3 "
+                      "lets any shear above √6/τ_F feed q2p without bound. "
+                      "doc/verification/v4-two-fluid.md has the derivation and its effect.");
     prm.declare_entry("Agitation iteration tolerance",
                       "1e-4",
                       Patterns::Double(0),
@@ -76,6 +87,7 @@ namespace gyre
     initial_alpha       = prm.get_double("Initial volume fraction");
     initial_temperature = prm.get_double("Initial granular temperature");
     agitation_tolerance = prm.get_double("Agitation iteration tolerance");
+    kinetic_anisotropy  = prm.get_bool("Kinetic stress anisotropy");
     prm.leave_subsection();
 
     auto check = [](const bool ok, const std::string &what) {

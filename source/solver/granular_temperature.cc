@@ -41,7 +41,8 @@ namespace gyre
   KineticTheoryOutputs
   GranularTemperature<dim>::closures(const double alpha_p,
                                      const double q2p,
-                                     const double inverse_tau_drag) const
+                                     const double inverse_tau_drag,
+                                     const double shear_rate_squared) const
   {
     KineticTheoryInputs in;
     in.alpha_p     = alpha_p;
@@ -51,6 +52,7 @@ namespace gyre
     in.q2p         = std::max(q2p, particles.agitation_floor);
     in.g0          = g0->evaluate(alpha_p).g0;
     in.inverse_tau = inverse_tau_drag;
+    in.shear_rate_squared = particles.kinetic_anisotropy ? shear_rate_squared : 0.;
     return simonin_kinetic_theory(in);
   }
 
@@ -85,10 +87,28 @@ namespace gyre
       return state.inverse_tau_drag && !state.inverse_tau_drag->empty() ?
                (*state.inverse_tau_drag)[i] : 0.;
     };
+    // The particles' strain S = ∇U + ∇Uᵀ − (2/3)(∇·U) I and ∇·U of the
+    // owned cells: the production, and the kinetic viscosity's anisotropy.
+    std::vector<double> strain(n_owned), divergence(n_owned);
+    for (unsigned int i = 0; i < n_owned; ++i)
+      {
+        Tensor<2, dim> grad_u;
+        for (unsigned int d = 0; d < dim; ++d)
+          grad_u[d] = velocity_operators[d].gradients()[i];
+        const double   div = trace(grad_u);
+        Tensor<2, dim> S   = grad_u + transpose(grad_u);
+        for (unsigned int d = 0; d < dim; ++d)
+          S[d][d] -= 2. / 3. * div;
+        strain[i]     = scalar_product(S, S);
+        divergence[i] = div;
+      }
     for (unsigned int i = 0; i < n_local; ++i)
       {
-        const double               a = (*state.alpha).local_element(i);
-        const KineticTheoryOutputs k = closures(a, q_iterate.local_element(i), inverse_tau(i));
+        const double a = (*state.alpha).local_element(i);
+        // Ghost cells serve the faces' conductivity alone, which the
+        // strain does not change.
+        const KineticTheoryOutputs k = closures(a, q_iterate.local_element(i), inverse_tau(i),
+                                                i < n_owned ? strain[i] / 2 : 0.);
         mass[i]        = a * rho;
         diffusivity[i] = a * rho * (k.K_kinetic + k.K_collisional);
         if (i < n_owned)
@@ -105,15 +125,7 @@ namespace gyre
         const KineticTheoryOutputs &k = owned_closures[i];
         const double V = space.volume[i];
 
-        // Velocity gradient of the particles.
-        Tensor<2, dim> grad_u;
-        for (unsigned int d = 0; d < dim; ++d)
-          grad_u[d] = velocity_operators[d].gradients()[i];
-        const double   div = trace(grad_u);
-        Tensor<2, dim> S   = grad_u + transpose(grad_u);
-        for (unsigned int d = 0; d < dim; ++d)
-          S[d][d] -= 2. / 3. * div;
-        const double SS = scalar_product(S, S);
+        const double div = divergence[i], SS = strain[i];
 
         // Positive sources on the right; every sink proportional to q2p
         // on the diagonal (P_p is linear in q2p).

@@ -354,8 +354,9 @@ namespace gyre
     // Δt ≤ 0.004 s, a third of its CFL step, and a packed bed could hold
     // any compaction; with it the frictional shear stress is at most
     // sin φ p_c (times √2 |S|/√(S:S)), the Coulomb bound.
+    // The kinetic viscosity's anisotropy factor sees the same S_p:S_p.
     std::vector<double> strain(space.n_local(), 0.);
-    if (parameters.particles.friction != "none")
+    if (parameters.particles.friction != "none" || parameters.particles.kinetic_anisotropy)
       {
         const auto                  u = turned_velocity(solid);
         std::vector<Tensor<2, dim>> grad(space.n_local());
@@ -400,6 +401,7 @@ namespace gyre
         kin.q2p         = q;
         kin.g0          = rd.g0;
         kin.inverse_tau = inverse_tau[i];
+        kin.shear_rate_squared = pp.kinetic_anisotropy ? strain[i] / 2 : 0.;
         const auto kt   = simonin_kinetic_theory(kin);
         FrictionInputs fin;
         fin.alpha_p     = a;

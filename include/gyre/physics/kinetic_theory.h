@@ -17,6 +17,10 @@ namespace gyre
     double q2p;         ///< particle agitation [m²/s²]
     double g0;          ///< radial distribution at contact
     double inverse_tau; ///< 1/τ^F_gp of the drag [1/s]
+    /// γ² = S:S/2 of the particles' strain S = ∇U + ∇Uᵀ − (2/3)(∇·U) I
+    /// (γ is the rate of a simple shear) [1/s²], for the kinetic
+    /// viscosity's anisotropy factor; 0 gives Simonin's ν_kin unchanged.
+    double shear_rate_squared = 0;
   };
 
   struct KineticTheoryOutputs
@@ -24,7 +28,22 @@ namespace gyre
     double pressure;        ///< P_p = (2/3) α_p ρ_p q2p [1 + 2 α_p g0 (1 + e_c)] [Pa]
     double bulk_viscosity;  ///< λ_p = (4/3) α_p² ρ_p d_p g0 (1 + e_c) √(2 q2p/(3π)) [Pa s]
     double inverse_tau_c;   ///< 1/τ_c = 4 g0 n_p d_p² √((2π/3) q2p), n_p = 6 α_p/(π d_p³)
-    double nu_kinetic;      ///< ν_kin [m²/s]
+    /// ν_kin = β ν⁰_kin [m²/s]: Simonin's ν⁰_kin = (q2p/3)(1 + α_p g0 Φ_c)
+    /// / (1/τ^F + σ_c/(2 τ_c)) times the anisotropy factor β.
+    double nu_kinetic;
+    /// β = 2/(1 + √(1 + 4x)), x = ν⁰_kin γ² τ_c/(σ_c q2p): the share of
+    /// the kinetic stress's anisotropy, produced by the shear, that the
+    /// collisions restore. Simonin's ν⁰_kin takes the kinetic stress as
+    /// nearly isotropic where the shear works on it; but the cross-stream
+    /// agitation R_22 that the shear turns into R_12 is refilled only by
+    /// collisions, at the rate σ_c/τ_c, while the drag damps every R_ij
+    /// alike. The balance of R_22 at constant anisotropy gives R_22 =
+    /// β (2/3) q2p with β (P + σ_c q2p/τ_c) = σ_c q2p/τ_c and the
+    /// production P = β ν⁰_kin γ²: the quadratic solved here. Dense (x →
+    /// 0): β → 1, Simonin's ν_kin. Without collisions (α_p → 0, τ_c → ∞):
+    /// β → 0, as the collisionless moment equations give: a shear cannot
+    /// sustain agitation that only the drag relaxes.
+    double anisotropy;
     double nu_collisional;  ///< ν_col [m²/s]
     double viscosity;       ///< μ_p = α_p ρ_p (ν_kin + ν_col) [Pa s]
     double K_kinetic;       ///< K_kin [m²/s]

@@ -43,6 +43,9 @@ namespace gyre
     /// The q2p step's Newton iterations stop when the last change is below
     /// this fraction of the step's change of q2p.
     double agitation_tolerance = 1e-4;
+    /// Whether ν_kin carries the anisotropy factor β of the kinetic
+    /// stress (KineticTheoryOutputs::anisotropy); false is Simonin's.
+    bool kinetic_anisotropy = false;
 
     static void
     declare(ParameterHandler &prm);

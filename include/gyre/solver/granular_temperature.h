@@ -95,7 +95,10 @@ namespace gyre
 
     /// The closures of one cell at (α_p, q2p).
     KineticTheoryOutputs
-    closures(const double alpha_p, const double q2p, const double inverse_tau_drag) const;
+    closures(const double alpha_p,
+             const double q2p,
+             const double inverse_tau_drag,
+             const double shear_rate_squared = 0) const;
 
     /**
      * Advance q2p (ghosted) over dt; q2p_old holds q^{n−1} on entry and
