@@ -1,0 +1,261 @@
+// TwoFluidProblem: the α_p transport with the implicit particle pressure
+// (the files and their instantiation: two_fluid.cc).
+
+#include <deal.II/base/utilities.h>
+#include <deal.II/lac/trilinos_precondition.h>
+#include <deal.II/lac/trilinos_solver.h>
+
+#include <gyre/fv/linear_solve.h>
+#include <gyre/solver/two_fluid.h>
+#include <gyre/solver/two_fluid_internal.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace gyre
+{
+  using two_fluid_internal::face_stiffness;
+  using two_fluid_internal::two_point;
+
+  template <int dim>
+  void
+  TwoFluidProblem<dim>::linearise_alpha(const DistributedVector &a, AlphaSystem &system) const
+  {
+    // The face flux at iterate m with its implicit part, F − D (α_r − α_l),
+    // D = π_p,f a_f s_f with the face's ∂Π/∂α_p (face_stiffness(): the
+    // secant of p_c, the mean tangent of P_p at fixed q2p). F carries the
+    // rest, convected by the upwind α^{n+1}; the implicit part is weighted
+    // by α^n of F's upwind cell. (Each cell's own tangent, D_r α_r − D_l α_l,
+    // would be Newton's exact derivative, but it puts (D_r − D_l) α into F,
+    // which is then convected as if it were a flux: the V4 box diverged in
+    // its second step.)
+    const bool whole = parameters.whole_particle_pressure;
+    for (unsigned int kind = 0; kind < 2; ++kind)
+      {
+        const auto &faces = kind == 0 ? space.interior_faces : space.mortar_faces;
+        for (auto *v : {&system.F[kind], &system.D[kind], &system.upwind[kind]})
+          v->resize(faces.size());
+        system.coupling[kind].resize(faces.size());
+        for (unsigned int f = 0; f < faces.size(); ++f)
+          {
+            const unsigned int l = faces[f].cell[0], r = faces[f].cell[1];
+            const double       al = a.local_element(l), ar = a.local_element(r);
+            const double       d =
+                system.pa[kind][f] * face_stiffness(ar - al, system.pc[l], system.pc[r],
+                                                    system.stiffness[l] - system.kinetic[l],
+                                                    system.stiffness[r] - system.kinetic[r],
+                                                    system.kinetic[l], system.kinetic[r]);
+            const double F = system.G[kind][f] -
+                             (whole ? system.pa[kind][f] * (system.pi[r] - system.pi[l]) : 0.) +
+                             d * (ar - al);
+            // Out of l: F⁺ α_l + F⁻ α_r − α_F D (α_r − α_l), α_F the α^n that
+            // carries F (its upwind cell; the mean where F = 0), so that a
+            // steady flux is α_upwind φ_p: zero mass flux through a face
+            // then means zero φ_p, and a bed at rest has face velocities at
+            // rest. (With the face mean α there, zero mass flux meant a
+            // velocity that moves nothing, 6e-4 m/s in the top row of the V4
+            // bed.) The matrix is an M-matrix (columns diagonally dominant
+            // by V/Δt): α_p stays non-negative.
+            const double af          = F > 0   ? alpha_p.local_element(l)
+                                       : F < 0 ? alpha_p.local_element(r)
+                                               : 0.5 * (alpha_p.local_element(l) + alpha_p.local_element(r));
+            const double c           = af * d;
+            system.F[kind][f]        = F;
+            system.D[kind][f]        = d;
+            system.upwind[kind][f]   = af;
+            system.coupling[kind][f] = {std::max(F, 0.) + c, std::min(F, 0.) - c,
+                                        -std::max(F, 0.) - c, -std::min(F, 0.) + c};
+          }
+      }
+  }
+
+  template <int dim>
+  double
+  TwoFluidProblem<dim>::alpha_linearisation_error(const DistributedVector &a,
+                                                  const AlphaSystem &system, const double dt) const
+  {
+    // The cell residual of the nonlinear equation at `a` (system.pi is Π
+    // of `a`) left by the last linearisation, in α_p units:
+    // Δt/V Σ_f α_F [φ(a) − φ_linear(a)].
+    const unsigned int  n_owned = space.n_owned();
+    std::vector<double> error(n_owned, 0.);
+    for (unsigned int kind = 0; kind < 2; ++kind)
+      {
+        const auto &faces = kind == 0 ? space.interior_faces : space.mortar_faces;
+        for (unsigned int f = 0; f < faces.size(); ++f)
+          {
+            const unsigned int l = faces[f].cell[0], r = faces[f].cell[1];
+            const double       exact =
+                system.G[kind][f] - system.pa[kind][f] * (system.pi[r] - system.pi[l]);
+            const double linear = system.linear_flux(kind, f, l, r, a);
+            const double e      = system.upwind[kind][f] * (exact - linear);
+            if (l < n_owned)
+              error[l] += e;
+            if (r < n_owned)
+              error[r] -= e;
+          }
+      }
+    double worst = 0;
+    for (unsigned int i = 0; i < n_owned; ++i)
+      worst = std::max(worst, std::abs(error[i]) * dt / space.volume[i]);
+    return Utilities::MPI::max(worst, comm);
+  }
+
+  template <int dim>
+  void
+  TwoFluidProblem<dim>::transport_alpha(const double t, const double dt)
+  {
+    // V (α^{n+1} − α^n)/Δt + Σ_f α_upwind^{n+1} φ_p,rel(α^{n+1}) = 0, where
+    // the particle flux carries the particle-pressure force at the new α_p
+    // (q2p of t_n): φ_p,rel(α) = G_f − π_p,f a_f ΔΠ(α), G_f the flux
+    // without it. Newton on ΔΠ: at iterate m, ΔΠ(α) ≈ ΔΠ^m + s_f^m (Δα −
+    // Δα^m) with s_f the face's ∂Π/∂α_p, so each iteration is the linear
+    // system of one implicit particle-pressure diffusion D_f = π_p,f s_f a_f
+    // (linearise_alpha()). The first iteration (m = 0, α^n) is the
+    // linearised step; the next ones take the convexity of p_c and the
+    // explicit q2p part of ΔΠ into account: linearised, a hot cell's P_p
+    // pushed its cold, dense neighbour past α_max in one step (a bed
+    // settling in the closed drum, 12 steps in). The flux of each face is
+    // antisymmetric at every iterate, so Σ α V is conserved to the solver
+    // tolerance. With the α_p part of Π alone the force is linear in α_p:
+    // one iteration.
+    const unsigned int n_owned = space.n_owned();
+    const double       cap     = parameters.particles.alpha_max * (1 - 1e-10);
+    const bool         whole   = parameters.whole_particle_pressure;
+    FaceFluxes         rel;
+    relative_fluxes(solid, t, rel);
+    DistributedVector   rhs(space.get_partitioner());
+    std::vector<double> diagonal(n_owned);
+    for (unsigned int i = 0; i < n_owned; ++i)
+      {
+        rhs.local_element(i) = space.volume[i] / dt * alpha_p.local_element(i);
+        diagonal[i]          = space.volume[i] / dt;
+      }
+    // Per face: π_p,f a_f, and G_f = φ_p,rel + π_p,f a_f ΔΠ^n; per cell, Π
+    // of the iterate (of α^n first).
+    AlphaSystem system{{},
+                       {},
+                       {},
+                       {},
+                       {},
+                       {},
+                       particle_pressure,
+                       particle_stiffness,
+                       kinetic_stiffness,
+                       friction_pressure};
+    for (unsigned int kind = 0; kind < 2; ++kind)
+      {
+        const auto &faces = kind == 0 ? space.interior_faces : space.mortar_faces;
+        const auto &phi   = kind == 0 ? rel.interior : rel.mortar;
+        system.pa[kind].resize(faces.size());
+        system.G[kind].resize(faces.size());
+        for (unsigned int f = 0; f < faces.size(); ++f)
+          {
+            const unsigned int l = faces[f].cell[0], r = faces[f].cell[1];
+            system.pa[kind][f] = face_coefficients(l, r).particle_pressure[solid] *
+                                 two_point(faces[f], space.centroid[l], space.centroid[r]);
+            system.G[kind][f] =
+                phi[f] +
+                (whole ? system.pa[kind][f] * (particle_pressure[r] - particle_pressure[l]) : 0.);
+          }
+      }
+    const unsigned int max_iterations = whole ? 30 : 1;
+    constexpr double   tolerance      = 1e-7; // of α_p
+    // (A copy of a distributed vector has its ghost values zeroed: the
+    // faces between ranks need them.)
+    DistributedVector iterate(alpha_p), a_new(alpha_p);
+    iterate.update_ghost_values();
+    unsigned int m = 0;
+    for (;; ++m)
+      {
+        linearise_alpha(iterate, system);
+        operators.assemble_matrix(diagonal, system.coupling[0], system.coupling[1], matrix);
+        // (Past the first iteration the matrix has changed with α_p's
+        // stiffness, by orders of magnitude where a cell packs: its ILU is
+        // built anew.)
+        if (m > 0)
+          alpha_ilu.reset();
+        const auto &ilu = alpha_ilu.get(matrix);
+        a_new           = iterate;
+        // With the whole Π the residual is made small against |diag(A) α|
+        // as well as |b|: where a cell packs, the implicit particle
+        // pressure's couplings outweigh V/Δt by orders of magnitude, and a
+        // target relative to |b| = |V α^n/Δt| alone lay below round-off.
+        // (With the α_p part alone, the target as before.)
+        double scale = 0;
+        for (unsigned int i = 0; whole && i < n_owned; ++i)
+          scale += std::pow(matrix.diag_element(space.get_partitioner()->local_to_global(i)) *
+                                iterate.local_element(i),
+                            2);
+        scale = std::sqrt(Utilities::MPI::sum(scale, comm));
+        alpha_ilu.record(krylov_solve<TrilinosWrappers::SolverGMRES>(
+            "volume fraction", t, matrix, rhs, a_new, ilu, parameters.gas.solver_tolerance,
+            parameters.gas.solver_max_iterations, scale, [&]() { alpha_ilu.rebuild(matrix); }));
+        // A Newton step from below on the convex p_c overshoots its root:
+        // no cell goes more than halfway to α_max in one iteration (one
+        // factor for all cells: a combination of two conservative states is
+        // conservative).
+        double lambda = 1;
+        for (unsigned int i = 0; whole && i < n_owned; ++i)
+          {
+            const double a0 = iterate.local_element(i), a1 = a_new.local_element(i);
+            const double limit = a0 + 0.5 * (cap - a0);
+            if (a1 > limit && a1 > a0)
+              lambda = std::min(lambda, (limit - a0) / (a1 - a0));
+          }
+        if (whole)
+          lambda = Utilities::MPI::min(lambda, comm);
+        if (lambda < 1)
+          for (unsigned int i = 0; i < n_owned; ++i)
+            a_new.local_element(i) = iterate.local_element(i) +
+                                     lambda * (a_new.local_element(i) - iterate.local_element(i));
+        a_new.update_ghost_values();
+        if (m + 1 == max_iterations)
+          break;
+        for (unsigned int i = 0; i < space.n_local(); ++i)
+          {
+            const ParticlePressure p =
+                particle_pressure_of(a_new.local_element(i), q2p.local_element(i));
+            system.pi[i]        = p.pressure;
+            system.stiffness[i] = p.stiffness;
+            system.kinetic[i]   = p.kinetic_stiffness;
+            system.pc[i]        = p.friction_pressure;
+          }
+        if (lambda == 1 && alpha_linearisation_error(a_new, system, dt) <= tolerance)
+          break;
+        iterate = a_new;
+      }
+    alpha_iterations += m + 1;
+    // The particle flux (absolute) with its particle-pressure force at the
+    // new α_p, as the last linearisation gives it.
+    for (unsigned int kind = 0; kind < 2; ++kind)
+      {
+        const auto &faces   = kind == 0 ? space.interior_faces : space.mortar_faces;
+        auto       &phi     = kind == 0 ? flux[solid].interior : flux[solid].mortar;
+        const auto &phi_rel = kind == 0 ? rel.interior : rel.mortar;
+        for (unsigned int f = 0; f < phi.size(); ++f)
+          phi[f] +=
+              system.linear_flux(kind, f, faces[f].cell[0], faces[f].cell[1], a_new) - phi_rel[f];
+      }
+    alpha_p_old = alpha_p;
+    alpha_p     = a_new;
+    alpha_p.update_ghost_values();
+  }
+
+  // The members defined here, for each dimension (two_fluid.cc instantiates
+  // the class itself).
+  template void
+  TwoFluidProblem<2>::linearise_alpha(const DistributedVector &, AlphaSystem &) const;
+  template double
+  TwoFluidProblem<2>::alpha_linearisation_error(const DistributedVector &, const AlphaSystem &,
+                                                double) const;
+  template void
+  TwoFluidProblem<2>::transport_alpha(double, double);
+  template void
+  TwoFluidProblem<3>::linearise_alpha(const DistributedVector &, AlphaSystem &) const;
+  template double
+  TwoFluidProblem<3>::alpha_linearisation_error(const DistributedVector &, const AlphaSystem &,
+                                                double) const;
+  template void
+  TwoFluidProblem<3>::transport_alpha(double, double);
+} // namespace gyre

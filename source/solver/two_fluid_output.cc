@@ -1,0 +1,397 @@
+// TwoFluidProblem: flow measures, profiles and VTU output (the files and
+// their instantiation: two_fluid.cc).
+
+#include <deal.II/base/utilities.h>
+
+#include <gyre/base/composite_output.h>
+#include <gyre/base/run_directory.h>
+#include <gyre/solver/two_fluid.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <limits>
+#include <sstream>
+
+namespace gyre
+{
+  template <int dim>
+  void
+  TwoFluidProblem<dim>::measure_flow(const double t, const double dt,
+                                     const std::vector<double> &u_previous)
+  {
+    FlowSummary &s = flow;
+    s.torque.clear();
+    const double mu       = parameters.gas.viscosity;
+    const auto  &velocity = this->velocity[gas];
+    const auto  &flux     = this->flux[gas];
+    // Wall torques: force on the wall ρν α_w (U_c − U_w) at the face centroid.
+    for (const auto &[id, type] : parameters.gas.boundaries)
+      if (type == FlowBoundary::wall || type == FlowBoundary::moving_wall)
+        s.torque[id] = 0;
+    for (const FvFace<dim> &face : space.boundary_faces)
+      {
+        const FlowBoundary type = boundary_type(face.boundary_id);
+        if (type != FlowBoundary::wall && type != FlowBoundary::moving_wall)
+          continue;
+        const unsigned int   i     = face.cell[0];
+        const Tensor<1, dim> d     = face.centroid - space.centroid[i];
+        const double         alpha = mu * two_point_coefficient(face.area_vector, d);
+        // Rigid rotation carries no stress, so the traction is that of the
+        // velocity relative to the wall's rigid rotation, which vanishes on
+        // the wall: take that rotation at the cell's centroid.
+        const Tensor<1, dim> w = walls.wall_velocity(face, t, space.centroid[i]);
+        Tensor<1, dim>       force;
+        for (unsigned int e = 0; e < dim; ++e)
+          force[e] = alpha * (velocity[e].local_element(i) - w[e]);
+        s.torque[face.boundary_id] += face.centroid[0] * force[1] - face.centroid[1] * force[0];
+      }
+    for (auto &[id, torque] : s.torque)
+      torque = Utilities::MPI::sum(torque, comm);
+
+    // Couette: u_θ = A r + B/r between the walls r = R1 (id 1) and R2 (id 0).
+    double       reference_speed = 0;
+    const double R1 = mesh_parameters.inner_radius, R2 = mesh_parameters.outer_radius;
+    if (parameters.gas.exact_solution == "couette")
+      {
+        auto omega_of_wall = [&](const types::boundary_id id, const bool on_rotor) {
+          const FlowBoundary type = boundary_type(id);
+          if (type == FlowBoundary::moving_wall)
+            return walls.moving_wall_omega(id, t);
+          if (type == FlowBoundary::wall && on_rotor)
+            return mesh_omega(t);
+          return 0.;
+        };
+        const bool   rotor_out = mesh_parameters.rotor_outside;
+        const double w1        = omega_of_wall(BoundaryIds::inner_wall, !rotor_out);
+        const double w2        = omega_of_wall(BoundaryIds::outer_wall, rotor_out);
+        double       A         = (w2 * R2 * R2 - w1 * R1 * R1) / (R2 * R2 - R1 * R1);
+        double       B         = (w1 - w2) * R1 * R1 * R2 * R2 / (R2 * R2 - R1 * R1);
+        // An outlet as the outer boundary: zero normal gradient of the
+        // velocity, u_θ'(R2) = A − B/R2² = 0.
+        if (boundary_type(BoundaryIds::outer_wall) == FlowBoundary::outlet)
+          {
+            B = w1 * R1 * R1 * R2 * R2 / (R1 * R1 + R2 * R2);
+            A = B / (R2 * R2);
+          }
+        reference_speed = std::max(std::abs(w1) * R1, std::abs(w2) * R2);
+        double e = 0, v = 0;
+        for (unsigned int i = 0; i < space.n_owned(); ++i)
+          {
+            const Point<dim> &x = space.centroid[i];
+            const double      r = std::hypot(x[0], x[1]);
+            const double      u_theta =
+                (-x[1] * velocity[0].local_element(i) + x[0] * velocity[1].local_element(i)) / r;
+            e += space.volume[i] * std::pow(u_theta - (A * r + B / r), 2);
+            v += space.volume[i];
+          }
+        e               = Utilities::MPI::sum(e, comm);
+        v               = Utilities::MPI::sum(v, comm);
+        s.u_theta_error = std::sqrt(e / v) / std::max(reference_speed, 1e-300);
+        s.exact_torque =
+            4 * numbers::PI * mu * std::abs(B) * (dim == 3 ? mesh_parameters.height : 1.);
+      }
+    if (reference_speed == 0)
+      reference_speed = std::max(std::abs(motion.omega(t)) * mesh_parameters.outer_radius, 1e-300);
+    // Steadiness in polar components (u_r, u_θ, rest): a rotor cell moving
+    // through a steady field sees its Cartesian components turn.
+    double change = 0;
+    auto   polar  = [&](const unsigned int i, const auto &component) {
+      const Point<dim> &x = space.centroid[i];
+      const double      r = std::max(std::hypot(x[0], x[1]), 1e-300);
+      Tensor<1, dim>    p;
+      p[0] = (x[0] * component(0) + x[1] * component(1)) / r;
+      p[1] = (-x[1] * component(0) + x[0] * component(1)) / r;
+      for (unsigned int d = 2; d < dim; ++d)
+        p[d] = component(d);
+      return p;
+    };
+    for (unsigned int i = 0; i < space.n_owned(); ++i)
+      {
+        const Tensor<1, dim> now =
+            polar(i, [&](const unsigned int d) { return velocity[d].local_element(i); });
+        Tensor<1, dim> before;
+        for (unsigned int d = 0; d < dim; ++d)
+          before[d] = u_previous[d * space.n_owned() + i];
+        change = std::max(change, (now - before).norm());
+      }
+    s.steadiness = dt > 0 ? Utilities::MPI::max(change, comm) / (dt * reference_speed) : 0;
+
+    double net = 0, gross = 0;
+    for (unsigned int f = 0; f < space.mortar_faces.size(); ++f)
+      if (space.mortar_faces[f].cell[0] < space.n_owned())
+        {
+          net += flux.mortar[f];
+          gross += std::abs(flux.mortar[f]);
+        }
+    net                  = Utilities::MPI::sum(net, comm);
+    gross                = Utilities::MPI::sum(gross, comm);
+    s.interface_net_flux = gross > 0 ? std::abs(net) / gross : 0;
+    s.max_divergence     = last_max_divergence;
+  }
+
+  template <int dim>
+  void
+  TwoFluidProblem<dim>::check_flow(const unsigned int step, const double t,
+                                   const double reference_speed) const
+  {
+    // A speed far beyond every wall's (or a field that is not finite) means
+    // the run is diverging: say which field, where and when, and stop
+    // before anything of this step is written.
+    const double speed_scale = std::max(
+        {std::abs(motion.omega(t)) * mesh_parameters.outer_radius, reference_speed, 1e-300});
+    double       worst = 0;
+    unsigned int where = 0;
+    std::string  field = "velocity";
+    for (unsigned int i = 0; i < space.n_owned(); ++i)
+      {
+        double u2 = 0;
+        for (unsigned int d = 0; d < dim; ++d)
+          u2 += std::pow(velocity[gas][d].local_element(i), 2);
+        const bool   finite_p = std::isfinite(pressure.local_element(i));
+        const double bad      = std::isfinite(u2) && finite_p ? std::sqrt(u2) / speed_scale
+                                                              : std::numeric_limits<double>::max();
+        if (bad > worst)
+          {
+            worst = bad;
+            where = i;
+            field = std::isfinite(u2) && !finite_p ? "pressure" : "velocity";
+          }
+      }
+    const double global_worst = Utilities::MPI::max(worst, comm);
+    if (global_worst <= parameters.gas.diverging_speed_factor)
+      return;
+    std::ostringstream what;
+    if (worst == global_worst)
+      what << "the " << field << " diverges at step " << step << ", t = " << t
+           << " s, in the cell at (" << space.centroid[where] << ") m of the "
+           << (space.on_rotor[where] ? "rotor" : "stator") << " (|U| = " << worst * speed_scale
+           << " m/s); the last good output is in " << parameters.gas.output_directory
+           << checkpoint_note();
+    // The rank that saw it tells the others.
+    const unsigned int owner = Utilities::MPI::max(
+        worst == global_worst ? Utilities::MPI::this_mpi_process(comm) : 0u, comm);
+    AssertThrow(false, ExcMessage(Utilities::MPI::broadcast(comm, what.str(), owner)));
+  }
+
+  template <int dim>
+  void
+  TwoFluidProblem<dim>::write_flow_profile(const double t)
+  {
+    // Volume-weighted averages over rings of equal width between the
+    // smallest and largest radius of the domain.
+    const unsigned int  n        = parameters.gas.profile_bins;
+    const auto         &velocity = this->velocity[gas];
+    const double        r0 = mesh_parameters.type == "annulus" ? mesh_parameters.inner_radius : 0.;
+    const double        r1 = mesh_parameters.outer_radius;
+    std::vector<double> volume(n, 0.), rm(n, 0.), ut(n, 0.), ur(n, 0.), p(n, 0.);
+    for (unsigned int i = 0; i < space.n_owned(); ++i)
+      {
+        const Point<dim>  &x = space.centroid[i];
+        const double       r = std::hypot(x[0], x[1]);
+        const unsigned int k =
+            std::min<unsigned int>(n - 1, static_cast<unsigned int>((r - r0) / (r1 - r0) * n));
+        const double ux = velocity[0].local_element(i), uy = velocity[1].local_element(i);
+        const double v = space.volume[i];
+        volume[k] += v;
+        rm[k] += v * r;
+        ut[k] += v * (-x[1] * ux + x[0] * uy) / std::max(r, 1e-300);
+        ur[k] += v * (x[0] * ux + x[1] * uy) / std::max(r, 1e-300);
+        p[k] += v * pressure.local_element(i);
+      }
+    for (auto *a : {&volume, &rm, &ut, &ur, &p})
+      Utilities::MPI::sum(*a, comm, *a);
+    std::vector<double> mean(n, 0.);
+    for (unsigned int k = 0; k < n; ++k)
+      mean[k] = volume[k] > 0 ? ut[k] / volume[k] : 0.;
+    flow.profiles.emplace_back(t, mean);
+    if (Utilities::MPI::this_mpi_process(comm) != 0)
+      return;
+    std::ostringstream name;
+    name << parameters.gas.output_directory << "/profile-t" << std::fixed << std::setprecision(3)
+         << t << ".csv";
+    std::ofstream out(name.str());
+    // r: the volume-weighted mean radius of the cells in the ring (cells
+    // may be larger than a ring, so its mid-radius would misplace them).
+    out << "r,u_theta,u_r,pressure,volume,ring_mid_radius\n" << std::setprecision(12);
+    for (unsigned int k = 0; k < n; ++k)
+      if (volume[k] > 0)
+        out << rm[k] / volume[k] << ',' << ut[k] / volume[k] << ',' << ur[k] / volume[k] << ','
+            << p[k] / volume[k] << ',' << volume[k] << ',' << r0 + (k + 0.5) * (r1 - r0) / n
+            << '\n';
+  }
+
+  template <int dim>
+  void
+  TwoFluidProblem<dim>::write_profile(const double t)
+  {
+    // Drum, annulus: rings of equal width from the axis (or inner wall) to
+    // the outer radius, with u_θ of each phase. Box: layers of equal height
+    // 0 < y < H, with the vertical velocities and the gas pressure.
+    if (mesh_parameters.type == "box")
+      {
+        write_binned_profile(
+            t, {{"y", "u_y", "u_y_gas"}}, 0., mesh_parameters.box_height,
+            [this](const unsigned int i) { return space.centroid[i][1]; },
+            [this](const unsigned int phase, const unsigned int i) {
+              return velocity[phase][1].local_element(i);
+            },
+            true);
+        return;
+      }
+    auto radius = [this](const unsigned int i) {
+      return std::hypot(space.centroid[i][0], space.centroid[i][1]);
+    };
+    write_binned_profile(
+        t, {{"r", "u_theta", "u_theta_gas"}},
+        mesh_parameters.type == "annulus" ? mesh_parameters.inner_radius : 0.,
+        mesh_parameters.outer_radius, radius,
+        [this, radius](const unsigned int phase, const unsigned int i) {
+          const Point<dim> &x = space.centroid[i];
+          return (-x[1] * velocity[phase][0].local_element(i) +
+                  x[0] * velocity[phase][1].local_element(i)) /
+                 std::max(radius(i), 1e-300);
+        },
+        false);
+  }
+
+  template <int dim>
+  void
+  TwoFluidProblem<dim>::write_binned_profile(
+      const double t, const std::array<std::string, 3> &names, const double s0, const double s1,
+      const std::function<double(unsigned int)>               &coordinate,
+      const std::function<double(unsigned int, unsigned int)> &velocity_of,
+      const bool                                               with_pressure)
+  {
+    // Bins of equal width in s0 < s < s1; each value is the volume average
+    // over the bin, a phase's velocity weighted by its volume fraction (the
+    // phase's mean velocity there).
+    const unsigned int  n = parameters.gas.profile_bins;
+    std::vector<double> volume(n, 0.), sm(n, 0.), alpha(n, 0.), up(n, 0.), ug(n, 0.), q(n, 0.),
+        p(n, 0.);
+    for (unsigned int i = 0; i < space.n_owned(); ++i)
+      {
+        const double       c = coordinate(i);
+        const unsigned int k =
+            std::min<unsigned int>(n - 1, static_cast<unsigned int>((c - s0) / (s1 - s0) * n));
+        const double v = space.volume[i], a = alpha_p.local_element(i);
+        volume[k] += v;
+        sm[k] += v * c;
+        alpha[k] += v * a;
+        up[k] += v * a * velocity_of(solid, i);
+        ug[k] += v * (1 - a) * velocity_of(gas, i);
+        q[k] += v * q2p.local_element(i);
+        p[k] += v * pressure.local_element(i);
+      }
+    for (auto *a : {&volume, &sm, &alpha, &up, &ug, &q, &p})
+      Utilities::MPI::sum(*a, comm, *a);
+    if (Utilities::MPI::this_mpi_process(comm) != 0)
+      return;
+    std::ostringstream name;
+    name << parameters.gas.output_directory << "/profile-t" << std::fixed << std::setprecision(3)
+         << t << ".csv";
+    std::ofstream out(name.str());
+    out << names[0] << ",alpha_p," << names[1] << ',' << names[2] << ",q2p,"
+        << (with_pressure ? "pressure," : "") << "volume\n"
+        << std::setprecision(12);
+    for (unsigned int k = 0; k < n; ++k)
+      if (volume[k] > 0)
+        {
+          out << sm[k] / volume[k] << ',' << alpha[k] / volume[k] << ','
+              << (alpha[k] > 0 ? up[k] / alpha[k] : 0.) << ','
+              << (volume[k] > alpha[k] ? ug[k] / (volume[k] - alpha[k]) : 0.) << ','
+              << q[k] / volume[k] << ',';
+          if (with_pressure)
+            out << p[k] / volume[k] << ',';
+          out << volume[k] << '\n';
+        }
+  }
+
+  template <int dim>
+  void
+  TwoFluidProblem<dim>::write_output(const double t)
+  {
+    std::vector<CellField> fields;
+    if (!parameters.with_particles)
+      {
+        // The gas alone: velocity, pressure, u_θ and the vorticity.
+        std::array<std::vector<Tensor<1, dim>>, 2> grad;
+        for (unsigned int d = 0; d < 2; ++d)
+          {
+            operators.compute_gradients(velocity[gas][d], false);
+            grad[d] = operators.gradients();
+          }
+        const char *names[] = {"u_x", "u_y", "u_z"};
+        for (unsigned int d = 0; d < dim; ++d)
+          fields.emplace_back(names[d], [this, d](const unsigned int i) {
+            return velocity[gas][d].local_element(i);
+          });
+        fields.emplace_back("pressure",
+                            [this](const unsigned int i) { return pressure.local_element(i); });
+        fields.emplace_back("u_theta", [this](const unsigned int i) {
+          const Point<dim> &x = space.centroid[i];
+          return (-x[1] * velocity[gas][0].local_element(i) +
+                  x[0] * velocity[gas][1].local_element(i)) /
+                 std::max(std::hypot(x[0], x[1]), 1e-300);
+        });
+        fields.emplace_back("vorticity_z",
+                            [grad](const unsigned int i) { return grad[1][i][0] - grad[0][i][1]; });
+        const std::string dir   = parameters.gas.output_directory + "/";
+        const auto        files = write_composite_vtu(space, fields, dir, output_count, t);
+        on_root_collectively(comm, [&]() { pvd.add(t, files, dir + "solution.pvd"); });
+        ++output_count;
+        return;
+      }
+    fields.emplace_back("alpha_p",
+                        [this](const unsigned int i) { return alpha_p.local_element(i); });
+    fields.emplace_back("pressure",
+                        [this](const unsigned int i) { return pressure.local_element(i); });
+    fields.emplace_back("q2p", [this](const unsigned int i) { return q2p.local_element(i); });
+    fields.emplace_back("theta",
+                        [this](const unsigned int i) { return 2. / 3. * q2p.local_element(i); });
+    const char *names[2][3] = {{"u_g_x", "u_g_y", "u_g_z"}, {"u_p_x", "u_p_y", "u_p_z"}};
+    for (unsigned int k = 0; k < 2; ++k)
+      for (unsigned int d = 0; d < dim; ++d)
+        fields.emplace_back(names[k][d], [this, k, d](const unsigned int i) {
+          return velocity[k][d].local_element(i);
+        });
+    const std::string dir   = parameters.gas.output_directory + "/";
+    const auto        files = write_composite_vtu(space, fields, dir, output_count, t);
+    on_root_collectively(comm, [&]() { pvd.add(t, files, dir + "solution.pvd"); });
+    ++output_count;
+  }
+
+  // The members defined here, for each dimension (two_fluid.cc instantiates
+  // the class itself).
+  template void
+  TwoFluidProblem<2>::measure_flow(double, double, const std::vector<double> &);
+  template void
+  TwoFluidProblem<2>::check_flow(unsigned int, double, double) const;
+  template void
+  TwoFluidProblem<2>::write_flow_profile(double);
+  template void
+  TwoFluidProblem<2>::write_profile(double);
+  template void
+  TwoFluidProblem<2>::write_binned_profile(
+      double, const std::array<std::string, 3> &, double, double,
+      const std::function<double(unsigned int)> &,
+      const std::function<double(unsigned int, unsigned int)> &, bool);
+  template void
+  TwoFluidProblem<2>::write_output(double);
+  template void
+  TwoFluidProblem<3>::measure_flow(double, double, const std::vector<double> &);
+  template void
+  TwoFluidProblem<3>::check_flow(unsigned int, double, double) const;
+  template void
+  TwoFluidProblem<3>::write_flow_profile(double);
+  template void
+  TwoFluidProblem<3>::write_profile(double);
+  template void
+  TwoFluidProblem<3>::write_binned_profile(
+      double, const std::array<std::string, 3> &, double, double,
+      const std::function<double(unsigned int)> &,
+      const std::function<double(unsigned int, unsigned int)> &, bool);
+  template void
+  TwoFluidProblem<3>::write_output(double);
+} // namespace gyre

@@ -1,0 +1,350 @@
+// TwoFluidProblem: each phase's momentum prediction (the files and their
+// instantiation: two_fluid.cc).
+
+#include <deal.II/base/utilities.h>
+#include <deal.II/lac/trilinos_precondition.h>
+#include <deal.II/lac/trilinos_solver.h>
+
+#include <gyre/fv/bdf.h>
+#include <gyre/fv/linear_solve.h>
+#include <gyre/solver/two_fluid.h>
+#include <gyre/solver/two_fluid_internal.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace gyre
+{
+  using two_fluid_internal::alpha_floor;
+  using two_fluid_internal::Coupling;
+  using two_fluid_internal::two_point;
+
+  template <int dim>
+  void
+  TwoFluidProblem<dim>::predict(const unsigned int k, const double t, const double dt)
+  {
+    // ρ_k α_k (a0 Ũ + a1 U^n + a2 U^{n−1})/Δt + Σ_f M_f (Ũ_f − Ũ_c)
+    //   − ∇·(μ_k ∇Ũ) + K Ũ = K U^n_other:
+    // BDF2 along each cell's path (backward Euler on the first step: a0 = 1,
+    // a1 = −1, a2 = 0); M_f = ρ_k α_k,upwind (U_k − W)·S, first-order upwind
+    // in the matrix and the SOLU face value by deferred correction; two-point
+    // viscous flux with the mean of the cells' viscosities. Second order in
+    // time matters on the rotor: a rigid rotation is steady in the fixed
+    // frame but turns in a rotor cell, where backward Euler would put an
+    // O(ω Δt) tangential error on its centripetal acceleration.
+    const double          ratio = parameters.bdf2 && previous_dt > 0 ? dt / previous_dt : 0.;
+    const BdfCoefficients bdf   = bdf2_coefficients(ratio);
+    const double          a0 = bdf.a0, a1 = bdf.a1, a2 = bdf.a2;
+    const unsigned int    n_owned = space.n_owned(), n_local = space.n_local();
+    const unsigned int    other = 1 - k;
+    std::vector<double>   alpha(n_local), mu(n_local);
+    for (unsigned int i = 0; i < n_local; ++i)
+      {
+        const double a = k == solid ? alpha_p.local_element(i) : 1 - alpha_p.local_element(i);
+        alpha[i]       = std::max(a, alpha_floor);
+        mu[i]          = k == solid ? particle_viscosity[i] : alpha[i] * parameters.gas.viscosity;
+      }
+    FaceFluxes rel;
+    relative_fluxes(k, t, rel);
+    std::vector<double>                       diagonal(n_owned, 0.);
+    std::array<std::vector<Coupling<dim>>, 2> coupling;
+    for (unsigned int i = 0; i < n_owned; ++i)
+      diagonal[i] =
+          a0 * density[k] * alpha[i] * space.volume[i] / dt + drag_coefficient[i] * space.volume[i];
+    auto inner = [&](const std::vector<FvFace<dim>> &faces, const std::vector<double> &phi,
+                     std::vector<Coupling<dim>> &out) {
+      out.resize(faces.size());
+      for (unsigned int f = 0; f < faces.size(); ++f)
+        {
+          const FvFace<dim> &face = faces[f];
+          const unsigned int l = face.cell[0], r = face.cell[1];
+          const double       M = density[k] * phi[f] * (phi[f] >= 0 ? alpha[l] : alpha[r]);
+          const double       D =
+              0.5 * (mu[l] + mu[r]) * two_point(face, space.centroid[l], space.centroid[r]);
+          const double in_l = std::max(-M, 0.) + D, in_r = std::max(M, 0.) + D;
+          out[f] = {in_l, -in_l, -in_r, in_r};
+          if (l < n_owned)
+            diagonal[l] += in_l;
+          if (r < n_owned)
+            diagonal[r] += in_r;
+        }
+    };
+    inner(space.interior_faces, rel.interior, coupling[0]);
+    inner(space.mortar_faces, rel.mortar, coupling[1]);
+    std::vector<double> wall(space.boundary_faces.size(), 0.);
+    for (unsigned int f = 0; f < space.boundary_faces.size(); ++f)
+      {
+        const FvFace<dim> &face = space.boundary_faces[f];
+        const FlowBoundary type = boundary_type(face.boundary_id);
+        const unsigned int i    = face.cell[0];
+        const double       D    = mu[i] * two_point(face, space.centroid[i], face.centroid);
+        if (type == FlowBoundary::wall || type == FlowBoundary::moving_wall)
+          {
+            wall[f] = D;
+            diagonal[i] += D;
+          }
+      }
+    // (The face couplings' diagonal parts are in `diagonal` already.)
+    for (auto &faces : coupling)
+      for (auto &c : faces)
+        c.ll = c.rr = 0;
+    operators.assemble_matrix(diagonal, coupling[0], coupling[1], matrix);
+    // a_k of the pressure–velocity coupling: the time and drag parts of
+    // the diagonal, a0 ρ_k α_k/Δt + K. With the forces of t_n in the
+    // prediction (below) Ũ_k responds to them as A⁻¹ V f, which for a smooth
+    // f is f/a_k with this a_k, not with the whole diagonal: taking the
+    // whole diagonal would put back f/(a_k + convection + viscosity)
+    // instead, and the pressure would amplify the difference every step.
+    // The matrix's diagonal per volume less `minus` (none if empty), with
+    // the ghost cells' values.
+    auto ghosted_per_volume = [&](const std::vector<double> &minus, std::vector<double> &out) {
+      DistributedVector r(space.get_partitioner());
+      for (unsigned int i = 0; i < n_owned; ++i)
+        r.local_element(i) = diagonal[i] / space.volume[i] - (minus.empty() ? 0. : minus[i]);
+      r.update_ghost_values();
+      out.resize(n_local);
+      for (unsigned int i = 0; i < n_local; ++i)
+        out[i] = r.local_element(i);
+    };
+    if (k == gas)
+      {
+        diagonal_per_volume[k].resize(n_local);
+        for (unsigned int i = 0; i < n_local; ++i)
+          diagonal_per_volume[k][i] = a0 * density[k] * alpha[i] / dt + drag_coefficient[i];
+        if (steady_interpolation()) // convection and viscosity alone
+          ghosted_per_volume(diagonal_per_volume[k], spatial_per_volume);
+      }
+    else
+      {
+        // A symmetry plane is a mirror: the particles' a_p counts the
+        // coupling to the cell's mirror image, μ |S|/(2 d), as an interior
+        // face of the same shape would. Without it the cells along the plane
+        // have a smaller a_p than their neighbours, so a flow that should
+        // not vary along the plane (a settling column) does: a column ten
+        // cells wide between two such planes packed 0.006 unevenly across
+        // its rows; with the mirror it equals the column one cell wide.
+        std::vector<double> minus(n_owned, 0.);
+        for (const FvFace<dim> &face : space.boundary_faces)
+          if (boundary_type(face.boundary_id) == FlowBoundary::symmetry && face.cell[0] < n_owned)
+            minus[face.cell[0]] -= 0.5 * mu[face.cell[0]] *
+                                   two_point(face, space.centroid[face.cell[0]], face.centroid) /
+                                   space.volume[face.cell[0]];
+        ghosted_per_volume(minus, diagonal_per_volume[k]);
+      }
+    const auto &ilu = momentum_ilu[k].get(
+        matrix, TrilinosWrappers::PreconditionILU::AdditionalData(parameters.momentum_ilu_fill));
+    // The stress is μ (∇U + ∇Uᵀ): the matrix holds ∇·(μ ∇U); the ∇·(μ ∇Uᵀ)
+    // part is explicit, with the cells' least-squares gradients of U^n. It
+    // matters where μ varies (a packed layer): without it a rigid rotation,
+    // whose ∇U is antisymmetric, would be resisted by ∇μ·∇U.
+    // Explicit terms see U^n on the mesh at t_{n+1}: on the rotor, U^n is
+    // taken turned with its cell by the step's rotation (as for the moved
+    // faces' fluxes). Unturned, a rigid rotation would show the rotor cells
+    // a gradient with a symmetric part ω sin(ω Δt), a spurious strain that
+    // the large frictional viscosity of a packed bed turns into a stress.
+    //
+    // With BDF2 the explicit terms take U extrapolated to t_n+1,
+    // (1 + r) U^n − r U^{n−1} with r = Δt/Δt_prev (U^{n−1} turned by both
+    // steps' rotations), so that they are second order too. Taken at U^n,
+    // as backward Euler takes them, they left the surface of a bed settled
+    // in the closed drum moving at 0.05-0.08 m/s at its 0.01 s step (0.003
+    // m/s extrapolated).
+    std::array<DistributedVector, dim> carried = turned_velocity(k);
+    if (ratio > 0)
+      {
+        const std::array<DistributedVector, dim> before =
+            turned_velocity(k, velocity_old, step_rotation + previous_rotation);
+        for (unsigned int e = 0; e < dim; ++e)
+          for (unsigned int i = 0; i < n_local; ++i)
+            carried[e].local_element(i) =
+                (1 + ratio) * carried[e].local_element(i) - ratio * before[e].local_element(i);
+      }
+    // The mass fluxes M_f, for the SOLU deferred correction.
+    FaceFluxes mass_flux;
+    if (reconstruction != Reconstruction::first_order)
+      {
+        auto mass = [&](const std::vector<FvFace<dim>> &faces, const std::vector<double> &phi,
+                        std::vector<double> &out) {
+          out.resize(faces.size());
+          for (unsigned int f = 0; f < faces.size(); ++f)
+            out[f] = density[k] * phi[f] *
+                     (phi[f] >= 0 ? alpha[faces[f].cell[0]] : alpha[faces[f].cell[1]]);
+        };
+        mass(space.interior_faces, rel.interior, mass_flux.interior);
+        mass(space.mortar_faces, rel.mortar, mass_flux.mortar);
+        mass_flux.boundary.assign(space.boundary_faces.size(), 0.); // walls, symmetry
+      }
+    // SOLU minus upwind, Σ_f M_f (U_f,SOLU − U_f,upwind), explicit: from the
+    // gradients just computed (the same unlimited ones as the stress's).
+    std::array<std::vector<double>, dim> convective_correction;
+    auto                                 add_convective_correction = [&](const unsigned int e) {
+      auto inside = [](types::boundary_id, const Point<dim> &, const double u) { return u; };
+      std::vector<double> high(n_owned, 0.), low(n_owned, 0.);
+      operators.add_convective_outflow(carried[e], mass_flux, reconstruction, inside, high);
+      operators.add_convective_outflow(carried[e], mass_flux, Reconstruction::first_order, inside,
+                                                                       low);
+      convective_correction[e].resize(n_owned);
+      for (unsigned int i = 0; i < n_owned; ++i)
+        convective_correction[e][i] = high[i] - low[i];
+    };
+    std::vector<Tensor<2, dim>> grad_u(n_local);
+    for (unsigned int e = 0; e < dim; ++e)
+      {
+        operators.compute_gradients(carried[e], false);
+        for (unsigned int i = 0; i < n_local; ++i)
+          grad_u[i][e] = operators.gradients()[i]; // grad_u[i][e][d] = ∂U_e/∂x_d
+        if (reconstruction == Reconstruction::solu)
+          add_convective_correction(e);
+      }
+    if (reconstruction == Reconstruction::solu_limited)
+      for (unsigned int e = 0; e < dim; ++e)
+        {
+          operators.compute_gradients(carried[e], true);
+          add_convective_correction(e);
+        }
+    // The rest of the stress, explicit too: the bulk part
+    // (λ_k − (2/3) μ_k)(∇·U) I of Σ = μ (∇U + ∇Uᵀ) + (λ − (2/3) μ)(∇·U) I,
+    // λ_p the collisional bulk viscosity, λ_g = 0.
+    std::vector<double> bulk(n_local);
+    for (unsigned int i = 0; i < n_local; ++i)
+      bulk[i] = (k == solid ? particle_bulk_viscosity[i] : 0.) - 2. / 3. * mu[i];
+    // The explicit rest of the stress, in a form that vanishes for a
+    // uniform μ and a divergence-free phase flux (a single incompressible
+    // phase), as its continuous counterpart does:
+    //   ∇·(μ ∇Uᵀ) + ∇(b ∇·U) = ∇μ·∇Uᵀ + μ ∇(∇·U) + ∇(b ∇·U),
+    // with ∇μ·∇Uᵀ from the faces' differences μ_f − μ_c and ∇·U the cell's
+    // net volume flux Σ_f φ_k/V (mean over the face's two cells). Taking
+    // ∇·(μ ∇Uᵀ) with the cells' least-squares gradients instead leaves an
+    // O(1) residue wherever those are one-sided (walls, the interface): the
+    // single-phase Couette flow then converged at order 1.6.
+    // Plus the non-orthogonal part μ_f ∇U_f·k of the viscous flux, k = S − a d.
+    std::vector<double> divergence_of(n_local, 0.);
+    {
+      std::vector<double> net;
+      cell_flux_sums(space, flux[k], &net);
+      DistributedVector dv(space.get_partitioner());
+      for (unsigned int i = 0; i < n_owned; ++i)
+        dv.local_element(i) = net[i] / space.volume[i];
+      dv.update_ghost_values();
+      for (unsigned int i = 0; i < n_local; ++i)
+        divergence_of[i] = dv.local_element(i);
+    }
+    std::vector<Tensor<1, dim>> transpose_force(n_owned);
+    for (const auto *faces : {&space.interior_faces, &space.mortar_faces})
+      for (const FvFace<dim> &face : *faces)
+        {
+          const unsigned int   l = face.cell[0], r = face.cell[1];
+          const Tensor<2, dim> g    = 0.5 * (grad_u[l] + grad_u[r]);
+          const double         mu_f = 0.5 * (mu[l] + mu[r]);
+          const double         D_f  = 0.5 * (divergence_of[l] + divergence_of[r]);
+          const double b_f = 0.5 * (bulk[l] * divergence_of[l] + bulk[r] * divergence_of[r]);
+          const Tensor<1, dim> k_vec =
+              face.area_vector - two_point(face, space.centroid[l], space.centroid[r]) *
+                                     (space.centroid[r] - space.centroid[l]);
+          // (μ ∇Uᵀ)·S, component d: μ Σ_e ∂U_e/∂x_d S_e.
+          const Tensor<1, dim> transposed = face.area_vector * g;
+          const Tensor<1, dim> common     = mu_f * (g * k_vec) + b_f * face.area_vector;
+          if (l < n_owned)
+            transpose_force[l] +=
+                common + (mu_f - mu[l]) * transposed + mu[l] * D_f * face.area_vector;
+          if (r < n_owned)
+            transpose_force[r] -=
+                common + (mu_f - mu[r]) * transposed + mu[r] * D_f * face.area_vector;
+        }
+    for (const FvFace<dim> &face : space.boundary_faces)
+      {
+        // Every boundary face closes the cell's Σ_f S_f of the gradient
+        // terms with the cell's own values (μ_f = μ_c there).
+        const unsigned int i = face.cell[0];
+        transpose_force[i] += (mu[i] + bulk[i]) * divergence_of[i] * face.area_vector;
+      }
+    // Whether any rank has a symmetry plane (the matrix's compress() below
+    // is collective, so all ranks must agree on calling it).
+    bool any_symmetry = false;
+    for (const FvFace<dim> &face : space.boundary_faces)
+      any_symmetry |= boundary_type(face.boundary_id) == FlowBoundary::symmetry;
+    any_symmetry      = Utilities::MPI::logical_or(any_symmetry, comm);
+    unsigned int most = 0; // GMRES iterations, the most over the components
+    for (unsigned int d = 0; d < dim; ++d)
+      {
+        DistributedVector rhs(space.get_partitioner());
+        // The symmetry planes' normal stress on component d: its own part,
+        // D n_d² U_d, in the matrix (for this component only), the other
+        // components' part explicit.
+        std::vector<std::pair<unsigned int, double>> symmetry_diagonal;
+        for (unsigned int i = 0; i < n_owned; ++i)
+          rhs.local_element(i) =
+              space.volume[i] * (-density[k] * alpha[i] / dt *
+                                     (a1 * velocity[k][d].local_element(i) +
+                                      a2 * velocity_old[k][d].local_element(i)) +
+                                 drag_coefficient[i] * velocity[other][d].local_element(i) +
+                                 (k == gas ? cell_force(gas, i)[d] : 0.)) +
+              transpose_force[i][d] -
+              (convective_correction[d].empty() ? 0. : convective_correction[d][i]);
+        for (unsigned int f = 0; f < space.boundary_faces.size(); ++f)
+          {
+            const FvFace<dim> &face = space.boundary_faces[f];
+            const unsigned int i    = face.cell[0];
+            if (wall[f] > 0)
+              rhs.local_element(i) += wall[f] * walls.wall_velocity(face, t, face.centroid)[d];
+            else if (boundary_type(face.boundary_id) == FlowBoundary::symmetry)
+              {
+                // No normal velocity on the plane: the viscous flux
+                // D (U·n) n, D = μ |S|/d. Explicit as a whole it is a
+                // penalty of strength 2 D against a diagonal of about 3 D
+                // where the viscosity dominates (a packed bed's friction):
+                // a sliding of a bed along such a plane then grew tenfold
+                // in 0.01 s. Implicit in U_d, it only damps.
+                const Tensor<1, dim> n = face.area_vector / face.area_vector.norm();
+                Tensor<1, dim>       u;
+                for (unsigned int e = 0; e < dim; ++e)
+                  u[e] = velocity[k][e].local_element(i);
+                const double D = mu[i] * two_point(face, space.centroid[i], face.centroid);
+                rhs.local_element(i) -= D * (u * n - u[d] * n[d]) * n[d];
+                symmetry_diagonal.emplace_back(i, D * n[d] * n[d]);
+              }
+          }
+        const auto add_symmetry_diagonal = [&](const double sign) {
+          if (!any_symmetry)
+            return;
+          for (const auto &[i, D] : symmetry_diagonal)
+            matrix.add(space.get_partitioner()->local_to_global(i),
+                       space.get_partitioner()->local_to_global(i), sign * D);
+          matrix.compress(VectorOperation::add);
+        };
+        add_symmetry_diagonal(1.);
+        predicted[k][d].reinit(space.get_partitioner());
+        for (unsigned int i = 0; i < n_owned; ++i)
+          predicted[k][d].local_element(i) = carried[d].local_element(i); // guess
+        // The particles' target is relative to the larger of |b| and
+        // |diag(A) U_guess|, the size of the terms that cancel where a dilute
+        // phase's viscous couplings dominate its row: relative to |b| alone
+        // it fell below round-off there, and GMRES stopped with "loss of
+        // precision" (a settling column with symmetry sides, at 0.97 s).
+        double scale = 0;
+        if (k == solid)
+          {
+            for (unsigned int i = 0; i < n_owned; ++i)
+              scale += std::pow(diagonal[i] * predicted[k][d].local_element(i), 2);
+            scale = std::sqrt(Utilities::MPI::sum(scale, comm));
+          }
+        const unsigned int it = krylov_solve<TrilinosWrappers::SolverGMRES>(
+            k == gas ? "gas momentum" : "particle momentum", t, matrix, rhs, predicted[k][d], ilu,
+            parameters.gas.solver_tolerance, parameters.gas.solver_max_iterations, scale, [&]() {
+              momentum_ilu[k].rebuild(matrix, TrilinosWrappers::PreconditionILU::AdditionalData(
+                                                  parameters.momentum_ilu_fill));
+            });
+        add_symmetry_diagonal(-1.);
+        momentum_iterations[k] += it;
+        most = std::max(most, it);
+      }
+    momentum_ilu[k].record(most);
+  }
+
+  // The members defined here, for each dimension (two_fluid.cc instantiates
+  // the class itself).
+  template void
+  TwoFluidProblem<2>::predict(unsigned int, double, double);
+  template void
+  TwoFluidProblem<3>::predict(unsigned int, double, double);
+} // namespace gyre
