@@ -1,12 +1,13 @@
 // TwoFluidProblem (include/gyre/solver/two_fluid.h), one file per concern:
 //   two_fluid.cc             parameters, construction, setup, the closures
-//   two_fluid_run.cc         the time loop, the time step, stopping a run
+//   two_fluid_run.cc         the time loop and its stages, the time step, stopping a run
 //   two_fluid_predict.cc     each phase's momentum prediction
 //   two_fluid_pressure.cc    the drag's partial elimination, face fluxes, pressure
 //   two_fluid_alpha.cc       the α_p transport
 //   two_fluid_correction.cc  the cell velocities from the face fluxes
-//   two_fluid_output.cc      flow measures, profiles, VTU output
-//   two_fluid_checkpoint.cc  checkpoints
+//   two_fluid_output.cc      the monitor and checks after a step, flow measures,
+//                            profiles, VTU output
+//   two_fluid_checkpoint.cc  checkpoints and restarts
 //
 // Instantiation: `template class TwoFluidProblem<dim>;` stands here alone,
 // once in the program for each dimension. An explicit instantiation of a

@@ -1,13 +1,20 @@
-// TwoFluidProblem: checkpoints (the files and their instantiation:
-// two_fluid.cc).
+// TwoFluidProblem: checkpoints and restarts (the files and their
+// instantiation: two_fluid.cc).
 
 #include <deal.II/base/utilities.h>
 
+#include <gyre/base/run_directory.h>
+#include <gyre/solver/run_schedule.h>
 #include <gyre/solver/two_fluid.h>
 
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
 #include <limits>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <utility>
 
@@ -222,6 +229,87 @@ namespace gyre
     archive.io("momentum_iterations_1", momentum_iterations[1]);
   }
 
+  template <int dim>
+  void
+  TwoFluidProblem<dim>::checkpoint_loop(CheckpointArchive &archive, LoopState &loop)
+  {
+    checkpoint_state(archive);
+    archive.io("time", loop.t);
+    archive.io("step", loop.step);
+    archive.io("initial_particle_mass", loop.mp0);
+    archive.io("initial_gas_mass", loop.mg0);
+    archive.io("max_rotation_ratio", loop.max_rotation_ratio);
+    archive.io("dt_sum", loop.dt_sum);
+    archive.io("agitation_iterations", loop.agitation_iterations);
+    archive.io("agitation_linear", loop.agitation_linear);
+    archive.io("particle_mass_change", loop.summary.particle_mass_change);
+    archive.io("gas_mass_change", loop.summary.gas_mass_change);
+    archive.io("min_alpha", loop.summary.min_alpha);
+    archive.io("max_alpha", loop.summary.max_alpha);
+  }
+
+  template <int dim>
+  void
+  TwoFluidProblem<dim>::restore_run(LoopState &loop)
+  {
+    const std::string &checkpoint_dir = loop.checkpoint_dir;
+    // Restoring exchanges ghost values: every rank must have found its
+    // file whole before any rank starts.
+    CheckpointArchive archive;
+    on_all_ranks_collectively(comm, [&]() {
+      archive.read(loop.checkpoint_file);
+      check_checkpoint(archive);
+    });
+    on_all_ranks_collectively(comm, [&]() { checkpoint_loop(archive, loop); });
+    last_checkpoint_step = loop.step;
+    last_checkpoint_time = loop.t;
+    // Every rank's file must be of the same step.
+    AssertThrow(Utilities::MPI::min(loop.step, comm) == Utilities::MPI::max(loop.step, comm),
+                ExcMessage("the checkpoint files in " + checkpoint_dir +
+                           " are of different steps (a run stopped while writing them?)"));
+    std::ostringstream when;
+    when << "t = " << loop.t << " s; Time/End time = " << parameters.gas.end_time << " s";
+    AssertThrow(
+        !RunSchedule(parameters.gas).finished(loop.t, loop.step),
+        ExcMessage("Output/Restart: the checkpoint in " + checkpoint_dir + " is of step " +
+                   std::to_string(loop.step) + ", " + when.str() +
+                   (parameters.gas.max_steps > 0
+                        ? " or Time/Maximum steps = " + std::to_string(parameters.gas.max_steps)
+                        : std::string()) +
+                   " leaves nothing to run: set a later End time"));
+  }
+
+  template <int dim>
+  void
+  TwoFluidProblem<dim>::write_checkpoint(LoopState &loop)
+  {
+    // A checkpoint with every VTU output: each rank writes its file, then
+    // rank 0 the info file that names the step. The preconditioners are
+    // rebuilt at the next step, as a run restarted from here does.
+    const std::string &checkpoint_dir = loop.checkpoint_dir;
+    if (!parameters.gas.checkpoint)
+      return;
+    on_root_collectively(comm, [&]() { std::filesystem::create_directories(checkpoint_dir); });
+    on_all_ranks_collectively(comm, [&]() {
+      CheckpointArchive archive;
+      checkpoint_loop(archive, loop);
+      archive.write(loop.checkpoint_file);
+    });
+    on_root_collectively(comm, [&]() {
+      std::ofstream info(checkpoint_dir + "/info.new");
+      info << std::setprecision(17) << "step " << loop.step << "\ntime " << loop.t << "\nranks "
+           << Utilities::MPI::n_mpi_processes(comm) << "\ncells " << space.n_global()
+           << "\n(gyre --restart case.prm goes on from here)\n";
+      info.close();
+      if (!info || std::rename((checkpoint_dir + "/info.new").c_str(),
+                               (checkpoint_dir + "/info").c_str()) != 0)
+        throw std::runtime_error("cannot write " + checkpoint_dir + "/info");
+    });
+    reset_preconditioners();
+    last_checkpoint_step = loop.step;
+    last_checkpoint_time = loop.t;
+  }
+
   // The members defined here, for each dimension (two_fluid.cc instantiates
   // the class itself).
   template std::string
@@ -234,6 +322,12 @@ namespace gyre
   TwoFluidProblem<2>::check_checkpoint(const CheckpointArchive &) const;
   template void
   TwoFluidProblem<2>::checkpoint_state(CheckpointArchive &);
+  template void
+  TwoFluidProblem<2>::checkpoint_loop(CheckpointArchive &, LoopState &);
+  template void
+  TwoFluidProblem<2>::restore_run(LoopState &);
+  template void
+  TwoFluidProblem<2>::write_checkpoint(LoopState &);
   template std::string
   TwoFluidProblem<3>::checkpoint_note() const;
   template void
@@ -244,4 +338,10 @@ namespace gyre
   TwoFluidProblem<3>::check_checkpoint(const CheckpointArchive &) const;
   template void
   TwoFluidProblem<3>::checkpoint_state(CheckpointArchive &);
+  template void
+  TwoFluidProblem<3>::checkpoint_loop(CheckpointArchive &, LoopState &);
+  template void
+  TwoFluidProblem<3>::restore_run(LoopState &);
+  template void
+  TwoFluidProblem<3>::write_checkpoint(LoopState &);
 } // namespace gyre

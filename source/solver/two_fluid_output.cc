@@ -1,4 +1,5 @@
-// TwoFluidProblem: flow measures, profiles and VTU output (the files and
+// TwoFluidProblem: what a step is measured by (the monitor and the checks
+// after a step, the flow measures), profiles and VTU output (the files and
 // their instantiation: two_fluid.cc).
 
 #include <deal.II/base/utilities.h>
@@ -12,7 +13,9 @@
 #include <fstream>
 #include <iomanip>
 #include <limits>
+#include <ostream>
 #include <sstream>
+#include <string>
 
 namespace gyre
 {
@@ -362,6 +365,189 @@ namespace gyre
     ++output_count;
   }
 
+  template <int dim>
+  std::vector<std::string>
+  TwoFluidProblem<dim>::monitor_columns() const
+  {
+    std::vector<std::string> columns = {
+        "step",          "time",        "dt",      "binding", "particle_mass", "gas_mass",
+        "min_alpha_p",   "max_alpha_p", "max_q2p", "max_u_g", "max_u_p",       "max_u_p_packed",
+        "max_u_g_packed"};
+    if (!parameters.with_particles)
+      {
+        columns = {"step",      "time", "dt", "binding", "max_divergence", "interface_net_flux",
+                   "steadiness"};
+        for (const auto &[id, type] : parameters.gas.boundaries)
+          if (type == FlowBoundary::wall || type == FlowBoundary::moving_wall)
+            columns.push_back("torque_" + std::to_string(id));
+        if (parameters.gas.exact_solution == "couette")
+          columns.push_back("u_theta_error");
+      }
+    return columns;
+  }
+
+  template <int dim>
+  void
+  TwoFluidProblem<dim>::store_polar_velocity(std::vector<double> &previous) const
+  {
+    for (unsigned int i = 0; i < space.n_owned(); ++i)
+      {
+        const Point<dim> &x = space.centroid[i];
+        const double      r = std::max(std::hypot(x[0], x[1]), 1e-300);
+        const double ux = velocity[gas][0].local_element(i), uy = velocity[gas][1].local_element(i);
+        previous[i]                   = (x[0] * ux + x[1] * uy) / r;
+        previous[space.n_owned() + i] = (-x[1] * ux + x[0] * uy) / r;
+        for (unsigned int d = 2; d < dim; ++d)
+          previous[d * space.n_owned() + i] = velocity[gas][d].local_element(i);
+      }
+  }
+
+  template <int dim>
+  void
+  TwoFluidProblem<dim>::monitor_flow(LoopState &loop, const double dt, const int binding,
+                                     CsvMonitor &monitor, const bool report_progress,
+                                     std::ostream &progress)
+  {
+    const double       t    = loop.t;
+    const unsigned int step = loop.step;
+    measure_flow(t, dt, loop.previous);
+    check_flow(step, t, loop.reference_speed);
+    loop.summary.dt_history.push_back({{t, dt, double(binding)}});
+    std::vector<double> row = {
+        double(step),   t, dt, double(binding), flow.max_divergence, flow.interface_net_flux,
+        flow.steadiness};
+    for (const auto &[id, torque] : flow.torque)
+      row.push_back(torque);
+    if (parameters.gas.exact_solution == "couette")
+      row.push_back(flow.u_theta_error);
+    monitor.row(row);
+    if (report_progress)
+      {
+        progress << std::setprecision(3) << "  div " << flow.max_divergence << "  steady "
+                 << flow.steadiness;
+        if (flow.u_theta_error >= 0)
+          progress << "  u_theta error " << flow.u_theta_error;
+      }
+  }
+
+  template <int dim>
+  void
+  TwoFluidProblem<dim>::monitor_particles(LoopState &loop, const double dt, const int binding,
+                                          CsvMonitor &monitor, const bool report_progress,
+                                          std::ostream &progress)
+  {
+    const double       t       = loop.t;
+    const unsigned int step    = loop.step;
+    TwoFluidSummary   &summary = loop.summary;
+    // Monitor; stop on a field that is not finite or an α_p out of
+    // [0, α_max).
+    const auto [mp, mg] = masses();
+    double lo = 1e300, hi = -1e300, qmax = 0, qmin = 1e300, umax[2] = {0, 0}, upacked[2] = {0, 0};
+    unsigned int where  = 0;
+    bool         finite = true;
+    for (unsigned int i = 0; i < space.n_owned(); ++i)
+      {
+        const double a = alpha_p.local_element(i);
+        if (a > hi)
+          where = i;
+        lo   = std::min(lo, a);
+        hi   = std::max(hi, a);
+        qmax = std::max(qmax, q2p.local_element(i));
+        qmin = std::min(qmin, q2p.local_element(i));
+        for (unsigned int k = 0; k < 2; ++k)
+          {
+            double u2 = 0;
+            for (unsigned int d = 0; d < dim; ++d)
+              u2 += std::pow(velocity[k][d].local_element(i), 2);
+            finite &= std::isfinite(u2);
+            umax[k] = std::max(umax[k], std::sqrt(u2));
+            if (a >= parameters.particles.alpha_min)
+              upacked[k] = std::max(upacked[k], std::sqrt(u2));
+          }
+        finite &= std::isfinite(a) && std::isfinite(q2p.local_element(i)) &&
+                  std::isfinite(pressure.local_element(i));
+      }
+    const double global_hi = Utilities::MPI::max(hi, comm);
+    lo                     = Utilities::MPI::min(lo, comm);
+    qmax                   = Utilities::MPI::max(qmax, comm);
+    qmin                   = Utilities::MPI::min(qmin, comm);
+    umax[0]                = Utilities::MPI::max(umax[0], comm);
+    umax[1]                = Utilities::MPI::max(umax[1], comm);
+    upacked[0]             = Utilities::MPI::max(upacked[0], comm);
+    upacked[1]             = Utilities::MPI::max(upacked[1], comm);
+    finite                 = !Utilities::MPI::logical_or(!finite, comm);
+    summary.particle_mass_change =
+        std::max(summary.particle_mass_change, std::abs(mp - loop.mp0) / loop.mp0);
+    summary.gas_mass_change = std::max(summary.gas_mass_change, std::abs(mg - loop.mg0) / loop.mg0);
+    summary.min_alpha       = std::min(summary.min_alpha, lo);
+    summary.max_alpha       = std::max(summary.max_alpha, global_hi);
+    summary.dt_history.push_back({{t, dt, double(binding)}});
+    monitor.row({double(step), t, dt, double(binding), mp, mg, lo, global_hi, qmax, umax[0],
+                 umax[1], upacked[1], upacked[0]});
+    if (!finite || global_hi >= parameters.particles.alpha_max || lo < -1e-10)
+      {
+        std::ostringstream head;
+        head << (finite ? "the particle volume fraction left [0, α_max)" : "a field is not finite")
+             << " at step " << step << ", t = " << t << " s";
+        stop_run(head.str(), lo, hi, global_hi, where,
+                 "the last good output is in " + parameters.gas.output_directory +
+                     checkpoint_note());
+      }
+    check_particle_speeds(step, t, umax, qmax);
+    summary.max_speed            = std::max(umax[0], umax[1]);
+    summary.max_packed_speed     = upacked[1];
+    summary.max_packed_gas_speed = upacked[0];
+    summary.max_q2p              = qmax;
+    summary.min_q2p              = qmin;
+    if (report_progress)
+      progress << std::setprecision(4) << "  alpha_p [" << lo << ", " << global_hi << "]  max q2p "
+               << qmax << "  max |U_p| " << umax[1];
+  }
+
+  template <int dim>
+  void
+  TwoFluidProblem<dim>::check_particle_speeds(const unsigned int step, const double t,
+                                              const double (&umax)[2], const double qmax) const
+  {
+    // A runaway (of q2p in nearly empty cells, say) is stopped
+    // where it shows, with the phase and the speeds.
+    double g2 = 0;
+    for (unsigned int d = 0; d < dim; ++d)
+      g2 += parameters.gravity[d] * parameters.gravity[d];
+    // The speeds the run is given: the rotor's and the walls'
+    // (ω R, translations), the fall across the domain √(|g| L),
+    // the initial agitation √q2p(0).
+    double scale = std::max({std::abs(motion.omega(t)) * mesh_parameters.outer_radius,
+                             std::sqrt(std::sqrt(g2) * domain_size),
+                             std::sqrt(1.5 * parameters.particles.initial_temperature)});
+    for (const auto &[id, w] : parameters.gas.wall_angular_velocities)
+      scale = std::max(scale, std::abs(w) * mesh_parameters.outer_radius);
+    for (const auto &[id, v] : parameters.gas.wall_velocities)
+      {
+        double v2 = 0;
+        for (const double c : v)
+          v2 += c * c;
+        scale = std::max(scale, std::sqrt(v2));
+      }
+    const double agitation = std::sqrt(std::max(qmax, 0.));
+    const double worst     = std::max({umax[0], umax[1], agitation});
+    if (scale > 0 && worst > parameters.diverging_speed_factor * scale)
+      {
+        std::ostringstream what;
+        what << "the two-fluid run diverges at step " << step << ", t = " << t << " s: "
+             << (worst == umax[1]   ? "|U_p|"
+                 : worst == umax[0] ? "|U_g|"
+                                    : "√q2p")
+             << " = " << worst << " m/s, over " << parameters.diverging_speed_factor
+             << " times the run's speed scale " << scale << " m/s (largest |U_g| " << umax[0]
+             << ", |U_p| " << umax[1] << ", √q2p " << agitation
+             << " m/s; Two-fluid/Diverging speed factor); "
+             << "the last good output is in " << parameters.gas.output_directory
+             << checkpoint_note();
+        AssertThrow(false, ExcMessage(what.str()));
+      }
+  }
+
   // The members defined here, for each dimension (two_fluid.cc instantiates
   // the class itself).
   template void
@@ -379,6 +565,18 @@ namespace gyre
       const std::function<double(unsigned int, unsigned int)> &, bool);
   template void
   TwoFluidProblem<2>::write_output(double);
+  template std::vector<std::string>
+  TwoFluidProblem<2>::monitor_columns() const;
+  template void
+  TwoFluidProblem<2>::store_polar_velocity(std::vector<double> &) const;
+  template void
+  TwoFluidProblem<2>::monitor_flow(LoopState &, double, int, CsvMonitor &, bool, std::ostream &);
+  template void
+  TwoFluidProblem<2>::monitor_particles(LoopState &, double, int, CsvMonitor &, bool,
+                                        std::ostream &);
+  template void
+  TwoFluidProblem<2>::check_particle_speeds(unsigned int, double, const double (&)[2],
+                                            double) const;
   template void
   TwoFluidProblem<3>::measure_flow(double, double, const std::vector<double> &);
   template void
@@ -394,4 +592,16 @@ namespace gyre
       const std::function<double(unsigned int, unsigned int)> &, bool);
   template void
   TwoFluidProblem<3>::write_output(double);
+  template std::vector<std::string>
+  TwoFluidProblem<3>::monitor_columns() const;
+  template void
+  TwoFluidProblem<3>::store_polar_velocity(std::vector<double> &) const;
+  template void
+  TwoFluidProblem<3>::monitor_flow(LoopState &, double, int, CsvMonitor &, bool, std::ostream &);
+  template void
+  TwoFluidProblem<3>::monitor_particles(LoopState &, double, int, CsvMonitor &, bool,
+                                        std::ostream &);
+  template void
+  TwoFluidProblem<3>::check_particle_speeds(unsigned int, double, const double (&)[2],
+                                            double) const;
 } // namespace gyre

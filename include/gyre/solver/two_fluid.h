@@ -53,6 +53,7 @@
 #include <deal.II/lac/trilinos_sparse_matrix.h>
 
 #include <gyre/base/checkpoint.h>
+#include <gyre/base/csv_monitor.h>
 #include <gyre/base/pvd_writer.h>
 #include <gyre/fv/linear_solve.h>
 #include <gyre/fv/scalar_operators.h>
@@ -65,6 +66,10 @@
 #include <array>
 #include <functional>
 #include <memory>
+#include <ostream>
+#include <string>
+#include <utility>
+#include <vector>
 
 namespace gyre
 {
@@ -78,19 +83,19 @@ namespace gyre
     bool               bdf2 = true; ///< momentum time scheme
     /// Steps over which one preconditioner of each system serves
     /// (Two-fluid/Preconditioner reuse); 1 rebuilds them every step.
-    unsigned int       preconditioner_reuse = 10;
+    unsigned int preconditioner_reuse = 10;
     /// Fill level of the momentum ILUs (Two-fluid/Momentum ILU fill).
-    unsigned int       momentum_ilu_fill = 1;
+    unsigned int momentum_ilu_fill = 1;
     /// Two-fluid/Particle pressure force = whole: the faces carry the whole
     /// ΔΠ (its q2p part too); alpha-part: ∂Π/∂α_p Δα_p alone.
-    bool               whole_particle_pressure = false;
+    bool whole_particle_pressure = false;
     /// A two-fluid run stops as diverging when a speed of either phase, or
     /// √q2p, exceeds this many times max(ω R, √(|g| L)), L the domain's size.
-    double             diverging_speed_factor = 50;
+    double diverging_speed_factor = 50;
     /// false: the gas alone (volume fraction 1, no particle equations):
     /// the incompressible flow of Case = incompressible-flow, with its
     /// measures (FlowSummary) and outlets.
-    bool               with_particles = true;
+    bool with_particles = true;
 
     /// Declares subsection Two-fluid only.
     static void
@@ -112,19 +117,17 @@ namespace gyre
     double max_packed_speed = 0;
     /// Largest |U_g| at the end where α_p ≥ α_min [m/s].
     double max_packed_gas_speed = 0;
-    double max_q2p   = 0;                ///< at the end
-    double min_q2p   = 0;                ///< at the end
+    double max_q2p              = 0; ///< at the end
+    double min_q2p              = 0; ///< at the end
     /// (t, Δt, binding limit) of every step.
     std::vector<std::array<double, 3>> dt_history;
   };
 
-  template <int dim>
-  class TwoFluidProblem
+  template <int dim> class TwoFluidProblem
   {
   public:
-    TwoFluidProblem(const MeshParameters     &mesh_parameters,
-                    const TwoFluidParameters &parameters,
-                    const MPI_Comm            comm);
+    TwoFluidProblem(const MeshParameters &mesh_parameters, const TwoFluidParameters &parameters,
+                    const MPI_Comm comm);
 
     TwoFluidSummary
     run(const ParameterHandler *echo = nullptr);
@@ -182,8 +185,77 @@ namespace gyre
   private:
     static constexpr unsigned int gas = 0, solid = 1;
 
+    /// The time loop: its start, then one step after the other as named
+    /// stages (the step's outline), then the run's totals.
     TwoFluidSummary
     run_steps(TimerOutput &timer, const ParameterHandler *echo);
+    /// What the time loop carries from step to step besides the fields; a
+    /// checkpoint stores it with them (checkpoint_loop()).
+    struct LoopState
+    {
+      TwoFluidSummary summary;
+      double          t = 0, mp0 = 0, mg0 = 0, max_rotation_ratio = 0, dt_sum = 0;
+      unsigned int    step                 = 0;
+      unsigned long   agitation_iterations = 0, agitation_linear = 0;
+      /// The checkpoints' folder and this rank's file in it.
+      std::string checkpoint_dir, checkpoint_file;
+      /// The gas alone: the largest wall speed, which says a flow diverges.
+      double reference_speed = 0;
+      /// The gas alone: the polar components of U_g before the step.
+      std::vector<double> previous;
+    };
+    /// The monitor's header: one column per measure the loop writes a row of.
+    std::vector<std::string>
+    monitor_columns() const;
+    /// A restart goes on from the loop state and fields of its checkpoint, checked on all ranks.
+    void
+    restore_run(LoopState &loop);
+    /// The run directory and monitor open (resumed on a restart) before the first step writes.
+    void
+    open_output(const LoopState &loop, const ParameterHandler *echo,
+                const std::vector<std::string> &columns, CsvMonitor &monitor);
+    /// The largest wall speed of the run, the speed scale of check_flow().
+    double
+    reference_wall_speed() const;
+    /// The mass of each phase (particles, gas), whose change the monitor follows.
+    std::pair<double, double>
+    masses() const;
+    /// The gas alone: U_g in polar components before the step, for measure_flow()'s steadiness.
+    void
+    store_polar_velocity(std::vector<double> &previous) const;
+    /// The rotor turned to its angle at t before the prediction, which sees the new interface.
+    void
+    turn_rotor(const double t);
+    /// Stops the run when α_p left [0, α_max), before the closures see it again.
+    void
+    check_transported_alpha(const unsigned int step, const double t, const double dt) const;
+    /// The q2p step with the new α_p, U_p and 1/τ (GranularTemperature); `t` is the new time.
+    void
+    advance_agitation(const double t, const double dt, LoopState &loop);
+    /// The gas alone after a step: its measures checked, in the monitor and the progress line.
+    void
+    monitor_flow(LoopState &loop, const double dt, const int binding, CsvMonitor &monitor,
+                 const bool report_progress, std::ostream &progress);
+    /// With particles after a step: the monitor row, the summary, and a stop on a bad field.
+    void
+    monitor_particles(LoopState &loop, const double dt, const int binding, CsvMonitor &monitor,
+                      const bool report_progress, std::ostream &progress);
+    /// Stops a two-fluid run whose speeds run away, before the runaway reaches the output.
+    void
+    check_particle_speeds(const unsigned int step, const double t, const double (&umax)[2],
+                          const double qmax) const;
+    /// A checkpoint at an output instant, from which gyre --restart goes on exactly.
+    void
+    write_checkpoint(LoopState &loop);
+    /// The fields (checkpoint_state()) and the loop's state, stored in or fetched from `archive`.
+    void
+    checkpoint_loop(CheckpointArchive &archive, LoopState &loop);
+    /// On SIGINT/SIGTERM: a checkpoint of this step and a stop that says where it is.
+    void
+    stop_if_interrupted(LoopState &loop);
+    /// The run's totals, in its summary and printed with the solvers' iteration counts.
+    TwoFluidSummary
+    finish_run(LoopState &loop);
 
     FlowBoundary
     boundary_type(const types::boundary_id id) const;
@@ -199,9 +271,9 @@ namespace gyre
     turned_velocity(const unsigned int k) const;
     /// The same for a field of an earlier step, turned by `angle`.
     std::array<DistributedVector, dim>
-    turned_velocity(const unsigned int                                        k,
+    turned_velocity(const unsigned int                                       k,
                     const std::array<std::array<DistributedVector, dim>, 2> &field,
-                    const double                                              angle) const;
+                    const double                                             angle) const;
     /// The mesh, the space, the operators and every field at its initial
     /// state (run() and the test entries start with it).
     void
@@ -233,9 +305,7 @@ namespace gyre
     /// vector k_f = S_f − a_f (x_r − x_l)), the discrete ∇Π·S_f of the face
     /// fluxes. grad_pi: least-squares cell gradients of Π.
     double
-    particle_pressure_force(const unsigned int                 l,
-                            const unsigned int                 r,
-                            const double                       a,
+    particle_pressure_force(const unsigned int l, const unsigned int r, const double a,
                             const Tensor<1, dim>              &kvec,
                             const std::vector<Tensor<1, dim>> &grad_pi) const;
     /// β_f of the gas's face flux with Flow/Momentum interpolation = steady
@@ -272,15 +342,12 @@ namespace gyre
     /// part and p_c at the iterate.
     struct AlphaSystem
     {
-      std::array<std::vector<double>, 2>        pa, G, F, D, upwind;
+      std::array<std::vector<double>, 2>                                      pa, G, F, D, upwind;
       std::array<std::vector<typename ScalarOperators<dim>::FaceCoupling>, 2> coupling;
       std::vector<double> pi, stiffness, kinetic, pc;
       double
-      linear_flux(const unsigned int       kind,
-                  const unsigned int       f,
-                  const unsigned int       l,
-                  const unsigned int       r,
-                  const DistributedVector &a) const
+      linear_flux(const unsigned int kind, const unsigned int f, const unsigned int l,
+                  const unsigned int r, const DistributedVector &a) const
       {
         return F[kind][f] - D[kind][f] * (a.local_element(r) - a.local_element(l));
       }
@@ -291,9 +358,8 @@ namespace gyre
     /// The largest cell residual, in α_p units over Δt, that the last
     /// linearisation leaves at `a` (system.pi of `a`).
     double
-    alpha_linearisation_error(const DistributedVector &a,
-                              const AlphaSystem       &system,
-                              const double             dt) const;
+    alpha_linearisation_error(const DistributedVector &a, const AlphaSystem &system,
+                              const double dt) const;
     void
     transport_alpha(const double t, const double dt);
     void
@@ -315,12 +381,8 @@ namespace gyre
     /// cell of its largest value (lo, global_hi over all ranks; hi, where
     /// this rank's own).
     [[noreturn]] void
-    stop_run(const std::string &head,
-             const double       lo,
-             const double       hi,
-             const double       global_hi,
-             const unsigned int where,
-             const std::string &tail) const;
+    stop_run(const std::string &head, const double lo, const double hi, const double global_hi,
+             const unsigned int where, const std::string &tail) const;
     /// Angle-averaged radial profiles of α_p, u_θ of both phases and q2p
     /// (on a box: horizontal averages along y, with the pressure).
     void
@@ -328,13 +390,10 @@ namespace gyre
     /// The averages over bins s0 < coordinate < s1 that write_profile()
     /// writes: names = {coordinate, particle velocity, gas velocity}.
     void
-    write_binned_profile(const double                                             t,
-                         const std::array<std::string, 3>                        &names,
-                         const double                                             s0,
-                         const double                                             s1,
-                         const std::function<double(unsigned int)>               &coordinate,
+    write_binned_profile(const double t, const std::array<std::string, 3> &names, const double s0,
+                         const double s1, const std::function<double(unsigned int)> &coordinate,
                          const std::function<double(unsigned int, unsigned int)> &velocity_of,
-                         const bool with_pressure);
+                         const bool                                               with_pressure);
     /// Store in (or, restoring, fetch from) `archive` the fields and step
     /// history a run needs to go on, with the rotor's time and angle; a
     /// restored rotor is turned to its angle. Checks that the mesh is the
@@ -354,6 +413,7 @@ namespace gyre
     /// nothing before the first checkpoint: the tail of a stop's message.
     std::string
     checkpoint_note() const;
+
     int    last_checkpoint_step = -1;
     double last_checkpoint_time = 0;
     /// Rebuild every kept preconditioner at the next step (at a checkpoint).
@@ -380,15 +440,15 @@ namespace gyre
     Tensor<1, dim>                      gravity;
     std::array<double, 2>               density;
     /// Largest Σ_f |S_f| / (2V) of a cell (the time step's gravity bound).
-    double                              inverse_cell_size = 0;
+    double inverse_cell_size = 0;
     /// The diagonal of the cell centroids' bounding box (all ranks).
-    double                              domain_size = 0;
+    double domain_size = 0;
 
-    DistributedVector alpha_p, alpha_p_old, pressure, q2p, q2p_old;
-    std::array<std::array<DistributedVector, dim>, 2> velocity; ///< U_k
+    DistributedVector                                 alpha_p, alpha_p_old, pressure, q2p, q2p_old;
+    std::array<std::array<DistributedVector, dim>, 2> velocity;     ///< U_k
     std::array<std::array<DistributedVector, dim>, 2> velocity_old; ///< U_k^{n−1} (BDF2)
-    std::array<std::array<DistributedVector, dim>, 2> predicted; ///< Ũ_k
-    std::array<FaceFluxes, 2>                         flux;      ///< absolute U_k·S
+    std::array<std::array<DistributedVector, dim>, 2> predicted;    ///< Ũ_k
+    std::array<FaceFluxes, 2>                         flux;         ///< absolute U_k·S
     /// Per local cell: a_k of the pressure–velocity coupling (the gas: time
     /// and drag parts of its diagonal; the particles: the whole diagonal of
     /// their matrix per volume);
@@ -412,27 +472,26 @@ namespace gyre
     std::vector<Tensor<1, dim>> pressure_gradient, particle_pressure_gradient;
     std::array<std::array<std::vector<double>, dim>, 2> eliminated;
     std::vector<double> drag_coefficient, inverse_tau, particle_viscosity, particle_bulk_viscosity,
-      particle_pressure,
-      particle_stiffness, kinetic_stiffness, friction_pressure;
+        particle_pressure, particle_stiffness, kinetic_stiffness, friction_pressure;
     TrilinosWrappers::SparseMatrix matrix;
-    double                         step_rotation = 0;
-    double                         previous_rotation = 0; ///< the last step's (BDF2)
-    double                         previous_dt   = 0; ///< Δt of the last step (BDF2)
+    double                         step_rotation       = 0;
+    double                         previous_rotation   = 0;        ///< the last step's (BDF2)
+    double                         previous_dt         = 0;        ///< Δt of the last step (BDF2)
     std::array<unsigned long, 2>   momentum_iterations = {{0, 0}}; ///< GMRES, whole run
     /// The preconditioners kept over steps (each with its own copy of the
     /// matrix it was built from: `matrix` serves every system, and a rotor
     /// step changes its pattern).
-    ReusedPreconditioner<TrilinosWrappers::PreconditionAMG>              pressure_amg;
+    ReusedPreconditioner<TrilinosWrappers::PreconditionAMG>                pressure_amg;
     std::array<ReusedPreconditioner<TrilinosWrappers::PreconditionILU>, 2> momentum_ilu;
-    ReusedPreconditioner<TrilinosWrappers::PreconditionILU>              alpha_ilu;
-    unsigned long pressure_iterations = 0; ///< CG, whole run
-    unsigned long alpha_iterations    = 0; ///< Newton iterations of α_p, whole run
-    Reconstruction                 reconstruction;
-    unsigned int                   output_count  = 0;
-    PvdWriter                      pvd;
-    FlowSummary                    flow;
+    ReusedPreconditioner<TrilinosWrappers::PreconditionILU>                alpha_ilu;
+    unsigned long  pressure_iterations = 0; ///< CG, whole run
+    unsigned long  alpha_iterations    = 0; ///< Newton iterations of α_p, whole run
+    Reconstruction reconstruction;
+    unsigned int   output_count = 0;
+    PvdWriter      pvd;
+    FlowSummary    flow;
     /// Largest |Σ_f φ_f| of a cell after the correction over the largest Σ_f |φ_f|.
-    double                         last_max_divergence = 0;
+    double last_max_divergence = 0;
   };
 } // namespace gyre
 
