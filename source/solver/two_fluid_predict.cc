@@ -32,21 +32,44 @@ namespace gyre
     // time matters on the rotor: a rigid rotation is steady in the fixed
     // frame but turns in a rotor cell, where backward Euler would put an
     // O(ω Δt) tangential error on its centripetal acceleration.
+    MomentumSystem system;
+    system.k = k;
+    assemble_momentum(t, dt, system);
+    store_coupling_coefficients(system, dt);
+    const auto &ilu = momentum_ilu[k].get(
+        matrix, TrilinosWrappers::PreconditionILU::AdditionalData(parameters.momentum_ilu_fill));
+    const std::array<DistributedVector, dim> carried = extrapolated_velocity(k, system.ratio);
+    explicit_convection(carried, system);
+    explicit_stress(system);
+    solve_momentum(system, carried, ilu, t, dt);
+  }
+
+  template <int dim>
+  void
+  TwoFluidProblem<dim>::assemble_momentum(const double t, const double dt, MomentumSystem &system)
+  {
+    const unsigned int    k     = system.k;
     const double          ratio = parameters.bdf2 && previous_dt > 0 ? dt / previous_dt : 0.;
     const BdfCoefficients bdf   = bdf2_coefficients(ratio);
     const double          a0 = bdf.a0, a1 = bdf.a1, a2 = bdf.a2;
     const unsigned int    n_owned = space.n_owned(), n_local = space.n_local();
-    const unsigned int    other = 1 - k;
-    std::vector<double>   alpha(n_local), mu(n_local);
+    system.ratio               = ratio;
+    system.a0                  = a0;
+    system.a1                  = a1;
+    system.a2                  = a2;
+    std::vector<double> &alpha = system.alpha, &mu = system.mu;
+    alpha.resize(n_local);
+    mu.resize(n_local);
     for (unsigned int i = 0; i < n_local; ++i)
       {
         const double a = k == solid ? alpha_p.local_element(i) : 1 - alpha_p.local_element(i);
         alpha[i]       = std::max(a, alpha_floor);
         mu[i]          = k == solid ? particle_viscosity[i] : alpha[i] * parameters.gas.viscosity;
       }
-    FaceFluxes rel;
+    FaceFluxes &rel = system.rel;
     relative_fluxes(k, t, rel);
-    std::vector<double>                       diagonal(n_owned, 0.);
+    std::vector<double> &diagonal = system.diagonal;
+    diagonal.assign(n_owned, 0.);
     std::array<std::vector<Coupling<dim>>, 2> coupling;
     for (unsigned int i = 0; i < n_owned; ++i)
       diagonal[i] =
@@ -71,7 +94,8 @@ namespace gyre
     };
     inner(space.interior_faces, rel.interior, coupling[0]);
     inner(space.mortar_faces, rel.mortar, coupling[1]);
-    std::vector<double> wall(space.boundary_faces.size(), 0.);
+    std::vector<double> &wall = system.wall;
+    wall.assign(space.boundary_faces.size(), 0.);
     for (unsigned int f = 0; f < space.boundary_faces.size(); ++f)
       {
         const FvFace<dim> &face = space.boundary_faces[f];
@@ -89,6 +113,16 @@ namespace gyre
       for (auto &c : faces)
         c.ll = c.rr = 0;
     operators.assemble_matrix(diagonal, coupling[0], coupling[1], matrix);
+  }
+
+  template <int dim>
+  void
+  TwoFluidProblem<dim>::store_coupling_coefficients(const MomentumSystem &system, const double dt)
+  {
+    const unsigned int         k       = system.k;
+    const double               a0      = system.a0;
+    const unsigned int         n_owned = space.n_owned(), n_local = space.n_local();
+    const std::vector<double> &alpha = system.alpha, &mu = system.mu, &diagonal = system.diagonal;
     // a_k of the pressure–velocity coupling: the time and drag parts of
     // the diagonal, a0 ρ_k α_k/Δt + K. With the forces of t_n in the
     // prediction (below) Ũ_k responds to them as A⁻¹ V f, which for a smooth
@@ -131,8 +165,12 @@ namespace gyre
                                    space.volume[face.cell[0]];
         ghosted_per_volume(minus, diagonal_per_volume[k]);
       }
-    const auto &ilu = momentum_ilu[k].get(
-        matrix, TrilinosWrappers::PreconditionILU::AdditionalData(parameters.momentum_ilu_fill));
+  }
+
+  template <int dim>
+  std::array<DistributedVector, dim>
+  TwoFluidProblem<dim>::extrapolated_velocity(const unsigned int k, const double ratio) const
+  {
     // The stress is μ (∇U + ∇Uᵀ): the matrix holds ∇·(μ ∇U); the ∇·(μ ∇Uᵀ)
     // part is explicit, with the cells' least-squares gradients of U^n. It
     // matters where μ varies (a packed layer): without it a rigid rotation,
@@ -149,6 +187,7 @@ namespace gyre
     // as backward Euler takes them, they left the surface of a bed settled
     // in the closed drum moving at 0.05-0.08 m/s at its 0.01 s step (0.003
     // m/s extrapolated).
+    const unsigned int                 n_local = space.n_local();
     std::array<DistributedVector, dim> carried = turned_velocity(k);
     if (ratio > 0)
       {
@@ -159,6 +198,18 @@ namespace gyre
             carried[e].local_element(i) =
                 (1 + ratio) * carried[e].local_element(i) - ratio * before[e].local_element(i);
       }
+    return carried;
+  }
+
+  template <int dim>
+  void
+  TwoFluidProblem<dim>::explicit_convection(const std::array<DistributedVector, dim> &carried,
+                                            MomentumSystem                           &system)
+  {
+    const unsigned int         k       = system.k;
+    const unsigned int         n_owned = space.n_owned(), n_local = space.n_local();
+    const std::vector<double> &alpha = system.alpha;
+    const FaceFluxes          &rel   = system.rel;
     // The mass fluxes M_f, for the SOLU deferred correction.
     FaceFluxes mass_flux;
     if (reconstruction != Reconstruction::first_order)
@@ -176,18 +227,19 @@ namespace gyre
       }
     // SOLU minus upwind, Σ_f M_f (U_f,SOLU − U_f,upwind), explicit: from the
     // gradients just computed (the same unlimited ones as the stress's).
-    std::array<std::vector<double>, dim> convective_correction;
-    auto                                 add_convective_correction = [&](const unsigned int e) {
+    std::array<std::vector<double>, dim> &convective_correction     = system.convective_correction;
+    auto                                  add_convective_correction = [&](const unsigned int e) {
       auto inside = [](types::boundary_id, const Point<dim> &, const double u) { return u; };
       std::vector<double> high(n_owned, 0.), low(n_owned, 0.);
       operators.add_convective_outflow(carried[e], mass_flux, reconstruction, inside, high);
       operators.add_convective_outflow(carried[e], mass_flux, Reconstruction::first_order, inside,
-                                                                       low);
+                                                                        low);
       convective_correction[e].resize(n_owned);
       for (unsigned int i = 0; i < n_owned; ++i)
         convective_correction[e][i] = high[i] - low[i];
     };
-    std::vector<Tensor<2, dim>> grad_u(n_local);
+    std::vector<Tensor<2, dim>> &grad_u = system.grad_u;
+    grad_u.resize(n_local);
     for (unsigned int e = 0; e < dim; ++e)
       {
         operators.compute_gradients(carried[e], false);
@@ -202,6 +254,16 @@ namespace gyre
           operators.compute_gradients(carried[e], true);
           add_convective_correction(e);
         }
+  }
+
+  template <int dim>
+  void
+  TwoFluidProblem<dim>::explicit_stress(MomentumSystem &system) const
+  {
+    const unsigned int                 k       = system.k;
+    const unsigned int                 n_owned = space.n_owned(), n_local = space.n_local();
+    const std::vector<double>         &mu     = system.mu;
+    const std::vector<Tensor<2, dim>> &grad_u = system.grad_u;
     // The rest of the stress, explicit too: the bulk part
     // (λ_k − (2/3) μ_k)(∇·U) I of Σ = μ (∇U + ∇Uᵀ) + (λ − (2/3) μ)(∇·U) I,
     // λ_p the collisional bulk viscosity, λ_g = 0.
@@ -229,7 +291,8 @@ namespace gyre
       for (unsigned int i = 0; i < n_local; ++i)
         divergence_of[i] = dv.local_element(i);
     }
-    std::vector<Tensor<1, dim>> transpose_force(n_owned);
+    std::vector<Tensor<1, dim>> &transpose_force = system.transpose_force;
+    transpose_force.assign(n_owned, Tensor<1, dim>());
     for (const auto *faces : {&space.interior_faces, &space.mortar_faces})
       for (const FvFace<dim> &face : *faces)
         {
@@ -258,6 +321,24 @@ namespace gyre
         const unsigned int i = face.cell[0];
         transpose_force[i] += (mu[i] + bulk[i]) * divergence_of[i] * face.area_vector;
       }
+  }
+
+  template <int dim>
+  void
+  TwoFluidProblem<dim>::solve_momentum(const MomentumSystem                     &system,
+                                       const std::array<DistributedVector, dim> &carried,
+                                       const TrilinosWrappers::PreconditionILU &ilu, const double t,
+                                       const double dt)
+  {
+    const unsigned int                          k     = system.k;
+    const unsigned int                          other = 1 - k;
+    const double                                a1 = system.a1, a2 = system.a2;
+    const unsigned int                          n_owned = space.n_owned();
+    const std::vector<double>                  &alpha = system.alpha, &mu = system.mu;
+    const std::vector<double>                  &diagonal = system.diagonal, &wall = system.wall;
+    const std::array<std::vector<double>, dim> &convective_correction =
+        system.convective_correction;
+    const std::vector<Tensor<1, dim>> &transpose_force = system.transpose_force;
     // Whether any rank has a symmetry plane (the matrix's compress() below
     // is collective, so all ranks must agree on calling it).
     bool any_symmetry = false;
@@ -346,5 +427,35 @@ namespace gyre
   template void
   TwoFluidProblem<2>::predict(unsigned int, double, double);
   template void
+  TwoFluidProblem<2>::assemble_momentum(double, double, MomentumSystem &);
+  template void
+  TwoFluidProblem<2>::store_coupling_coefficients(const MomentumSystem &, double);
+  template std::array<DistributedVector, 2>
+  TwoFluidProblem<2>::extrapolated_velocity(unsigned int, double) const;
+  template void
+  TwoFluidProblem<2>::explicit_convection(const std::array<DistributedVector, 2> &,
+                                          MomentumSystem &);
+  template void
+  TwoFluidProblem<2>::explicit_stress(MomentumSystem &) const;
+  template void
+  TwoFluidProblem<2>::solve_momentum(const MomentumSystem &,
+                                     const std::array<DistributedVector, 2> &,
+                                     const TrilinosWrappers::PreconditionILU &, double, double);
+  template void
   TwoFluidProblem<3>::predict(unsigned int, double, double);
+  template void
+  TwoFluidProblem<3>::assemble_momentum(double, double, MomentumSystem &);
+  template void
+  TwoFluidProblem<3>::store_coupling_coefficients(const MomentumSystem &, double);
+  template std::array<DistributedVector, 3>
+  TwoFluidProblem<3>::extrapolated_velocity(unsigned int, double) const;
+  template void
+  TwoFluidProblem<3>::explicit_convection(const std::array<DistributedVector, 3> &,
+                                          MomentumSystem &);
+  template void
+  TwoFluidProblem<3>::explicit_stress(MomentumSystem &) const;
+  template void
+  TwoFluidProblem<3>::solve_momentum(const MomentumSystem &,
+                                     const std::array<DistributedVector, 3> &,
+                                     const TrilinosWrappers::PreconditionILU &, double, double);
 } // namespace gyre

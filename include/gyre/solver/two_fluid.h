@@ -50,6 +50,7 @@
 #include <deal.II/base/conditional_ostream.h>
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/timer.h>
+#include <deal.II/lac/trilinos_precondition.h>
 #include <deal.II/lac/trilinos_sparse_matrix.h>
 
 #include <gyre/base/checkpoint.h>
@@ -289,8 +290,46 @@ namespace gyre
     particle_pressure_of(const double alpha, const double agitation) const;
     void
     evaluate_closures();
+    /// Phase k's velocity Ũ_k of the step, in the stages below.
     void
     predict(const unsigned int k, const double t, const double dt);
+    /// Phase k's momentum equation of one step, as predict()'s stages build it.
+    struct MomentumSystem
+    {
+      unsigned int k = 0;
+      /// Δt/Δt_prev (0: backward Euler) and the BDF coefficients of the step.
+      double ratio = 0, a0 = 0, a1 = 0, a2 = 0;
+      /// Per local cell: the floored volume fraction and the viscosity μ_k.
+      std::vector<double> alpha, mu;
+      /// The mesh-relative fluxes (U_k − W)·S that convect the momentum.
+      FaceFluxes rel;
+      /// The matrix's diagonal (owned cells); a wall face's viscous coupling.
+      std::vector<double> diagonal, wall;
+      /// The explicit terms: SOLU minus upwind per component (empty: none),
+      /// the cells' ∇U^n, and the rest of the stress per owned cell.
+      std::array<std::vector<double>, dim> convective_correction;
+      std::vector<Tensor<2, dim>>          grad_u;
+      std::vector<Tensor<1, dim>>          transpose_force;
+    };
+    /// The implicit operator (time, drag, upwind convection, viscosity, walls) into `matrix`.
+    void
+    assemble_momentum(const double t, const double dt, MomentumSystem &system);
+    /// a_k of the pressure–velocity coupling, taken from the matrix's diagonal before the solve.
+    void
+    store_coupling_coefficients(const MomentumSystem &system, const double dt);
+    /// U^n as explicit terms see it on the mesh of t_n+1: turned, extrapolated with BDF2.
+    std::array<DistributedVector, dim>
+    extrapolated_velocity(const unsigned int k, const double ratio) const;
+    /// The SOLU convection's deferred correction and ∇U^n, explicit with the carried U^n.
+    void
+    explicit_convection(const std::array<DistributedVector, dim> &carried, MomentumSystem &system);
+    /// The stress the matrix leaves out (∇μ·∇Uᵀ, bulk, non-orthogonal part), explicit.
+    void
+    explicit_stress(MomentumSystem &system) const;
+    /// Ũ_k component by component (GMRES), with the symmetry planes' own part implicit.
+    void
+    solve_momentum(const MomentumSystem &system, const std::array<DistributedVector, dim> &carried,
+                   const TrilinosWrappers::PreconditionILU &ilu, const double t, const double dt);
     /// The coefficients of phase k's face flux after partial elimination:
     /// φ_k = Ū_k,f·S + gravity_k g·S − pressure_k ∇p·S − particle_pressure_k ∇Π·S.
     struct FaceCoefficients
