@@ -270,18 +270,36 @@ namespace gyre
     (void)dt;
     // φ̂_k = Ũ_k,f·S + r_k,f (ρ_k α_k,f g·S − α_k,f ∇p^n_f·k) − π_k,f (a_f ΔΠ^n + ∇Π^n_f·k),
     // φ_k = φ̂_k − r_k,f α_k,f a_f (p_r − p_l), Σ_k α_k,f φ_k = 0.
-    const unsigned int                 n_owned = space.n_owned();
-    const auto                        &part    = *space.get_partitioner();
-    const std::vector<Tensor<1, dim>> &grad_p  = pressure_gradient;
-    const std::vector<Tensor<1, dim>> &grad_pi = particle_pressure_gradient;
-    std::array<FaceFluxes, 2>          hat;
-    std::vector<double>                coefficient_interior(space.interior_faces.size()),
-        coefficient_mortar(space.mortar_faces.size());
-    std::vector<double> divergence(n_owned, 0.), gross(n_owned, 0.);
+    PressureSystem system;
+    prepare_pressure_system(system);
+    predict_face_fluxes(space.interior_faces, 0, system);
+    predict_face_fluxes(space.mortar_faces, 1, system);
+    predict_boundary_fluxes(t, system);
+    assemble_pressure_matrix(system);
+    DistributedVector p_new(space.get_partitioner());
+    solve_pressure_equation(t, system, p_new);
+    correct_face_fluxes(system, p_new);
+    pressure = p_new;
+    pressure.update_ghost_values();
+    // The divergence left in the cells (the gas's, without particles; else
+    // the volumetric one), relative to the largest gross flux of a cell.
+    if (!parameters.with_particles)
+      measure_remaining_divergence();
+  }
+
+  template <int dim>
+  void
+  TwoFluidProblem<dim>::prepare_pressure_system(PressureSystem &system)
+  {
+    const unsigned int n_owned = space.n_owned();
+    system.coefficient_interior.resize(space.interior_faces.size());
+    system.coefficient_mortar.resize(space.mortar_faces.size());
+    system.divergence.assign(n_owned, 0.);
+    system.gross.assign(n_owned, 0.);
     // The gas's U^n as the cells carry it to t_n+1 (turned on the rotor),
     // for the memory of the momentum interpolation (interpolation_memory()).
-    std::vector<Tensor<1, dim>> carried_gas;
-    const bool                  with_memory = steady_interpolation() &&
+    std::vector<Tensor<1, dim>> &carried_gas = system.carried_gas;
+    const bool                   with_memory = steady_interpolation() &&
                              flux[gas].interior.size() == space.interior_faces.size() &&
                              flux[gas].mortar.size() == space.mortar_faces.size();
     memory_flux.interior.assign(space.interior_faces.size(), 0.);
@@ -297,98 +315,124 @@ namespace gyre
               carried_gas[i] = RotorMotion::rotate<dim>(carried_gas[i], step_rotation);
           }
       }
-    const bool moving_mortar = with_memory && parameters.gas.method == RotationMethod::rotor_stator;
-    // The pressure coefficient of the flux's implicit compact part.
-    auto implicit_coefficient = [&](const int kind, const unsigned int l, const unsigned int r,
-                                    const unsigned int k) {
-      const double c_f = face_coefficients(l, r).pressure[k];
-      return kind == 1 && moving_mortar && k == gas ? c_f / (1 - interpolation_memory(l, r)) : c_f;
-    };
-    auto inner = [&](const std::vector<FvFace<dim>> &faces, const int kind) {
-      auto &c = kind == 0 ? coefficient_interior : coefficient_mortar;
-      for (unsigned int k = 0; k < 2; ++k)
-        (kind == 0 ? hat[k].interior : hat[k].mortar).assign(faces.size(), 0.);
-      for (unsigned int f = 0; f < faces.size(); ++f)
-        {
-          const FvFace<dim> &face = faces[f];
-          const unsigned int l = face.cell[0], r = face.cell[1];
-          const double       wl =
-              interpolation_weight(face.centroid, space.centroid[l], space.centroid[r]);
-          const double         a = two_point(face, space.centroid[l], space.centroid[r]);
-          const Tensor<1, dim> kvec =
-              face.area_vector - a * (space.centroid[r] - space.centroid[l]);
-          c[f]                          = 0;
-          double                 volume = 0;
-          const FaceCoefficients fc     = face_coefficients(l, r);
-          for (unsigned int k = 0; k < 2; ++k)
-            {
-              const double alpha_f = fc.alpha[k];
-              const double c_f = fc.pressure[k], G_f = fc.gravity[k], P_f = fc.particle_pressure[k];
-              Tensor<1, dim> u;
-              for (unsigned int d = 0; d < dim; ++d)
-                u[d] = wl * eliminated[k][d][l] + (1 - wl) * eliminated[k][d][r];
-              double phi = u * face.area_vector + G_f * (gravity * face.area_vector) -
-                           c_f * (0.5 * (grad_p[l] + grad_p[r]) * kvec);
-              // The particle pressure, the whole ΔΠ of t_n: explicit here;
-              // its α_p part is made implicit in the α_p equation, its q2p
-              // part stays explicit.
-              phi -= P_f * particle_pressure_force(l, r, a, kvec, grad_pi);
-              if (k == gas && with_memory)
-                {
-                  if (kind == 1 && moving_mortar)
-                    {
-                      // The mortar faces of a turning rotor are new every
-                      // step and have no history. Their steady coefficient
-                      // c_e = c_f/(1 − β) is taken implicitly instead (the
-                      // Laplacian's below), with the explicit rest
-                      // (c_e − c_f)(∇p^n_f·S − ∇p^n_f·k) that makes
-                      // φ − U_f·S = c_e (∇p_f·S − a Δp − ∇p_f·k) when steady.
-                      // (As memory, the compact part explicit with p^n
-                      // outweighed the implicit c_f up to 9 times: the flux
-                      // oscillated from step to step where the rotor turns
-                      // by half a cell per step.)
-                      const double         extra = c_f / (1 - interpolation_memory(l, r)) - c_f;
-                      const Tensor<1, dim> gp =
-                          wl * (density[gas] * gravity - cell_force(gas, l)) +
-                          (1 - wl) * (density[gas] * gravity - cell_force(gas, r));
-                      const double m =
-                          extra * (gp * face.area_vector - 0.5 * (grad_p[l] + grad_p[r]) * kvec);
-                      memory_flux.mortar[f] = m;
-                      phi += m;
-                    }
-                  else if (const double beta = interpolation_memory(l, r); beta != 0)
-                    {
-                      const Tensor<1, dim> u_old = wl * carried_gas[l] + (1 - wl) * carried_gas[r];
-                      const double phi_old = (kind == 0 ? flux[gas].interior : flux[gas].mortar)[f];
-                      const double m       = beta * (phi_old - u_old * face.area_vector);
-                      (kind == 0 ? memory_flux.interior : memory_flux.mortar)[f] = m;
-                      phi += m;
-                    }
-                }
-              (kind == 0 ? hat[k].interior : hat[k].mortar)[f] = phi;
-              volume += alpha_f * phi;
-              c[f] += alpha_f * implicit_coefficient(kind, l, r, k) * a;
-            }
-          if (l < n_owned)
-            {
-              divergence[l] += volume;
-              gross[l] += std::abs(volume);
-            }
-          if (r < n_owned)
-            {
-              divergence[r] -= volume;
-              gross[r] += std::abs(volume);
-            }
-        }
-    };
-    inner(space.interior_faces, 0);
-    inner(space.mortar_faces, 1);
+    system.with_memory   = with_memory;
+    system.moving_mortar = with_memory && parameters.gas.method == RotationMethod::rotor_stator;
+  }
+
+  template <int dim>
+  double
+  TwoFluidProblem<dim>::implicit_pressure_coefficient(const PressureSystem &system, const int kind,
+                                                      const unsigned int l, const unsigned int r,
+                                                      const unsigned int k) const
+  {
+    const double c_f = face_coefficients(l, r).pressure[k];
+    return kind == 1 && system.moving_mortar && k == gas ? c_f / (1 - interpolation_memory(l, r))
+                                                         : c_f;
+  }
+
+  template <int dim>
+  void
+  TwoFluidProblem<dim>::predict_face_fluxes(const std::vector<FvFace<dim>> &faces, const int kind,
+                                            PressureSystem &system)
+  {
+    const unsigned int                 n_owned    = space.n_owned();
+    const std::vector<Tensor<1, dim>> &grad_p     = pressure_gradient;
+    const std::vector<Tensor<1, dim>> &grad_pi    = particle_pressure_gradient;
+    std::array<FaceFluxes, 2>         &hat        = system.hat;
+    std::vector<double>               &divergence = system.divergence, &gross = system.gross;
+    const std::vector<Tensor<1, dim>> &carried_gas          = system.carried_gas;
+    const bool                         with_memory          = system.with_memory;
+    const bool                         moving_mortar        = system.moving_mortar;
+    std::vector<double>               &coefficient_interior = system.coefficient_interior,
+                        &coefficient_mortar                 = system.coefficient_mortar;
+    auto &c = kind == 0 ? coefficient_interior : coefficient_mortar;
+    for (unsigned int k = 0; k < 2; ++k)
+      (kind == 0 ? hat[k].interior : hat[k].mortar).assign(faces.size(), 0.);
+    for (unsigned int f = 0; f < faces.size(); ++f)
+      {
+        const FvFace<dim> &face = faces[f];
+        const unsigned int l = face.cell[0], r = face.cell[1];
+        const double wl = interpolation_weight(face.centroid, space.centroid[l], space.centroid[r]);
+        const double a  = two_point(face, space.centroid[l], space.centroid[r]);
+        const Tensor<1, dim> kvec = face.area_vector - a * (space.centroid[r] - space.centroid[l]);
+        c[f]                      = 0;
+        double                 volume = 0;
+        const FaceCoefficients fc     = face_coefficients(l, r);
+        for (unsigned int k = 0; k < 2; ++k)
+          {
+            const double   alpha_f = fc.alpha[k];
+            const double   c_f = fc.pressure[k], G_f = fc.gravity[k], P_f = fc.particle_pressure[k];
+            Tensor<1, dim> u;
+            for (unsigned int d = 0; d < dim; ++d)
+              u[d] = wl * eliminated[k][d][l] + (1 - wl) * eliminated[k][d][r];
+            double phi = u * face.area_vector + G_f * (gravity * face.area_vector) -
+                         c_f * (0.5 * (grad_p[l] + grad_p[r]) * kvec);
+            // The particle pressure, the whole ΔΠ of t_n: explicit here;
+            // its α_p part is made implicit in the α_p equation, its q2p
+            // part stays explicit.
+            phi -= P_f * particle_pressure_force(l, r, a, kvec, grad_pi);
+            if (k == gas && with_memory)
+              {
+                if (kind == 1 && moving_mortar)
+                  {
+                    // The mortar faces of a turning rotor are new every
+                    // step and have no history. Their steady coefficient
+                    // c_e = c_f/(1 − β) is taken implicitly instead (the
+                    // Laplacian's below), with the explicit rest
+                    // (c_e − c_f)(∇p^n_f·S − ∇p^n_f·k) that makes
+                    // φ − U_f·S = c_e (∇p_f·S − a Δp − ∇p_f·k) when steady.
+                    // (As memory, the compact part explicit with p^n
+                    // outweighed the implicit c_f up to 9 times: the flux
+                    // oscillated from step to step where the rotor turns
+                    // by half a cell per step.)
+                    const double         extra = c_f / (1 - interpolation_memory(l, r)) - c_f;
+                    const Tensor<1, dim> gp =
+                        wl * (density[gas] * gravity - cell_force(gas, l)) +
+                        (1 - wl) * (density[gas] * gravity - cell_force(gas, r));
+                    const double m =
+                        extra * (gp * face.area_vector - 0.5 * (grad_p[l] + grad_p[r]) * kvec);
+                    memory_flux.mortar[f] = m;
+                    phi += m;
+                  }
+                else if (const double beta = interpolation_memory(l, r); beta != 0)
+                  {
+                    const Tensor<1, dim> u_old = wl * carried_gas[l] + (1 - wl) * carried_gas[r];
+                    const double phi_old = (kind == 0 ? flux[gas].interior : flux[gas].mortar)[f];
+                    const double m       = beta * (phi_old - u_old * face.area_vector);
+                    (kind == 0 ? memory_flux.interior : memory_flux.mortar)[f] = m;
+                    phi += m;
+                  }
+              }
+            (kind == 0 ? hat[k].interior : hat[k].mortar)[f] = phi;
+            volume += alpha_f * phi;
+            c[f] += alpha_f * implicit_pressure_coefficient(system, kind, l, r, k) * a;
+          }
+        if (l < n_owned)
+          {
+            divergence[l] += volume;
+            gross[l] += std::abs(volume);
+          }
+        if (r < n_owned)
+          {
+            divergence[r] -= volume;
+            gross[r] += std::abs(volume);
+          }
+      }
+  }
+
+  template <int dim>
+  void
+  TwoFluidProblem<dim>::predict_boundary_fluxes(const double t, PressureSystem &system) const
+  {
+    std::array<FaceFluxes, 2> &hat        = system.hat;
+    std::vector<double>       &divergence = system.divergence, &gross = system.gross;
     for (unsigned int k = 0; k < 2; ++k)
       hat[k].boundary.assign(space.boundary_faces.size(), 0.);
     // Outlets (p = 0 outside): φ_k = Ū_k·S + G_k g·S + c_k a_b p_c with the
     // cell's coefficients; walls and symmetry planes carry the wall's flux.
-    std::vector<double> outlet_coefficient(space.boundary_faces.size(), 0.);
-    bool                has_outlet = false;
+    std::vector<double> &outlet_coefficient = system.outlet_coefficient;
+    outlet_coefficient.assign(space.boundary_faces.size(), 0.);
+    bool has_outlet = false;
     for (unsigned int f = 0; f < space.boundary_faces.size(); ++f)
       {
         const FvFace<dim>     &face   = space.boundary_faces[f];
@@ -417,8 +461,19 @@ namespace gyre
         divergence[i] += volume;
         gross[i] += std::abs(volume);
       }
-    has_outlet = Utilities::MPI::logical_or(has_outlet, comm);
+    system.has_outlet = Utilities::MPI::logical_or(has_outlet, comm);
+  }
 
+  template <int dim>
+  void
+  TwoFluidProblem<dim>::assemble_pressure_matrix(const PressureSystem &system)
+  {
+    const unsigned int         n_owned              = space.n_owned();
+    const auto                &part                 = *space.get_partitioner();
+    const std::vector<double> &outlet_coefficient   = system.outlet_coefficient;
+    const std::vector<double> &coefficient_interior = system.coefficient_interior,
+                              &coefficient_mortar   = system.coefficient_mortar;
+    const bool has_outlet                           = system.has_outlet;
     // The Laplacian of the face coefficients (symmetric); without an outlet
     // one cell pinned.
     {
@@ -439,8 +494,16 @@ namespace gyre
     if (!has_outlet && part.in_local_range(0))
       matrix.add(0, 0, matrix.diag_element(0));
     matrix.compress(VectorOperation::add);
+  }
 
-    DistributedVector rhs(space.get_partitioner()), p_new(space.get_partitioner());
+  template <int dim>
+  void
+  TwoFluidProblem<dim>::solve_pressure_equation(const double t, const PressureSystem &system,
+                                                DistributedVector &p_new)
+  {
+    const unsigned int         n_owned    = space.n_owned();
+    const std::vector<double> &divergence = system.divergence, &gross = system.gross;
+    DistributedVector          rhs(space.get_partitioner());
     for (unsigned int i = 0; i < n_owned; ++i)
       {
         rhs.local_element(i)   = -divergence[i];
@@ -466,6 +529,15 @@ namespace gyre
         [&]() { pressure_amg.rebuild(matrix, data); });
     pressure_amg.record(iterations);
     pressure_iterations += iterations;
+  }
+
+  template <int dim>
+  void
+  TwoFluidProblem<dim>::correct_face_fluxes(const PressureSystem    &system,
+                                            const DistributedVector &p_new)
+  {
+    const std::array<FaceFluxes, 2> &hat                = system.hat;
+    const std::vector<double>       &outlet_coefficient = system.outlet_coefficient;
     // Corrected fluxes.
     auto correct = [&](const std::vector<FvFace<dim>> &faces, const int kind) {
       for (unsigned int k = 0; k < 2; ++k)
@@ -478,7 +550,7 @@ namespace gyre
               const FvFace<dim> &face = faces[f];
               const unsigned int l = face.cell[0], r = face.cell[1];
               const double       c_f = face_coefficients(l, r).pressure[k];
-              const double       c_i = implicit_coefficient(kind, l, r, k);
+              const double       c_i = implicit_pressure_coefficient(system, kind, l, r, k);
               const double       dp  = two_point(face, space.centroid[l], space.centroid[r]) *
                                 (p_new.local_element(r) - p_new.local_element(l));
               out[f] = in[f] - c_i * dp;
@@ -502,24 +574,24 @@ namespace gyre
                                      p_new.local_element(i);
             }
       }
-    pressure = p_new;
-    pressure.update_ghost_values();
-    // The divergence left in the cells (the gas's, without particles; else
-    // the volumetric one), relative to the largest gross flux of a cell.
-    if (!parameters.with_particles)
+  }
+
+  template <int dim>
+  void
+  TwoFluidProblem<dim>::measure_remaining_divergence()
+  {
+    const unsigned int  n_owned = space.n_owned();
+    std::vector<double> net, gross_flux;
+    cell_flux_sums(space, flux[gas], &net, &gross_flux);
+    double worst = 0, scale = 0;
+    for (unsigned int i = 0; i < n_owned; ++i)
       {
-        std::vector<double> net, gross_flux;
-        cell_flux_sums(space, flux[gas], &net, &gross_flux);
-        double worst = 0, scale = 0;
-        for (unsigned int i = 0; i < n_owned; ++i)
-          {
-            worst = std::max(worst, std::abs(net[i]));
-            scale = std::max(scale, gross_flux[i]);
-          }
-        worst               = Utilities::MPI::max(worst, comm);
-        scale               = Utilities::MPI::max(scale, comm);
-        last_max_divergence = scale > 0 ? worst / scale : 0;
+        worst = std::max(worst, std::abs(net[i]));
+        scale = std::max(scale, gross_flux[i]);
       }
+    worst               = Utilities::MPI::max(worst, comm);
+    scale               = Utilities::MPI::max(scale, comm);
+    last_max_divergence = scale > 0 ? worst / scale : 0;
   }
 
   // The members defined here, for each dimension (two_fluid.cc instantiates
@@ -546,6 +618,23 @@ namespace gyre
   TwoFluidProblem<2>::particle_pressure_gradient_now();
   template void
   TwoFluidProblem<2>::solve_pressure(double, double);
+  template void
+  TwoFluidProblem<2>::prepare_pressure_system(PressureSystem &);
+  template double
+  TwoFluidProblem<2>::implicit_pressure_coefficient(const PressureSystem &, int, unsigned int,
+                                                    unsigned int, unsigned int) const;
+  template void
+  TwoFluidProblem<2>::predict_face_fluxes(const std::vector<FvFace<2>> &, int, PressureSystem &);
+  template void
+  TwoFluidProblem<2>::predict_boundary_fluxes(double, PressureSystem &) const;
+  template void
+  TwoFluidProblem<2>::assemble_pressure_matrix(const PressureSystem &);
+  template void
+  TwoFluidProblem<2>::solve_pressure_equation(double, const PressureSystem &, DistributedVector &);
+  template void
+  TwoFluidProblem<2>::correct_face_fluxes(const PressureSystem &, const DistributedVector &);
+  template void
+  TwoFluidProblem<2>::measure_remaining_divergence();
   template TwoFluidProblem<3>::FaceCoefficients
   TwoFluidProblem<3>::face_coefficients(unsigned int, unsigned int) const;
   template double
@@ -568,4 +657,21 @@ namespace gyre
   TwoFluidProblem<3>::particle_pressure_gradient_now();
   template void
   TwoFluidProblem<3>::solve_pressure(double, double);
+  template void
+  TwoFluidProblem<3>::prepare_pressure_system(PressureSystem &);
+  template double
+  TwoFluidProblem<3>::implicit_pressure_coefficient(const PressureSystem &, int, unsigned int,
+                                                    unsigned int, unsigned int) const;
+  template void
+  TwoFluidProblem<3>::predict_face_fluxes(const std::vector<FvFace<3>> &, int, PressureSystem &);
+  template void
+  TwoFluidProblem<3>::predict_boundary_fluxes(double, PressureSystem &) const;
+  template void
+  TwoFluidProblem<3>::assemble_pressure_matrix(const PressureSystem &);
+  template void
+  TwoFluidProblem<3>::solve_pressure_equation(double, const PressureSystem &, DistributedVector &);
+  template void
+  TwoFluidProblem<3>::correct_face_fluxes(const PressureSystem &, const DistributedVector &);
+  template void
+  TwoFluidProblem<3>::measure_remaining_divergence();
 } // namespace gyre

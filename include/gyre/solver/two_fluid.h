@@ -372,8 +372,53 @@ namespace gyre
     /// ρ_k α_k g − α_k ∇p [− ∇Π for the particles].
     Tensor<1, dim>
     cell_force(const unsigned int k, const unsigned int i) const;
+    /// The face fluxes and the pressure of the step, in the stages below.
     void
     solve_pressure(const double t, const double dt);
+    /// The pressure equation of one step, as solve_pressure()'s stages build it.
+    struct PressureSystem
+    {
+      /// Per phase: the face fluxes before the pressure correction, φ̂_k.
+      std::array<FaceFluxes, 2> hat;
+      /// The Laplacian's face coefficients Σ_k α_k,f c_k,f a_f.
+      std::vector<double> coefficient_interior, coefficient_mortar;
+      /// Per owned cell: Σ_f Σ_k α_k,f φ̂_k and its gross volume flux.
+      std::vector<double> divergence, gross;
+      /// Per boundary face: an outlet's coefficient (0 elsewhere).
+      std::vector<double> outlet_coefficient;
+      bool                has_outlet = false; ///< on any rank
+      /// The memory of the steady interpolation: the gas's U^n carried to
+      /// t_n+1 (turned on the rotor); whether it is used, and on moving mortars.
+      std::vector<Tensor<1, dim>> carried_gas;
+      bool                        with_memory = false, moving_mortar = false;
+    };
+    /// The system's sizes and the memory's U^n, before any face is visited.
+    void
+    prepare_pressure_system(PressureSystem &system);
+    /// The pressure coefficient of a flux's implicit part (steady on a turning rotor's mortars).
+    double
+    implicit_pressure_coefficient(const PressureSystem &system, const int kind,
+                                  const unsigned int l, const unsigned int r,
+                                  const unsigned int k) const;
+    /// φ̂_k of interior (kind 0) or mortar (1) faces: the momentum interpolation's explicit part.
+    void
+    predict_face_fluxes(const std::vector<FvFace<dim>> &faces, const int kind,
+                        PressureSystem &system);
+    /// φ̂_k of the boundary faces: a wall's own flux, an outlet's with its pressure coefficient.
+    void
+    predict_boundary_fluxes(const double t, PressureSystem &system) const;
+    /// The pressure Laplacian into `matrix`, one cell pinned where no outlet fixes p.
+    void
+    assemble_pressure_matrix(const PressureSystem &system);
+    /// p of the step by CG with the kept AMG, to a target above round-off.
+    void
+    solve_pressure_equation(const double t, const PressureSystem &system, DistributedVector &p_new);
+    /// The face fluxes corrected with the new pressure, which the cells then fit.
+    void
+    correct_face_fluxes(const PressureSystem &system, const DistributedVector &p_new);
+    /// The gas alone: the divergence the step leaves, which the monitor reports.
+    void
+    measure_remaining_divergence();
     /// The α_p equation at one Newton iterate (transport_alpha()): per face
     /// π_p,f a_f, the flux G without its particle-pressure force, the
     /// linearised flux F − D (α_r − α_l), the upwind α^n that carries it
