@@ -50,9 +50,11 @@
 #include <deal.II/base/conditional_ostream.h>
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/timer.h>
+#include <deal.II/lac/trilinos_precondition.h>
 #include <deal.II/lac/trilinos_sparse_matrix.h>
 
 #include <gyre/base/checkpoint.h>
+#include <gyre/base/csv_monitor.h>
 #include <gyre/base/pvd_writer.h>
 #include <gyre/fv/linear_solve.h>
 #include <gyre/fv/scalar_operators.h>
@@ -65,6 +67,10 @@
 #include <array>
 #include <functional>
 #include <memory>
+#include <ostream>
+#include <string>
+#include <utility>
+#include <vector>
 
 namespace gyre
 {
@@ -78,19 +84,19 @@ namespace gyre
     bool               bdf2 = true; ///< momentum time scheme
     /// Steps over which one preconditioner of each system serves
     /// (Two-fluid/Preconditioner reuse); 1 rebuilds them every step.
-    unsigned int       preconditioner_reuse = 10;
+    unsigned int preconditioner_reuse = 10;
     /// Fill level of the momentum ILUs (Two-fluid/Momentum ILU fill).
-    unsigned int       momentum_ilu_fill = 1;
+    unsigned int momentum_ilu_fill = 1;
     /// Two-fluid/Particle pressure force = whole: the faces carry the whole
     /// ΔΠ (its q2p part too); alpha-part: ∂Π/∂α_p Δα_p alone.
-    bool               whole_particle_pressure = false;
+    bool whole_particle_pressure = false;
     /// A two-fluid run stops as diverging when a speed of either phase, or
     /// √q2p, exceeds this many times max(ω R, √(|g| L)), L the domain's size.
-    double             diverging_speed_factor = 50;
+    double diverging_speed_factor = 50;
     /// false: the gas alone (volume fraction 1, no particle equations):
     /// the incompressible flow of Case = incompressible-flow, with its
     /// measures (FlowSummary) and outlets.
-    bool               with_particles = true;
+    bool with_particles = true;
 
     /// Declares subsection Two-fluid only.
     static void
@@ -112,19 +118,17 @@ namespace gyre
     double max_packed_speed = 0;
     /// Largest |U_g| at the end where α_p ≥ α_min [m/s].
     double max_packed_gas_speed = 0;
-    double max_q2p   = 0;                ///< at the end
-    double min_q2p   = 0;                ///< at the end
+    double max_q2p              = 0; ///< at the end
+    double min_q2p              = 0; ///< at the end
     /// (t, Δt, binding limit) of every step.
     std::vector<std::array<double, 3>> dt_history;
   };
 
-  template <int dim>
-  class TwoFluidProblem
+  template <int dim> class TwoFluidProblem
   {
   public:
-    TwoFluidProblem(const MeshParameters     &mesh_parameters,
-                    const TwoFluidParameters &parameters,
-                    const MPI_Comm            comm);
+    TwoFluidProblem(const MeshParameters &mesh_parameters, const TwoFluidParameters &parameters,
+                    const MPI_Comm comm);
 
     TwoFluidSummary
     run(const ParameterHandler *echo = nullptr);
@@ -182,8 +186,77 @@ namespace gyre
   private:
     static constexpr unsigned int gas = 0, solid = 1;
 
+    /// The time loop: its start, then one step after the other as named
+    /// stages (the step's outline), then the run's totals.
     TwoFluidSummary
     run_steps(TimerOutput &timer, const ParameterHandler *echo);
+    /// What the time loop carries from step to step besides the fields; a
+    /// checkpoint stores it with them (checkpoint_loop()).
+    struct LoopState
+    {
+      TwoFluidSummary summary;
+      double          t = 0, mp0 = 0, mg0 = 0, max_rotation_ratio = 0, dt_sum = 0;
+      unsigned int    step                 = 0;
+      unsigned long   agitation_iterations = 0, agitation_linear = 0;
+      /// The checkpoints' folder and this rank's file in it.
+      std::string checkpoint_dir, checkpoint_file;
+      /// The gas alone: the largest wall speed, which says a flow diverges.
+      double reference_speed = 0;
+      /// The gas alone: the polar components of U_g before the step.
+      std::vector<double> previous;
+    };
+    /// The monitor's header: one column per measure the loop writes a row of.
+    std::vector<std::string>
+    monitor_columns() const;
+    /// A restart goes on from the loop state and fields of its checkpoint, checked on all ranks.
+    void
+    restore_run(LoopState &loop);
+    /// The run directory and monitor open (resumed on a restart) before the first step writes.
+    void
+    open_output(const LoopState &loop, const ParameterHandler *echo,
+                const std::vector<std::string> &columns, CsvMonitor &monitor);
+    /// The largest wall speed of the run, the speed scale of check_flow().
+    double
+    reference_wall_speed() const;
+    /// The mass of each phase (particles, gas), whose change the monitor follows.
+    std::pair<double, double>
+    masses() const;
+    /// The gas alone: U_g in polar components before the step, for measure_flow()'s steadiness.
+    void
+    store_polar_velocity(std::vector<double> &previous) const;
+    /// The rotor turned to its angle at t before the prediction, which sees the new interface.
+    void
+    turn_rotor(const double t);
+    /// Stops the run when α_p left [0, α_max), before the closures see it again.
+    void
+    check_transported_alpha(const unsigned int step, const double t, const double dt) const;
+    /// The q2p step with the new α_p, U_p and 1/τ (GranularTemperature); `t` is the new time.
+    void
+    advance_agitation(const double t, const double dt, LoopState &loop);
+    /// The gas alone after a step: its measures checked, in the monitor and the progress line.
+    void
+    monitor_flow(LoopState &loop, const double dt, const int binding, CsvMonitor &monitor,
+                 const bool report_progress, std::ostream &progress);
+    /// With particles after a step: the monitor row, the summary, and a stop on a bad field.
+    void
+    monitor_particles(LoopState &loop, const double dt, const int binding, CsvMonitor &monitor,
+                      const bool report_progress, std::ostream &progress);
+    /// Stops a two-fluid run whose speeds run away, before the runaway reaches the output.
+    void
+    check_particle_speeds(const unsigned int step, const double t, const double (&umax)[2],
+                          const double qmax) const;
+    /// A checkpoint at an output instant, from which gyre --restart goes on exactly.
+    void
+    write_checkpoint(LoopState &loop);
+    /// The fields (checkpoint_state()) and the loop's state, stored in or fetched from `archive`.
+    void
+    checkpoint_loop(CheckpointArchive &archive, LoopState &loop);
+    /// On SIGINT/SIGTERM: a checkpoint of this step and a stop that says where it is.
+    void
+    stop_if_interrupted(LoopState &loop);
+    /// The run's totals, in its summary and printed with the solvers' iteration counts.
+    TwoFluidSummary
+    finish_run(LoopState &loop);
 
     FlowBoundary
     boundary_type(const types::boundary_id id) const;
@@ -199,9 +272,9 @@ namespace gyre
     turned_velocity(const unsigned int k) const;
     /// The same for a field of an earlier step, turned by `angle`.
     std::array<DistributedVector, dim>
-    turned_velocity(const unsigned int                                        k,
+    turned_velocity(const unsigned int                                       k,
                     const std::array<std::array<DistributedVector, dim>, 2> &field,
-                    const double                                              angle) const;
+                    const double                                             angle) const;
     /// The mesh, the space, the operators and every field at its initial
     /// state (run() and the test entries start with it).
     void
@@ -217,8 +290,46 @@ namespace gyre
     particle_pressure_of(const double alpha, const double agitation) const;
     void
     evaluate_closures();
+    /// Phase k's velocity Ũ_k of the step, in the stages below.
     void
     predict(const unsigned int k, const double t, const double dt);
+    /// Phase k's momentum equation of one step, as predict()'s stages build it.
+    struct MomentumSystem
+    {
+      unsigned int k = 0;
+      /// Δt/Δt_prev (0: backward Euler) and the BDF coefficients of the step.
+      double ratio = 0, a0 = 0, a1 = 0, a2 = 0;
+      /// Per local cell: the floored volume fraction and the viscosity μ_k.
+      std::vector<double> alpha, mu;
+      /// The mesh-relative fluxes (U_k − W)·S that convect the momentum.
+      FaceFluxes rel;
+      /// The matrix's diagonal (owned cells); a wall face's viscous coupling.
+      std::vector<double> diagonal, wall;
+      /// The explicit terms: SOLU minus upwind per component (empty: none),
+      /// the cells' ∇U^n, and the rest of the stress per owned cell.
+      std::array<std::vector<double>, dim> convective_correction;
+      std::vector<Tensor<2, dim>>          grad_u;
+      std::vector<Tensor<1, dim>>          transpose_force;
+    };
+    /// The implicit operator (time, drag, upwind convection, viscosity, walls) into `matrix`.
+    void
+    assemble_momentum(const double t, const double dt, MomentumSystem &system);
+    /// a_k of the pressure–velocity coupling, taken from the matrix's diagonal before the solve.
+    void
+    store_coupling_coefficients(const MomentumSystem &system, const double dt);
+    /// U^n as explicit terms see it on the mesh of t_n+1: turned, extrapolated with BDF2.
+    std::array<DistributedVector, dim>
+    extrapolated_velocity(const unsigned int k, const double ratio) const;
+    /// The SOLU convection's deferred correction and ∇U^n, explicit with the carried U^n.
+    void
+    explicit_convection(const std::array<DistributedVector, dim> &carried, MomentumSystem &system);
+    /// The stress the matrix leaves out (∇μ·∇Uᵀ, bulk, non-orthogonal part), explicit.
+    void
+    explicit_stress(MomentumSystem &system) const;
+    /// Ũ_k component by component (GMRES), with the symmetry planes' own part implicit.
+    void
+    solve_momentum(const MomentumSystem &system, const std::array<DistributedVector, dim> &carried,
+                   const TrilinosWrappers::PreconditionILU &ilu, const double t, const double dt);
     /// The coefficients of phase k's face flux after partial elimination:
     /// φ_k = Ū_k,f·S + gravity_k g·S − pressure_k ∇p·S − particle_pressure_k ∇Π·S.
     struct FaceCoefficients
@@ -233,9 +344,7 @@ namespace gyre
     /// vector k_f = S_f − a_f (x_r − x_l)), the discrete ∇Π·S_f of the face
     /// fluxes. grad_pi: least-squares cell gradients of Π.
     double
-    particle_pressure_force(const unsigned int                 l,
-                            const unsigned int                 r,
-                            const double                       a,
+    particle_pressure_force(const unsigned int l, const unsigned int r, const double a,
                             const Tensor<1, dim>              &kvec,
                             const std::vector<Tensor<1, dim>> &grad_pi) const;
     /// β_f of the gas's face flux with Flow/Momentum interpolation = steady
@@ -263,8 +372,53 @@ namespace gyre
     /// ρ_k α_k g − α_k ∇p [− ∇Π for the particles].
     Tensor<1, dim>
     cell_force(const unsigned int k, const unsigned int i) const;
+    /// The face fluxes and the pressure of the step, in the stages below.
     void
     solve_pressure(const double t, const double dt);
+    /// The pressure equation of one step, as solve_pressure()'s stages build it.
+    struct PressureSystem
+    {
+      /// Per phase: the face fluxes before the pressure correction, φ̂_k.
+      std::array<FaceFluxes, 2> hat;
+      /// The Laplacian's face coefficients Σ_k α_k,f c_k,f a_f.
+      std::vector<double> coefficient_interior, coefficient_mortar;
+      /// Per owned cell: Σ_f Σ_k α_k,f φ̂_k and its gross volume flux.
+      std::vector<double> divergence, gross;
+      /// Per boundary face: an outlet's coefficient (0 elsewhere).
+      std::vector<double> outlet_coefficient;
+      bool                has_outlet = false; ///< on any rank
+      /// The memory of the steady interpolation: the gas's U^n carried to
+      /// t_n+1 (turned on the rotor); whether it is used, and on moving mortars.
+      std::vector<Tensor<1, dim>> carried_gas;
+      bool                        with_memory = false, moving_mortar = false;
+    };
+    /// The system's sizes and the memory's U^n, before any face is visited.
+    void
+    prepare_pressure_system(PressureSystem &system);
+    /// The pressure coefficient of a flux's implicit part (steady on a turning rotor's mortars).
+    double
+    implicit_pressure_coefficient(const PressureSystem &system, const int kind,
+                                  const unsigned int l, const unsigned int r,
+                                  const unsigned int k) const;
+    /// φ̂_k of interior (kind 0) or mortar (1) faces: the momentum interpolation's explicit part.
+    void
+    predict_face_fluxes(const std::vector<FvFace<dim>> &faces, const int kind,
+                        PressureSystem &system);
+    /// φ̂_k of the boundary faces: a wall's own flux, an outlet's with its pressure coefficient.
+    void
+    predict_boundary_fluxes(const double t, PressureSystem &system) const;
+    /// The pressure Laplacian into `matrix`, one cell pinned where no outlet fixes p.
+    void
+    assemble_pressure_matrix(const PressureSystem &system);
+    /// p of the step by CG with the kept AMG, to a target above round-off.
+    void
+    solve_pressure_equation(const double t, const PressureSystem &system, DistributedVector &p_new);
+    /// The face fluxes corrected with the new pressure, which the cells then fit.
+    void
+    correct_face_fluxes(const PressureSystem &system, const DistributedVector &p_new);
+    /// The gas alone: the divergence the step leaves, which the monitor reports.
+    void
+    measure_remaining_divergence();
     /// The α_p equation at one Newton iterate (transport_alpha()): per face
     /// π_p,f a_f, the flux G without its particle-pressure force, the
     /// linearised flux F − D (α_r − α_l), the upwind α^n that carries it
@@ -272,15 +426,12 @@ namespace gyre
     /// part and p_c at the iterate.
     struct AlphaSystem
     {
-      std::array<std::vector<double>, 2>        pa, G, F, D, upwind;
+      std::array<std::vector<double>, 2>                                      pa, G, F, D, upwind;
       std::array<std::vector<typename ScalarOperators<dim>::FaceCoupling>, 2> coupling;
       std::vector<double> pi, stiffness, kinetic, pc;
       double
-      linear_flux(const unsigned int       kind,
-                  const unsigned int       f,
-                  const unsigned int       l,
-                  const unsigned int       r,
-                  const DistributedVector &a) const
+      linear_flux(const unsigned int kind, const unsigned int f, const unsigned int l,
+                  const unsigned int r, const DistributedVector &a) const
       {
         return F[kind][f] - D[kind][f] * (a.local_element(r) - a.local_element(l));
       }
@@ -291,9 +442,8 @@ namespace gyre
     /// The largest cell residual, in α_p units over Δt, that the last
     /// linearisation leaves at `a` (system.pi of `a`).
     double
-    alpha_linearisation_error(const DistributedVector &a,
-                              const AlphaSystem       &system,
-                              const double             dt) const;
+    alpha_linearisation_error(const DistributedVector &a, const AlphaSystem &system,
+                              const double dt) const;
     void
     transport_alpha(const double t, const double dt);
     void
@@ -315,12 +465,8 @@ namespace gyre
     /// cell of its largest value (lo, global_hi over all ranks; hi, where
     /// this rank's own).
     [[noreturn]] void
-    stop_run(const std::string &head,
-             const double       lo,
-             const double       hi,
-             const double       global_hi,
-             const unsigned int where,
-             const std::string &tail) const;
+    stop_run(const std::string &head, const double lo, const double hi, const double global_hi,
+             const unsigned int where, const std::string &tail) const;
     /// Angle-averaged radial profiles of α_p, u_θ of both phases and q2p
     /// (on a box: horizontal averages along y, with the pressure).
     void
@@ -328,13 +474,10 @@ namespace gyre
     /// The averages over bins s0 < coordinate < s1 that write_profile()
     /// writes: names = {coordinate, particle velocity, gas velocity}.
     void
-    write_binned_profile(const double                                             t,
-                         const std::array<std::string, 3>                        &names,
-                         const double                                             s0,
-                         const double                                             s1,
-                         const std::function<double(unsigned int)>               &coordinate,
+    write_binned_profile(const double t, const std::array<std::string, 3> &names, const double s0,
+                         const double s1, const std::function<double(unsigned int)> &coordinate,
                          const std::function<double(unsigned int, unsigned int)> &velocity_of,
-                         const bool with_pressure);
+                         const bool                                               with_pressure);
     /// Store in (or, restoring, fetch from) `archive` the fields and step
     /// history a run needs to go on, with the rotor's time and angle; a
     /// restored rotor is turned to its angle. Checks that the mesh is the
@@ -354,6 +497,7 @@ namespace gyre
     /// nothing before the first checkpoint: the tail of a stop's message.
     std::string
     checkpoint_note() const;
+
     int    last_checkpoint_step = -1;
     double last_checkpoint_time = 0;
     /// Rebuild every kept preconditioner at the next step (at a checkpoint).
@@ -380,15 +524,15 @@ namespace gyre
     Tensor<1, dim>                      gravity;
     std::array<double, 2>               density;
     /// Largest Σ_f |S_f| / (2V) of a cell (the time step's gravity bound).
-    double                              inverse_cell_size = 0;
+    double inverse_cell_size = 0;
     /// The diagonal of the cell centroids' bounding box (all ranks).
-    double                              domain_size = 0;
+    double domain_size = 0;
 
-    DistributedVector alpha_p, alpha_p_old, pressure, q2p, q2p_old;
-    std::array<std::array<DistributedVector, dim>, 2> velocity; ///< U_k
+    DistributedVector                                 alpha_p, alpha_p_old, pressure, q2p, q2p_old;
+    std::array<std::array<DistributedVector, dim>, 2> velocity;     ///< U_k
     std::array<std::array<DistributedVector, dim>, 2> velocity_old; ///< U_k^{n−1} (BDF2)
-    std::array<std::array<DistributedVector, dim>, 2> predicted; ///< Ũ_k
-    std::array<FaceFluxes, 2>                         flux;      ///< absolute U_k·S
+    std::array<std::array<DistributedVector, dim>, 2> predicted;    ///< Ũ_k
+    std::array<FaceFluxes, 2>                         flux;         ///< absolute U_k·S
     /// Per local cell: a_k of the pressure–velocity coupling (the gas: time
     /// and drag parts of its diagonal; the particles: the whole diagonal of
     /// their matrix per volume);
@@ -412,27 +556,26 @@ namespace gyre
     std::vector<Tensor<1, dim>> pressure_gradient, particle_pressure_gradient;
     std::array<std::array<std::vector<double>, dim>, 2> eliminated;
     std::vector<double> drag_coefficient, inverse_tau, particle_viscosity, particle_bulk_viscosity,
-      particle_pressure,
-      particle_stiffness, kinetic_stiffness, friction_pressure;
+        particle_pressure, particle_stiffness, kinetic_stiffness, friction_pressure;
     TrilinosWrappers::SparseMatrix matrix;
-    double                         step_rotation = 0;
-    double                         previous_rotation = 0; ///< the last step's (BDF2)
-    double                         previous_dt   = 0; ///< Δt of the last step (BDF2)
+    double                         step_rotation       = 0;
+    double                         previous_rotation   = 0;        ///< the last step's (BDF2)
+    double                         previous_dt         = 0;        ///< Δt of the last step (BDF2)
     std::array<unsigned long, 2>   momentum_iterations = {{0, 0}}; ///< GMRES, whole run
     /// The preconditioners kept over steps (each with its own copy of the
     /// matrix it was built from: `matrix` serves every system, and a rotor
     /// step changes its pattern).
-    ReusedPreconditioner<TrilinosWrappers::PreconditionAMG>              pressure_amg;
+    ReusedPreconditioner<TrilinosWrappers::PreconditionAMG>                pressure_amg;
     std::array<ReusedPreconditioner<TrilinosWrappers::PreconditionILU>, 2> momentum_ilu;
-    ReusedPreconditioner<TrilinosWrappers::PreconditionILU>              alpha_ilu;
-    unsigned long pressure_iterations = 0; ///< CG, whole run
-    unsigned long alpha_iterations    = 0; ///< Newton iterations of α_p, whole run
-    Reconstruction                 reconstruction;
-    unsigned int                   output_count  = 0;
-    PvdWriter                      pvd;
-    FlowSummary                    flow;
+    ReusedPreconditioner<TrilinosWrappers::PreconditionILU>                alpha_ilu;
+    unsigned long  pressure_iterations = 0; ///< CG, whole run
+    unsigned long  alpha_iterations    = 0; ///< Newton iterations of α_p, whole run
+    Reconstruction reconstruction;
+    unsigned int   output_count = 0;
+    PvdWriter      pvd;
+    FlowSummary    flow;
     /// Largest |Σ_f φ_f| of a cell after the correction over the largest Σ_f |φ_f|.
-    double                         last_max_divergence = 0;
+    double last_max_divergence = 0;
   };
 } // namespace gyre
 
