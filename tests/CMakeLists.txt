@@ -170,10 +170,11 @@ add_test(NAME run.flow_reads_preconditioner_reuse
   COMMAND bash -c "$<TARGET_FILE:gyre> --set 'Two-fluid/Preconditioner reuse=1' --set 'Time/Maximum steps=6' --set Output/Directory=reuse ${CMAKE_CURRENT_SOURCE_DIR}/prm/mpi-couette.prm | grep -q ', 6 AMG builds;'")
 set_tests_properties(run.flow_reads_preconditioner_reuse PROPERTIES ENVIRONMENT "${MPI_ENV}")
 
-# The settling drum run on to 30 s: its solves converge up to the runaway
-# of q2p at 9.1 s, which stops the run as diverging (see the script).
-add_test(NAME run.settling_drum_runaway_stops
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/settling_drum_runaway_stops.sh $<TARGET_FILE:gyre>
+# The settling drum run on to 30 s stays at rest; with the residual volume
+# fraction of 1e-8 it runs away at 9.1 s and stops as diverging (see the
+# script).
+add_test(NAME run.settling_drum_stays_at_rest
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/settling_drum_stays_at_rest.sh $<TARGET_FILE:gyre>
   ${CMAKE_SOURCE_DIR}/prm/two-fluid/settling-drum.prm 30)
 
 # The bad-input catalogue: each case a non-zero exit, one "gyre: error:"

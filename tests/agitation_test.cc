@@ -236,6 +236,7 @@ TEST(Agitation, dilute_shear_cannot_feed_agitation_that_the_drag_removes)
     {
       ParticleParameters particles;
       particles.kinetic_anisotropy = anisotropic;
+      particles.residual_alpha     = 1e-9; // below the α_p of the test
       GranularTemperature<2> agitation(space, particles);
       agitation.reinit();
       Fields f;

@@ -60,6 +60,15 @@ namespace gyre
                       "particles are nearly absent, where the isotropic ν_kin = q2p τ_F/3 "
                       "lets any shear above √6/τ_F feed q2p without bound. "
                       "doc/verification/v4-two-fluid.md has the derivation and its effect.");
+    prm.declare_entry("Residual volume fraction",
+                      "1e-6",
+                      Patterns::Double(),
+                      "Below this volume fraction a phase's momentum keeps this much mass and "
+                      "drag (its velocity relaxes to the other phase's at the drag's rate), and "
+                      "the closures and the q2p equation see this much: the equations of a "
+                      "phase that is nearly absent stay regular. Mass is conserved all the same "
+                      "(α_p itself is not floored). In (0, 1e-3]. With 1e-8, the nearly empty "
+                      "freeboard of a settled drum (α_p down to 1e-35) ran away at CFL 1.");
     prm.declare_entry("Agitation iteration tolerance",
                       "1e-4",
                       Patterns::Double(0),
@@ -88,6 +97,7 @@ namespace gyre
     initial_temperature = prm.get_double("Initial granular temperature");
     agitation_tolerance = prm.get_double("Agitation iteration tolerance");
     kinetic_anisotropy  = prm.get_bool("Kinetic stress anisotropy");
+    residual_alpha      = prm.get_double("Residual volume fraction");
     prm.leave_subsection();
 
     auto check = [](const bool ok, const std::string &what) {
@@ -110,6 +120,8 @@ namespace gyre
     check(initial_alpha >= 0 && initial_alpha < alpha_max,
           "Initial volume fraction = " + str(initial_alpha) +
             " must be in [0, Maximum volume fraction = " + str(alpha_max) + ")");
+    check(residual_alpha > 0 && residual_alpha <= 1e-3,
+          "Residual volume fraction = " + str(residual_alpha) + " must be in (0, 1e-3]");
     check(initial_temperature >= 0,
           "Initial granular temperature = " + str(initial_temperature) + " must not be negative");
   }

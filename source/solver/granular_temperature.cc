@@ -45,12 +45,12 @@ namespace gyre
                                      const double shear_rate_squared) const
   {
     KineticTheoryInputs in;
-    in.alpha_p     = alpha_p;
+    in.alpha_p     = particles.closure_alpha(alpha_p);
     in.rho_p       = particles.density;
     in.d_p         = particles.diameter;
     in.e_c         = particles.restitution;
     in.q2p         = std::max(q2p, particles.agitation_floor);
-    in.g0          = g0->evaluate(alpha_p).g0;
+    in.g0          = g0->evaluate(in.alpha_p).g0;
     in.inverse_tau = inverse_tau_drag;
     in.shear_rate_squared = particles.kinetic_anisotropy ? shear_rate_squared : 0.;
     return simonin_kinetic_theory(in);
@@ -104,7 +104,10 @@ namespace gyre
       }
     for (unsigned int i = 0; i < n_local; ++i)
       {
-        const double a = (*state.alpha).local_element(i);
+        // α_p as the closures see it (floored at the residual volume
+        // fraction): the rows of nearly empty cells (α_p down to 1e-35 in
+        // a settled drum's freeboard) stay well scaled, q2p being intensive.
+        const double a = particles.closure_alpha((*state.alpha).local_element(i));
         // Ghost cells serve the faces' conductivity alone, which the
         // strain does not change.
         const KineticTheoryOutputs k = closures(a, q_iterate.local_element(i), inverse_tau(i),
@@ -119,7 +122,7 @@ namespace gyre
     positive_rhs = true;
     for (unsigned int i = 0; i < n_owned; ++i)
       {
-        const double                a   = (*state.alpha).local_element(i);
+        const double a   = particles.closure_alpha((*state.alpha).local_element(i));
         const double                itf = inverse_tau(i);
         const double                q = std::max(q_iterate.local_element(i), particles.agitation_floor);
         const KineticTheoryOutputs &k = owned_closures[i];

@@ -29,7 +29,6 @@
 
 namespace gyre
 {
-  using two_fluid_internal::alpha_floor;
   using two_fluid_internal::two_point;
 
   void
@@ -191,23 +190,26 @@ namespace gyre
     for (unsigned int i = 0; i < space.n_local(); ++i)
       {
         const double a = std::clamp(alpha_p.local_element(i), 0., cap);
-        const double q = std::max(q2p.local_element(i), pp.agitation_floor);
+        // The α_p of the drag and the kinetic theory, floored at the
+        // residual volume fraction as GranularTemperature sees it too.
+        const double ac = pp.closure_alpha(alpha_p.local_element(i));
+        const double q  = std::max(q2p.local_element(i), pp.agitation_floor);
         Tensor<1, dim> vr;
         for (unsigned int d = 0; d < dim; ++d)
           vr[d] = velocity[solid][d].local_element(i) - velocity[gas][d].local_element(i);
         DragInputs din;
-        din.alpha_p        = std::max(a, alpha_floor);
+        din.alpha_p        = ac;
         din.rho_g          = density[gas];
         din.rho_p          = density[solid];
         din.d_p            = pp.diameter;
         din.mu_g           = parameters.gas.viscosity;
         din.relative_speed = std::max(std::sqrt(vr.norm_square() + 2 * q), 1e-10);
         inverse_tau[i]      = drag->evaluate(din).inverse_tau;
-        drag_coefficient[i] = std::max(a, alpha_floor) * density[solid] * inverse_tau[i];
+        drag_coefficient[i] = ac * density[solid] * inverse_tau[i];
 
-        const auto   rd = g0->evaluate(std::max(a, 1e-12));
+        const auto   rd = g0->evaluate(ac);
         KineticTheoryInputs kin;
-        kin.alpha_p     = std::max(a, alpha_floor);
+        kin.alpha_p     = ac;
         kin.rho_p       = density[solid];
         kin.d_p         = pp.diameter;
         kin.e_c         = pp.restitution;
@@ -242,9 +244,9 @@ namespace gyre
     const double e  = pp.restitution;
     const auto   rd = g0->evaluate(std::max(a, 1e-12));
     // P_p = (2/3) α ρ q (1 + 2 α g0 (1 + e)) with the kinetic theory's α
-    // floor (simonin_kinetic_theory() gives the same P_p), and its
-    // derivative at fixed q2p.
-    const double ak = std::max(a, alpha_floor);
+    // floor, the residual volume fraction (simonin_kinetic_theory() gives
+    // the same P_p), and its derivative at fixed q2p.
+    const double ak = pp.closure_alpha(alpha);
     const double P  = 2. / 3. * ak * density[solid] * q * (1 + 2 * ak * rd.g0 * (1 + e));
     const double dP_kin =
       2. / 3. * density[solid] * q *

@@ -15,7 +15,6 @@
 
 namespace gyre
 {
-  using two_fluid_internal::alpha_floor;
   using two_fluid_internal::Coupling;
   using two_fluid_internal::two_point;
 
@@ -63,7 +62,7 @@ namespace gyre
     for (unsigned int i = 0; i < n_local; ++i)
       {
         const double a = k == solid ? alpha_p.local_element(i) : 1 - alpha_p.local_element(i);
-        alpha[i]       = std::max(a, alpha_floor);
+        alpha[i]       = std::max(a, parameters.particles.residual_alpha);
         mu[i]          = k == solid ? particle_viscosity[i] : alpha[i] * parameters.gas.viscosity;
       }
     FaceFluxes &rel = system.rel;

@@ -14,6 +14,7 @@
 #include <gyre/physics/friction.h>
 #include <gyre/physics/radial_distribution.h>
 
+#include <algorithm>
 #include <memory>
 #include <string>
 
@@ -46,6 +47,19 @@ namespace gyre
     /// Whether ν_kin carries the anisotropy factor β of the kinetic
     /// stress (KineticTheoryOutputs::anisotropy); false is Simonin's.
     bool kinetic_anisotropy = false;
+    /// Below this volume fraction a phase's momentum keeps this much mass
+    /// and drag, and the closures and the q2p equation see this much
+    /// (Particles/Residual volume fraction).
+    double residual_alpha = 1e-6;
+
+    /// The α_p that the closures and the q2p equation see: α_p in
+    /// [residual_alpha, α_max (1 − 1e-10)], so that every closure of a
+    /// cell sees the same value.
+    double
+    closure_alpha(const double alpha_p) const
+    {
+      return std::clamp(alpha_p, residual_alpha, alpha_max * (1 - 1e-10));
+    }
 
     static void
     declare(ParameterHandler &prm);

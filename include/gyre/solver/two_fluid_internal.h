@@ -20,10 +20,6 @@ namespace gyre
   {
     template <int dim> using Coupling = typename ScalarOperators<dim>::FaceCoupling;
 
-    /// Below this volume fraction a phase's momentum keeps this much mass
-    /// and drag, so that its equation stays regular where it is absent.
-    inline constexpr double alpha_floor = 1e-8;
-
     /// The two-point coefficient of a face between x_l and x_r.
     template <int dim>
     inline double
