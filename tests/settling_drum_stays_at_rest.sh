@@ -3,9 +3,9 @@
 # settles and stays settled (doc/verification/v4-two-fluid.md). Its
 # freeboard empties to α_p ~ 1e-35 and below; there the particles' momentum
 # and q2p equations keep the residual volume fraction (1e-6) as mass. With
-# 1e-8, as before, q2p and U_p ran away in those cells at 9.1 s: the second
-# run checks that it still does, and that such a run stops as diverging,
-# says so and keeps its last checkpoint.
+# 1e-8, q2p and U_p run away in those cells (at 9.1 s while the q2p equation
+# saw the raw α_p, at 19.9 s now): the second run checks that they still do,
+# and that such a run stops as diverging, says so and keeps its checkpoint.
 #   settling_drum_stays_at_rest.sh gyre case.prm [end time]
 set -u
 gyre=$1
