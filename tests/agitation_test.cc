@@ -57,6 +57,21 @@ namespace
     f.flux.boundary.assign(space.boundary_faces.size(), 0.);
     f.flux.mortar.assign(space.mortar_faces.size(), 0.);
   }
+
+  /// The simple shear U_p = (γ̇ y, 0) in the cells and its volume fluxes
+  /// through the faces (exact for a linear field at the face centroid).
+  void
+  impose_simple_shear(const FiniteVolumeSpace<2> &space, Fields &f, const double gamma)
+  {
+    for (unsigned int i = 0; i < space.n_local(); ++i)
+      f.u[0].local_element(i) = gamma * space.centroid[i][1];
+    for (unsigned int k = 0; k < space.interior_faces.size(); ++k)
+      f.flux.interior[k] =
+        gamma * space.interior_faces[k].centroid[1] * space.interior_faces[k].area_vector[0];
+    for (unsigned int k = 0; k < space.mortar_faces.size(); ++k)
+      f.flux.mortar[k] =
+        gamma * space.mortar_faces[k].centroid[1] * space.mortar_faces[k].area_vector[0];
+  }
 } // namespace
 
 // V3: uniform α_p = 0.44, e_c = 0.9, d_p = 3 mm, Θ0 = 0.01 m²/s², at rest,
@@ -168,16 +183,7 @@ TEST(Agitation, homogeneous_shear_balances_production_and_dissipation)
       agitation.reinit();
       Fields f;
       initialise(space, f, alpha, 1e-3);
-      for (unsigned int i = 0; i < space.n_local(); ++i)
-        f.u[0].local_element(i) = gamma * space.centroid[i][1];
-      // Volume fluxes of the shear field through the faces (exact for a
-      // linear field at the face centroid).
-      for (unsigned int k = 0; k < space.interior_faces.size(); ++k)
-        f.flux.interior[k] =
-          gamma * space.interior_faces[k].centroid[1] * space.interior_faces[k].area_vector[0];
-      for (unsigned int k = 0; k < space.mortar_faces.size(); ++k)
-        f.flux.mortar[k] =
-          gamma * space.mortar_faces[k].centroid[1] * space.mortar_faces[k].area_vector[0];
+      impose_simple_shear(space, f, gamma);
 
       auto balance = [&](const double q) {
         const auto k = agitation.closures(alpha, q, 0., gamma * gamma);
@@ -241,14 +247,7 @@ TEST(Agitation, dilute_shear_cannot_feed_agitation_that_the_drag_removes)
       agitation.reinit();
       Fields f;
       initialise(space, f, 1e-7, q0);
-      for (unsigned int i = 0; i < space.n_local(); ++i)
-        f.u[0].local_element(i) = gamma * space.centroid[i][1];
-      for (unsigned int k = 0; k < space.interior_faces.size(); ++k)
-        f.flux.interior[k] =
-          gamma * space.interior_faces[k].centroid[1] * space.interior_faces[k].area_vector[0];
-      for (unsigned int k = 0; k < space.mortar_faces.size(); ++k)
-        f.flux.mortar[k] =
-          gamma * space.mortar_faces[k].centroid[1] * space.mortar_faces[k].area_vector[0];
+      impose_simple_shear(space, f, gamma);
       const std::vector<double> inverse_tau(space.n_local(), 1. / 60);
       ParticleState<2>          state;
       state.alpha            = &f.alpha;

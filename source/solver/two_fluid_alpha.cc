@@ -244,18 +244,14 @@ namespace gyre
 
   // The members defined here, for each dimension (two_fluid.cc instantiates
   // the class itself).
-  template void
-  TwoFluidProblem<2>::linearise_alpha(const DistributedVector &, AlphaSystem &) const;
-  template double
-  TwoFluidProblem<2>::alpha_linearisation_error(const DistributedVector &, const AlphaSystem &,
-                                                double) const;
-  template void
-  TwoFluidProblem<2>::transport_alpha(double, double);
-  template void
-  TwoFluidProblem<3>::linearise_alpha(const DistributedVector &, AlphaSystem &) const;
-  template double
-  TwoFluidProblem<3>::alpha_linearisation_error(const DistributedVector &, const AlphaSystem &,
-                                                double) const;
-  template void
-  TwoFluidProblem<3>::transport_alpha(double, double);
+#define GYRE_INSTANTIATE(DIM)                                                                      \
+  template void TwoFluidProblem<DIM>::linearise_alpha(const DistributedVector &, AlphaSystem &)    \
+      const;                                                                                       \
+  template double TwoFluidProblem<DIM>::alpha_linearisation_error(                                 \
+      const DistributedVector &, const AlphaSystem &, double) const;                               \
+  template void TwoFluidProblem<DIM>::transport_alpha(double, double);
+
+  GYRE_INSTANTIATE(2)
+  GYRE_INSTANTIATE(3)
+#undef GYRE_INSTANTIATE
 } // namespace gyre

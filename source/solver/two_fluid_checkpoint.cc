@@ -312,36 +312,17 @@ namespace gyre
 
   // The members defined here, for each dimension (two_fluid.cc instantiates
   // the class itself).
-  template std::string
-  TwoFluidProblem<2>::checkpoint_note() const;
-  template void
-  TwoFluidProblem<2>::reset_preconditioners();
-  template std::vector<double>
-  TwoFluidProblem<2>::checkpoint_shape() const;
-  template void
-  TwoFluidProblem<2>::check_checkpoint(const CheckpointArchive &) const;
-  template void
-  TwoFluidProblem<2>::checkpoint_state(CheckpointArchive &);
-  template void
-  TwoFluidProblem<2>::checkpoint_loop(CheckpointArchive &, LoopState &);
-  template void
-  TwoFluidProblem<2>::restore_run(LoopState &);
-  template void
-  TwoFluidProblem<2>::write_checkpoint(LoopState &);
-  template std::string
-  TwoFluidProblem<3>::checkpoint_note() const;
-  template void
-  TwoFluidProblem<3>::reset_preconditioners();
-  template std::vector<double>
-  TwoFluidProblem<3>::checkpoint_shape() const;
-  template void
-  TwoFluidProblem<3>::check_checkpoint(const CheckpointArchive &) const;
-  template void
-  TwoFluidProblem<3>::checkpoint_state(CheckpointArchive &);
-  template void
-  TwoFluidProblem<3>::checkpoint_loop(CheckpointArchive &, LoopState &);
-  template void
-  TwoFluidProblem<3>::restore_run(LoopState &);
-  template void
-  TwoFluidProblem<3>::write_checkpoint(LoopState &);
+#define GYRE_INSTANTIATE(DIM)                                                                      \
+  template std::string         TwoFluidProblem<DIM>::checkpoint_note() const;                      \
+  template void                TwoFluidProblem<DIM>::reset_preconditioners();                      \
+  template std::vector<double> TwoFluidProblem<DIM>::checkpoint_shape() const;                     \
+  template void TwoFluidProblem<DIM>::check_checkpoint(const CheckpointArchive &) const;           \
+  template void TwoFluidProblem<DIM>::checkpoint_state(CheckpointArchive &);                       \
+  template void TwoFluidProblem<DIM>::checkpoint_loop(CheckpointArchive &, LoopState &);           \
+  template void TwoFluidProblem<DIM>::restore_run(LoopState &);                                    \
+  template void TwoFluidProblem<DIM>::write_checkpoint(LoopState &);
+
+  GYRE_INSTANTIATE(2)
+  GYRE_INSTANTIATE(3)
+#undef GYRE_INSTANTIATE
 } // namespace gyre

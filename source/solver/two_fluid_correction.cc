@@ -197,8 +197,9 @@ namespace gyre
 
   // The members defined here, for each dimension (two_fluid.cc instantiates
   // the class itself).
-  template void
-  TwoFluidProblem<2>::correct_velocities();
-  template void
-  TwoFluidProblem<3>::correct_velocities();
+#define GYRE_INSTANTIATE(DIM) template void TwoFluidProblem<DIM>::correct_velocities();
+
+  GYRE_INSTANTIATE(2)
+  GYRE_INSTANTIATE(3)
+#undef GYRE_INSTANTIATE
 } // namespace gyre

@@ -550,58 +550,26 @@ namespace gyre
 
   // The members defined here, for each dimension (two_fluid.cc instantiates
   // the class itself).
-  template void
-  TwoFluidProblem<2>::measure_flow(double, double, const std::vector<double> &);
-  template void
-  TwoFluidProblem<2>::check_flow(unsigned int, double, double) const;
-  template void
-  TwoFluidProblem<2>::write_flow_profile(double);
-  template void
-  TwoFluidProblem<2>::write_profile(double);
-  template void
-  TwoFluidProblem<2>::write_binned_profile(
-      double, const std::array<std::string, 3> &, double, double,
-      const std::function<double(unsigned int)> &,
-      const std::function<double(unsigned int, unsigned int)> &, bool);
-  template void
-  TwoFluidProblem<2>::write_output(double);
-  template std::vector<std::string>
-  TwoFluidProblem<2>::monitor_columns() const;
-  template void
-  TwoFluidProblem<2>::store_polar_velocity(std::vector<double> &) const;
-  template void
-  TwoFluidProblem<2>::monitor_flow(LoopState &, double, int, CsvMonitor &, bool, std::ostream &);
-  template void
-  TwoFluidProblem<2>::monitor_particles(LoopState &, double, int, CsvMonitor &, bool,
-                                        std::ostream &);
-  template void
-  TwoFluidProblem<2>::check_particle_speeds(unsigned int, double, const double (&)[2],
-                                            double) const;
-  template void
-  TwoFluidProblem<3>::measure_flow(double, double, const std::vector<double> &);
-  template void
-  TwoFluidProblem<3>::check_flow(unsigned int, double, double) const;
-  template void
-  TwoFluidProblem<3>::write_flow_profile(double);
-  template void
-  TwoFluidProblem<3>::write_profile(double);
-  template void
-  TwoFluidProblem<3>::write_binned_profile(
-      double, const std::array<std::string, 3> &, double, double,
-      const std::function<double(unsigned int)> &,
-      const std::function<double(unsigned int, unsigned int)> &, bool);
-  template void
-  TwoFluidProblem<3>::write_output(double);
-  template std::vector<std::string>
-  TwoFluidProblem<3>::monitor_columns() const;
-  template void
-  TwoFluidProblem<3>::store_polar_velocity(std::vector<double> &) const;
-  template void
-  TwoFluidProblem<3>::monitor_flow(LoopState &, double, int, CsvMonitor &, bool, std::ostream &);
-  template void
-  TwoFluidProblem<3>::monitor_particles(LoopState &, double, int, CsvMonitor &, bool,
-                                        std::ostream &);
-  template void
-  TwoFluidProblem<3>::check_particle_speeds(unsigned int, double, const double (&)[2],
-                                            double) const;
+#define GYRE_INSTANTIATE(DIM)                                                                      \
+  template void TwoFluidProblem<DIM>::measure_flow(double, double, const std::vector<double> &);   \
+  template void TwoFluidProblem<DIM>::check_flow(unsigned int, double, double) const;              \
+  template void TwoFluidProblem<DIM>::write_flow_profile(double);                                  \
+  template void TwoFluidProblem<DIM>::write_profile(double);                                       \
+  template void TwoFluidProblem<DIM>::write_binned_profile(                                        \
+      double, const std::array<std::string, 3> &, double, double,                                  \
+      const std::function<double(unsigned int)> &,                                                 \
+      const std::function<double(unsigned int, unsigned int)> &, bool);                            \
+  template void                     TwoFluidProblem<DIM>::write_output(double);                    \
+  template std::vector<std::string> TwoFluidProblem<DIM>::monitor_columns() const;                 \
+  template void TwoFluidProblem<DIM>::store_polar_velocity(std::vector<double> &) const;           \
+  template void TwoFluidProblem<DIM>::monitor_flow(LoopState &, double, int, CsvMonitor &, bool,   \
+                                                   std::ostream &);                                \
+  template void TwoFluidProblem<DIM>::monitor_particles(LoopState &, double, int, CsvMonitor &,    \
+                                                        bool, std::ostream &);                     \
+  template void TwoFluidProblem<DIM>::check_particle_speeds(unsigned int, double,                  \
+                                                            const double(&)[2], double) const;
+
+  GYRE_INSTANTIATE(2)
+  GYRE_INSTANTIATE(3)
+#undef GYRE_INSTANTIATE
 } // namespace gyre

@@ -423,38 +423,20 @@ namespace gyre
 
   // The members defined here, for each dimension (two_fluid.cc instantiates
   // the class itself).
-  template void
-  TwoFluidProblem<2>::predict(unsigned int, double, double);
-  template void
-  TwoFluidProblem<2>::assemble_momentum(double, double, MomentumSystem &);
-  template void
-  TwoFluidProblem<2>::store_coupling_coefficients(const MomentumSystem &, double);
-  template std::array<DistributedVector, 2>
-  TwoFluidProblem<2>::extrapolated_velocity(unsigned int, double) const;
-  template void
-  TwoFluidProblem<2>::explicit_convection(const std::array<DistributedVector, 2> &,
-                                          MomentumSystem &);
-  template void
-  TwoFluidProblem<2>::explicit_stress(MomentumSystem &) const;
-  template void
-  TwoFluidProblem<2>::solve_momentum(const MomentumSystem &,
-                                     const std::array<DistributedVector, 2> &,
-                                     const TrilinosWrappers::PreconditionILU &, double, double);
-  template void
-  TwoFluidProblem<3>::predict(unsigned int, double, double);
-  template void
-  TwoFluidProblem<3>::assemble_momentum(double, double, MomentumSystem &);
-  template void
-  TwoFluidProblem<3>::store_coupling_coefficients(const MomentumSystem &, double);
-  template std::array<DistributedVector, 3>
-  TwoFluidProblem<3>::extrapolated_velocity(unsigned int, double) const;
-  template void
-  TwoFluidProblem<3>::explicit_convection(const std::array<DistributedVector, 3> &,
-                                          MomentumSystem &);
-  template void
-  TwoFluidProblem<3>::explicit_stress(MomentumSystem &) const;
-  template void
-  TwoFluidProblem<3>::solve_momentum(const MomentumSystem &,
-                                     const std::array<DistributedVector, 3> &,
-                                     const TrilinosWrappers::PreconditionILU &, double, double);
+#define GYRE_INSTANTIATE(DIM)                                                                      \
+  template void TwoFluidProblem<DIM>::predict(unsigned int, double, double);                       \
+  template void TwoFluidProblem<DIM>::assemble_momentum(double, double, MomentumSystem &);         \
+  template void TwoFluidProblem<DIM>::store_coupling_coefficients(const MomentumSystem &, double); \
+  template std::array<DistributedVector, DIM> TwoFluidProblem<DIM>::extrapolated_velocity(         \
+      unsigned int, double) const;                                                                 \
+  template void TwoFluidProblem<DIM>::explicit_convection(                                         \
+      const std::array<DistributedVector, DIM> &, MomentumSystem &);                               \
+  template void TwoFluidProblem<DIM>::explicit_stress(MomentumSystem &) const;                     \
+  template void TwoFluidProblem<DIM>::solve_momentum(                                              \
+      const MomentumSystem &, const std::array<DistributedVector, DIM> &,                          \
+      const TrilinosWrappers::PreconditionILU &, double, double);
+
+  GYRE_INSTANTIATE(2)
+  GYRE_INSTANTIATE(3)
+#undef GYRE_INSTANTIATE
 } // namespace gyre

@@ -596,82 +596,34 @@ namespace gyre
 
   // The members defined here, for each dimension (two_fluid.cc instantiates
   // the class itself).
-  template TwoFluidProblem<2>::FaceCoefficients
-  TwoFluidProblem<2>::face_coefficients(unsigned int, unsigned int) const;
-  template double
-  TwoFluidProblem<2>::particle_pressure_force(unsigned int, unsigned int, double,
-                                              const Tensor<1, 2> &,
-                                              const std::vector<Tensor<1, 2>> &) const;
-  template bool
-  TwoFluidProblem<2>::steady_interpolation() const;
-  template double
-  TwoFluidProblem<2>::interpolation_memory(unsigned int, unsigned int) const;
-  template void
-  TwoFluidProblem<2>::eliminate_drag();
-  template void
-  TwoFluidProblem<2>::refresh_moved_fluxes();
-  template Tensor<1, 2>
-  TwoFluidProblem<2>::cell_force(unsigned int, unsigned int) const;
-  template void
-  TwoFluidProblem<2>::compute_force_gradients();
-  template std::vector<Tensor<1, 2>>
-  TwoFluidProblem<2>::particle_pressure_gradient_now();
-  template void
-  TwoFluidProblem<2>::solve_pressure(double, double);
-  template void
-  TwoFluidProblem<2>::prepare_pressure_system(PressureSystem &);
-  template double
-  TwoFluidProblem<2>::implicit_pressure_coefficient(const PressureSystem &, int, unsigned int,
-                                                    unsigned int, unsigned int) const;
-  template void
-  TwoFluidProblem<2>::predict_face_fluxes(const std::vector<FvFace<2>> &, int, PressureSystem &);
-  template void
-  TwoFluidProblem<2>::predict_boundary_fluxes(double, PressureSystem &) const;
-  template void
-  TwoFluidProblem<2>::assemble_pressure_matrix(const PressureSystem &);
-  template void
-  TwoFluidProblem<2>::solve_pressure_equation(double, const PressureSystem &, DistributedVector &);
-  template void
-  TwoFluidProblem<2>::correct_face_fluxes(const PressureSystem &, const DistributedVector &);
-  template void
-  TwoFluidProblem<2>::measure_remaining_divergence();
-  template TwoFluidProblem<3>::FaceCoefficients
-  TwoFluidProblem<3>::face_coefficients(unsigned int, unsigned int) const;
-  template double
-  TwoFluidProblem<3>::particle_pressure_force(unsigned int, unsigned int, double,
-                                              const Tensor<1, 3> &,
-                                              const std::vector<Tensor<1, 3>> &) const;
-  template bool
-  TwoFluidProblem<3>::steady_interpolation() const;
-  template double
-  TwoFluidProblem<3>::interpolation_memory(unsigned int, unsigned int) const;
-  template void
-  TwoFluidProblem<3>::eliminate_drag();
-  template void
-  TwoFluidProblem<3>::refresh_moved_fluxes();
-  template Tensor<1, 3>
-  TwoFluidProblem<3>::cell_force(unsigned int, unsigned int) const;
-  template void
-  TwoFluidProblem<3>::compute_force_gradients();
-  template std::vector<Tensor<1, 3>>
-  TwoFluidProblem<3>::particle_pressure_gradient_now();
-  template void
-  TwoFluidProblem<3>::solve_pressure(double, double);
-  template void
-  TwoFluidProblem<3>::prepare_pressure_system(PressureSystem &);
-  template double
-  TwoFluidProblem<3>::implicit_pressure_coefficient(const PressureSystem &, int, unsigned int,
-                                                    unsigned int, unsigned int) const;
-  template void
-  TwoFluidProblem<3>::predict_face_fluxes(const std::vector<FvFace<3>> &, int, PressureSystem &);
-  template void
-  TwoFluidProblem<3>::predict_boundary_fluxes(double, PressureSystem &) const;
-  template void
-  TwoFluidProblem<3>::assemble_pressure_matrix(const PressureSystem &);
-  template void
-  TwoFluidProblem<3>::solve_pressure_equation(double, const PressureSystem &, DistributedVector &);
-  template void
-  TwoFluidProblem<3>::correct_face_fluxes(const PressureSystem &, const DistributedVector &);
-  template void
-  TwoFluidProblem<3>::measure_remaining_divergence();
+#define GYRE_INSTANTIATE(DIM)                                                                      \
+  template TwoFluidProblem<DIM>::FaceCoefficients TwoFluidProblem<DIM>::face_coefficients(         \
+      unsigned int, unsigned int) const;                                                           \
+  template double TwoFluidProblem<DIM>::particle_pressure_force(                                   \
+      unsigned int, unsigned int, double, const Tensor<1, DIM> &,                                  \
+      const std::vector<Tensor<1, DIM>> &) const;                                                  \
+  template bool   TwoFluidProblem<DIM>::steady_interpolation() const;                              \
+  template double TwoFluidProblem<DIM>::interpolation_memory(unsigned int, unsigned int) const;    \
+  template void   TwoFluidProblem<DIM>::eliminate_drag();                                          \
+  template void   TwoFluidProblem<DIM>::refresh_moved_fluxes();                                    \
+  template Tensor<1, DIM> TwoFluidProblem<DIM>::cell_force(unsigned int, unsigned int) const;      \
+  template void           TwoFluidProblem<DIM>::compute_force_gradients();                         \
+  template std::vector<Tensor<1, DIM>> TwoFluidProblem<DIM>::particle_pressure_gradient_now();     \
+  template void                        TwoFluidProblem<DIM>::solve_pressure(double, double);       \
+  template void   TwoFluidProblem<DIM>::prepare_pressure_system(PressureSystem &);                 \
+  template double TwoFluidProblem<DIM>::implicit_pressure_coefficient(                             \
+      const PressureSystem &, int, unsigned int, unsigned int, unsigned int) const;                \
+  template void TwoFluidProblem<DIM>::predict_face_fluxes(const std::vector<FvFace<DIM>> &, int,   \
+                                                          PressureSystem &);                       \
+  template void TwoFluidProblem<DIM>::predict_boundary_fluxes(double, PressureSystem &) const;     \
+  template void TwoFluidProblem<DIM>::assemble_pressure_matrix(const PressureSystem &);            \
+  template void TwoFluidProblem<DIM>::solve_pressure_equation(double, const PressureSystem &,      \
+                                                              DistributedVector &);                \
+  template void TwoFluidProblem<DIM>::correct_face_fluxes(const PressureSystem &,                  \
+                                                          const DistributedVector &);              \
+  template void TwoFluidProblem<DIM>::measure_remaining_divergence();
+
+  GYRE_INSTANTIATE(2)
+  GYRE_INSTANTIATE(3)
+#undef GYRE_INSTANTIATE
 } // namespace gyre

@@ -491,56 +491,24 @@ namespace gyre
 
   // The members defined here, for each dimension (two_fluid.cc instantiates
   // the class itself).
-  template double
-  TwoFluidProblem<2>::choose_time_step(double, int &) const;
-  template void
-  TwoFluidProblem<2>::stop_run(const std::string &, double, double, double, unsigned int,
-                               const std::string &) const;
-  template TwoFluidSummary
-  TwoFluidProblem<2>::run(const ParameterHandler *);
-  template TwoFluidSummary
-  TwoFluidProblem<2>::run_steps(TimerOutput &, const ParameterHandler *);
-  template void
-  TwoFluidProblem<2>::open_output(const LoopState &, const ParameterHandler *,
-                                  const std::vector<std::string> &, CsvMonitor &);
-  template double
-  TwoFluidProblem<2>::reference_wall_speed() const;
-  template std::pair<double, double>
-  TwoFluidProblem<2>::masses() const;
-  template void
-  TwoFluidProblem<2>::turn_rotor(double);
-  template void
-  TwoFluidProblem<2>::check_transported_alpha(unsigned int, double, double) const;
-  template void
-  TwoFluidProblem<2>::advance_agitation(double, double, LoopState &);
-  template void
-  TwoFluidProblem<2>::stop_if_interrupted(LoopState &);
-  template TwoFluidSummary
-  TwoFluidProblem<2>::finish_run(LoopState &);
-  template double
-  TwoFluidProblem<3>::choose_time_step(double, int &) const;
-  template void
-  TwoFluidProblem<3>::stop_run(const std::string &, double, double, double, unsigned int,
-                               const std::string &) const;
-  template TwoFluidSummary
-  TwoFluidProblem<3>::run(const ParameterHandler *);
-  template TwoFluidSummary
-  TwoFluidProblem<3>::run_steps(TimerOutput &, const ParameterHandler *);
-  template void
-  TwoFluidProblem<3>::open_output(const LoopState &, const ParameterHandler *,
-                                  const std::vector<std::string> &, CsvMonitor &);
-  template double
-  TwoFluidProblem<3>::reference_wall_speed() const;
-  template std::pair<double, double>
-  TwoFluidProblem<3>::masses() const;
-  template void
-  TwoFluidProblem<3>::turn_rotor(double);
-  template void
-  TwoFluidProblem<3>::check_transported_alpha(unsigned int, double, double) const;
-  template void
-  TwoFluidProblem<3>::advance_agitation(double, double, LoopState &);
-  template void
-  TwoFluidProblem<3>::stop_if_interrupted(LoopState &);
-  template TwoFluidSummary
-  TwoFluidProblem<3>::finish_run(LoopState &);
+#define GYRE_INSTANTIATE(DIM)                                                                        \
+  template double TwoFluidProblem<DIM>::choose_time_step(double, int &) const;                       \
+  template void   TwoFluidProblem<DIM>::stop_run(const std::string &, double, double, double,        \
+                                                 unsigned int, const std::string &) const;           \
+  template TwoFluidSummary TwoFluidProblem<DIM>::run(const ParameterHandler *);                      \
+  template TwoFluidSummary TwoFluidProblem<DIM>::run_steps(TimerOutput &,                            \
+                                                           const ParameterHandler *);                \
+  template void   TwoFluidProblem<DIM>::open_output(const LoopState &, const ParameterHandler *,     \
+                                                    const std::vector<std::string> &, CsvMonitor &); \
+  template double TwoFluidProblem<DIM>::reference_wall_speed() const;                                \
+  template std::pair<double, double> TwoFluidProblem<DIM>::masses() const;                           \
+  template void                      TwoFluidProblem<DIM>::turn_rotor(double);                       \
+  template void TwoFluidProblem<DIM>::check_transported_alpha(unsigned int, double, double) const;   \
+  template void TwoFluidProblem<DIM>::advance_agitation(double, double, LoopState &);                \
+  template void TwoFluidProblem<DIM>::stop_if_interrupted(LoopState &);                              \
+  template TwoFluidSummary TwoFluidProblem<DIM>::finish_run(LoopState &);
+
+  GYRE_INSTANTIATE(2)
+  GYRE_INSTANTIATE(3)
+#undef GYRE_INSTANTIATE
 } // namespace gyre
