@@ -171,6 +171,18 @@ TEST(KineticTheory, simonin_closures_at_three_states)
       const auto   out = simonin_kinetic_theory({a, rho, d, e, q, g0, inv_tf});
       const double P   = 2. / 3. * a * rho * q * (1 + 2 * a * g0 * (1 + e));
       EXPECT_NEAR(out.pressure, P, 1e-12 * P);
+      // ∂P_p/∂α_p at fixed q2p against a central difference, g0 with it.
+      {
+        const double h = 1e-6 * a, gp = std::pow(1 - (a + h) / 0.64, -1.6),
+                     gm = std::pow(1 - (a - h) / 0.64, -1.6);
+        const double dg0 = 1.6 / 0.64 * std::pow(1 - a / 0.64, -2.6);
+        KineticTheoryInputs in{a, rho, d, e, q, g0, inv_tf};
+        in.dg0_dalpha     = dg0;
+        const double Pp   = simonin_kinetic_theory({a + h, rho, d, e, q, gp, inv_tf}).pressure;
+        const double Pm   = simonin_kinetic_theory({a - h, rho, d, e, q, gm, inv_tf}).pressure;
+        const double dPdA = simonin_kinetic_theory(in).dpressure_dalpha;
+        EXPECT_NEAR(dPdA, (Pp - Pm) / (2 * h), 1e-7 * dPdA);
+      }
       const double lambda = 4. / 3. * a * a * rho * d * g0 * (1 + e) * std::sqrt(2 * q / (3 * pi));
       EXPECT_NEAR(out.bulk_viscosity, lambda, 1e-12 * lambda);
       const double n_p = 6 * a / (pi * d * d * d);

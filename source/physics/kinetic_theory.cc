@@ -13,6 +13,8 @@ namespace gyre
     const double a = in.alpha_p, e = in.e_c, q = in.q2p, g0 = in.g0, d = in.d_p;
     KineticTheoryOutputs out;
     out.pressure       = 2. / 3. * a * in.rho_p * q * (1 + 2 * a * g0 * (1 + e));
+    out.dpressure_dalpha =
+      2. / 3. * in.rho_p * q * (1 + 4 * a * g0 * (1 + e) + 2 * a * a * in.dg0_dalpha * (1 + e));
     out.bulk_viscosity = 4. / 3. * a * a * in.rho_p * d * g0 * (1 + e) * std::sqrt(2 * q / (3 * pi));
     const double n_p   = 6 * a / (pi * d * d * d);
     out.inverse_tau_c  = 4 * g0 * n_p * d * d * std::sqrt(2 * pi / 3 * q);

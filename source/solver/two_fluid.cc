@@ -217,6 +217,7 @@ namespace gyre
         kin.g0          = rd.g0;
         kin.inverse_tau = inverse_tau[i];
         kin.shear_rate_squared = pp.kinetic_anisotropy ? strain[i] / 2 : 0.;
+        kin.dg0_dalpha  = rd.dg0_dalpha;
         const auto kt   = simonin_kinetic_theory(kin);
         FrictionInputs fin;
         fin.alpha_p     = a;
@@ -226,7 +227,7 @@ namespace gyre
         const auto fr   = friction->evaluate(fin);
         particle_viscosity[i] = kt.viscosity + fr.viscosity;
         particle_bulk_viscosity[i] = kt.bulk_viscosity;
-        const ParticlePressure pi = particle_pressure_of(a, q);
+        const ParticlePressure pi = particle_pressure_from(a, q, kt);
         particle_pressure[i]  = pi.pressure;
         particle_stiffness[i] = pi.stiffness;
         kinetic_stiffness[i]  = pi.kinetic_stiffness;
@@ -239,25 +240,40 @@ namespace gyre
   TwoFluidProblem<dim>::particle_pressure_of(const double alpha, const double agitation) const
   {
     const auto  &pp = parameters.particles;
-    const double a  = std::clamp(alpha, 0., pp.alpha_max * (1 - 1e-10));
-    const double q  = std::max(agitation, pp.agitation_floor);
-    const double e  = pp.restitution;
-    const auto   rd = g0->evaluate(std::max(a, 1e-12));
-    // P_p = (2/3) α ρ q (1 + 2 α g0 (1 + e)) with the kinetic theory's α
-    // floor, the residual volume fraction (simonin_kinetic_theory() gives
-    // the same P_p), and its derivative at fixed q2p.
     const double ak = pp.closure_alpha(alpha);
-    const double P  = 2. / 3. * ak * density[solid] * q * (1 + 2 * ak * rd.g0 * (1 + e));
-    const double dP_kin =
-      2. / 3. * density[solid] * q *
-      (1 + 4 * a * rd.g0 * (1 + e) + 2 * a * a * rd.dg0_dalpha * (1 + e));
+    const auto   rd = g0->evaluate(ak);
+    KineticTheoryInputs kin;
+    kin.alpha_p     = ak;
+    kin.rho_p       = density[solid];
+    kin.d_p         = pp.diameter;
+    kin.e_c         = pp.restitution;
+    kin.q2p         = std::max(agitation, pp.agitation_floor);
+    kin.g0          = rd.g0;
+    kin.inverse_tau = 0; // P_p and its slope do not depend on the drag
+    kin.dg0_dalpha  = rd.dg0_dalpha;
+    return particle_pressure_from(alpha, kin.q2p, simonin_kinetic_theory(kin));
+  }
+
+  template <int dim>
+  typename TwoFluidProblem<dim>::ParticlePressure
+  TwoFluidProblem<dim>::particle_pressure_from(const double                alpha,
+                                               const double                agitation,
+                                               const KineticTheoryOutputs &kinetic) const
+  {
+    // P_p and ∂P_p/∂α_p at fixed q2p from the kinetic theory (at the
+    // closures' α_p, floored at the residual volume fraction), the
+    // frictional p_c and its slope at α_p itself.
+    const auto  &pp = parameters.particles;
     FrictionInputs fin;
-    fin.alpha_p     = a;
+    fin.alpha_p     = std::clamp(alpha, 0., pp.alpha_max * (1 - 1e-10));
     fin.strain_norm = 0; // p_c depends on α_p alone
-    fin.q2p         = q;
+    fin.q2p         = agitation;
     fin.d_p         = pp.diameter;
     const auto fr   = friction->evaluate(fin);
-    return {P + fr.pressure, dP_kin + fr.dpressure_dalpha, dP_kin, fr.pressure};
+    return {kinetic.pressure + fr.pressure,
+            kinetic.dpressure_dalpha + fr.dpressure_dalpha,
+            kinetic.dpressure_dalpha,
+            fr.pressure};
   }
 
   template <int dim>

@@ -21,11 +21,15 @@ namespace gyre
     /// (γ is the rate of a simple shear) [1/s²], for the kinetic
     /// viscosity's anisotropy factor; 0 gives Simonin's ν_kin unchanged.
     double shear_rate_squared = 0;
+    double dg0_dalpha         = 0; ///< dg0/dα_p, for ∂P_p/∂α_p
   };
 
   struct KineticTheoryOutputs
   {
     double pressure;        ///< P_p = (2/3) α_p ρ_p q2p [1 + 2 α_p g0 (1 + e_c)] [Pa]
+    /// ∂P_p/∂α_p at fixed q2p = (2/3) ρ_p q2p [1 + 4 α_p g0 (1 + e_c)
+    /// + 2 α_p² (dg0/dα_p)(1 + e_c)] [Pa]
+    double dpressure_dalpha;
     double bulk_viscosity;  ///< λ_p = (4/3) α_p² ρ_p d_p g0 (1 + e_c) √(2 q2p/(3π)) [Pa s]
     double inverse_tau_c;   ///< 1/τ_c = 4 g0 n_p d_p² √((2π/3) q2p), n_p = 6 α_p/(π d_p³)
     /// ν_kin = β ν⁰_kin [m²/s]: Simonin's ν⁰_kin = (q2p/3)(1 + α_p g0 Φ_c)

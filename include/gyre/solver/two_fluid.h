@@ -288,6 +288,13 @@ namespace gyre
     /// floored as every closure sees them).
     ParticlePressure
     particle_pressure_of(const double alpha, const double agitation) const;
+    /// The same from the kinetic theory's closures of the cell
+    /// (simonin_kinetic_theory() at the closures' α_p and the floored
+    /// q2p = agitation) and the friction at α_p = alpha.
+    ParticlePressure
+    particle_pressure_from(const double                alpha,
+                           const double                agitation,
+                           const KineticTheoryOutputs &kinetic) const;
     void
     evaluate_closures();
     /// Phase k's velocity Ũ_k of the step, in the stages below.
