@@ -4,8 +4,10 @@
 # freeboard empties to α_p ~ 1e-35 and below; there the particles' momentum
 # and q2p equations keep the residual volume fraction (1e-6) as mass. With
 # 1e-8, q2p and U_p run away in those cells (at 9.1 s while the q2p equation
-# saw the raw α_p, at 19.9 s now): the second run checks that they still do,
-# and that such a run stops as diverging, says so and keeps its checkpoint.
+# saw the raw α_p, near 19.9 s now): the second run checks that they still
+# do. A third run checks that a run going faster than its
+# Two-fluid/Diverging speed factor allows stops, says so and keeps its
+# checkpoint.
 #   settling_drum_stays_at_rest.sh gyre case.prm [end time]
 set -u
 gyre=$1
@@ -35,8 +37,20 @@ awk -F, -v end="$end" 'NR == 2 { m0 = $5 }
 run floor8 --set 'Particles/Residual volume fraction=1e-8'
 status=$?
 [ $status -ne 0 ] || { echo "FAIL: with a residual volume fraction of 1e-8 the run went to t = $end s (update this test?)"; exit 1; }
+# Where the runaway first shows (the speed check or a q2p solve) depends on
+# round-off: either must stop the run with one message.
 grep '^gyre: error' floor8.txt
-grep -q '^gyre: error: the two-fluid run diverges at step [0-9]*, t = ' floor8.txt ||
-  { echo "FAIL: with 1e-8, not stopped as diverging"; exit 1; }
-[ -f floor8/checkpoint/info ] || { echo "FAIL: no checkpoint kept"; exit 1; }
-echo "OK: at rest for $end s; with 1e-8 stopped as diverging, checkpoint of $(head -n 2 floor8/checkpoint/info | tr '\n' ' ')"
+grep -q '^gyre: error: the two-fluid run diverges at step [0-9]*, t = \|^gyre: error: the agitation (q2p) solve' floor8.txt ||
+  { echo "FAIL: with 1e-8, not stopped as diverging or by the q2p solve"; exit 1; }
+
+# The divergence check itself, deterministically: a speed factor of 0.3
+# (0.54 m/s here) stops the beads' first fall.
+"$gyre" --set 'Time/End time=2' --set Output/Directory=slow --set 'Output/Write VTU=false' \
+  --set 'Output/Interval=0.05' --set 'Two-fluid/Diverging speed factor=0.3' "$prm" > slow.txt 2>&1
+status=$?
+grep '^gyre: error' slow.txt
+[ $status -ne 0 ] || { echo "FAIL: a speed factor of 0.3 did not stop the run"; exit 1; }
+grep -q '^gyre: error: the two-fluid run diverges at step [0-9]*, t = ' slow.txt ||
+  { echo "FAIL: not stopped as diverging"; exit 1; }
+[ -f slow/checkpoint/info ] || { echo "FAIL: no checkpoint kept"; exit 1; }
+echo "OK: at rest for $end s; with 1e-8 it runs away; the divergence stop keeps the checkpoint of $(head -n 2 slow/checkpoint/info | tr '\n' ' ')"
