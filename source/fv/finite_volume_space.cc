@@ -122,9 +122,94 @@ namespace gyre
     ff.area_vector[dim - 1] += (ff.area_vector[dim - 1] > 0 ? 1. : -1.) * inside * segments;
   }
 
+  /// What the stages of setup() integrate with: one mapping, one pair of
+  /// quadrature rules and their evaluators for all cells and faces.
   template <int dim>
-  void
-  FiniteVolumeSpace<dim>::setup()
+  struct FiniteVolumeSpace<dim>::SetupScratch
+  {
+    explicit SetupScratch(const FE_DGQ<dim> &fe)
+      : quadrature(2)
+      , face_quadrature(2)
+      , fe_values(mapping, fe, quadrature, update_JxW_values | update_quadrature_points)
+      , fe_face_values(mapping, fe, face_quadrature,
+                       update_JxW_values | update_quadrature_points | update_normal_vectors)
+      , dof(1)
+    {}
+
+    const MappingQ1<dim>                 mapping;
+    const QGauss<dim>                    quadrature;
+    const QGauss<dim - 1>                face_quadrature;
+    FEValues<dim>                        fe_values;
+    FEFaceValues<dim>                    fe_face_values;
+    std::vector<types::global_dof_index> dof;
+  };
+
+  template <int dim>
+  types::global_dof_index
+  FiniteVolumeSpace<dim>::global_cell_index(
+    SetupScratch                                  &scratch,
+    const Part                                     p,
+    const typename DoFHandler<dim>::cell_iterator &cell) const
+  {
+    cell->get_dof_indices(scratch.dof);
+    return global_index(p, scratch.dof[0]);
+  }
+
+  template <int dim>
+  std::pair<double, Point<dim>>
+  FiniteVolumeSpace<dim>::cell_geometry(
+    SetupScratch                                         &scratch,
+    const typename DoFHandler<dim>::active_cell_iterator &cell) const
+  {
+    FEValues<dim> &fe_values = scratch.fe_values;
+    fe_values.reinit(cell);
+    double     v = 0;
+    Point<dim> c;
+    for (unsigned int q = 0; q < scratch.quadrature.size(); ++q)
+      {
+        v += fe_values.JxW(q);
+        c += fe_values.JxW(q) * fe_values.quadrature_point(q);
+      }
+    c /= v;
+    // A cell with a side on the interface cylinder is taken with that
+    // side circular (see add_rim_segments()): its volume gains or loses
+    // the circular segment times its height.
+    if (dim == 3)
+      {
+        double z_lo = std::numeric_limits<double>::max(), z_hi = -z_lo;
+        for (const auto w : cell->vertex_indices())
+          {
+            z_lo = std::min(z_lo, cell->vertex(w)[dim - 1]);
+            z_hi = std::max(z_hi, cell->vertex(w)[dim - 1]);
+          }
+        for (const auto f : cell->face_indices())
+          {
+            FvFace<dim> probe;
+            const auto  face = cell->face(f);
+            double      zf_lo = std::numeric_limits<double>::max(), zf_hi = -zf_lo;
+            for (const auto w : face->vertex_indices())
+              {
+                zf_lo = std::min(zf_lo, face->vertex(w)[dim - 1]);
+                zf_hi = std::max(zf_hi, face->vertex(w)[dim - 1]);
+              }
+            if (zf_hi - zf_lo > 1e-12 * (z_hi - z_lo))
+              continue; // not normal to the axis
+            probe.area_vector[dim - 1] = 1;
+            probe.centroid             = face->center();
+            add_rim_segments(face, probe);
+            if (probe.area_vector[dim - 1] != 1)
+              {
+                v += (probe.area_vector[dim - 1] - 1) * (z_hi - z_lo);
+                break; // top and bottom carry the same segment
+              }
+          }
+      }
+    return std::make_pair(v, c);
+  }
+
+  template <int dim>
+  IndexSet
+  FiniteVolumeSpace<dim>::number_cells()
   {
     const unsigned int n_ranks = Utilities::MPI::n_mpi_processes(comm);
     const unsigned int me      = Utilities::MPI::this_mpi_process(comm);
@@ -151,69 +236,17 @@ namespace gyre
     const types::global_dof_index my_start = first_stator_dof[me] + first_rotor_dof[me];
     n_owned_cells = (first_stator_dof[me + 1] - first_stator_dof[me]) +
                     (first_rotor_dof[me + 1] - first_rotor_dof[me]);
-    IndexSet owned(n_total), ghosts(n_total);
+    IndexSet owned(n_total);
     owned.add_range(my_start, my_start + n_owned_cells);
+    return owned;
+  }
 
-    // Off-rank face neighbours, and the interface faces of this rank.
-    const MappingQ1<dim>                 mapping;
-    const QGauss<dim>                    quadrature(2);
-    const QGauss<dim - 1>                face_quadrature(2);
-    FEValues<dim>                        fe_values(mapping, fe, quadrature,
-                                                   update_JxW_values | update_quadrature_points);
-    FEFaceValues<dim>                    fe_face_values(mapping, fe, face_quadrature,
-                                                        update_JxW_values | update_quadrature_points |
-                                                          update_normal_vectors);
-    std::vector<types::global_dof_index> dof(1);
-    auto global_of = [&](const Part p, const auto &cell) {
-      cell->get_dof_indices(dof);
-      return global_index(p, dof[0]);
-    };
-    auto cell_geometry = [&](const auto &cell) {
-      fe_values.reinit(cell);
-      double     v = 0;
-      Point<dim> c;
-      for (unsigned int q = 0; q < quadrature.size(); ++q)
-        {
-          v += fe_values.JxW(q);
-          c += fe_values.JxW(q) * fe_values.quadrature_point(q);
-        }
-      c /= v;
-      // A cell with a side on the interface cylinder is taken with that
-      // side circular (see add_rim_segments()): its volume gains or loses
-      // the circular segment times its height.
-      if (dim == 3)
-        {
-          double z_lo = std::numeric_limits<double>::max(), z_hi = -z_lo;
-          for (const auto w : cell->vertex_indices())
-            {
-              z_lo = std::min(z_lo, cell->vertex(w)[dim - 1]);
-              z_hi = std::max(z_hi, cell->vertex(w)[dim - 1]);
-            }
-          for (const auto f : cell->face_indices())
-            {
-              FvFace<dim> probe;
-              const auto  face = cell->face(f);
-              double      zf_lo = std::numeric_limits<double>::max(), zf_hi = -zf_lo;
-              for (const auto w : face->vertex_indices())
-                {
-                  zf_lo = std::min(zf_lo, face->vertex(w)[dim - 1]);
-                  zf_hi = std::max(zf_hi, face->vertex(w)[dim - 1]);
-                }
-              if (zf_hi - zf_lo > 1e-12 * (z_hi - z_lo))
-                continue; // not normal to the axis
-              probe.area_vector[dim - 1] = 1;
-              probe.centroid             = face->center();
-              add_rim_segments(face, probe);
-              if (probe.area_vector[dim - 1] != 1)
-                {
-                  v += (probe.area_vector[dim - 1] - 1) * (z_hi - z_lo);
-                  break; // top and bottom carry the same segment
-                }
-            }
-        }
-      return std::make_pair(v, c);
-    };
-
+  template <int dim>
+  void
+  FiniteVolumeSpace<dim>::record_interface_faces(SetupScratch                       &scratch,
+                                                 IndexSet                           &ghosts,
+                                                 std::array<std::vector<double>, 2> &records) const
+  {
     const double R_j               = mesh.interface_radius;
     auto         on_interface_circle = [&](const std::vector<Point<dim>> &x) {
       for (const auto &p : x)
@@ -221,12 +254,11 @@ namespace gyre
           return false;
       return true;
     };
-    std::vector<double> records[2];
     for (const Part p : mesh.parts())
       for (const auto &cell : dof_handler(p).active_cell_iterators())
         {
           if (cell->is_ghost())
-            ghosts.add_index(global_of(p, cell));
+            ghosts.add_index(global_cell_index(scratch, p, cell));
           if (!cell->is_locally_owned())
             continue;
           for (const auto f : cell->face_indices())
@@ -245,9 +277,9 @@ namespace gyre
                             SlidingInterface<dim>::parameter_polygon(x);
                 if (dim == 3 && !on_disc)
                   check_aligned_with_axis(poly);
-                const auto [v, c] = cell_geometry(cell);
+                const auto [v, c] = cell_geometry(scratch, cell);
                 auto      &rec    = records[static_cast<int>(p)];
-                rec.push_back(global_of(p, cell));
+                rec.push_back(global_cell_index(scratch, p, cell));
                 rec.push_back(v);
                 for (unsigned int d = 0; d < 3; ++d)
                   rec.push_back(d < dim ? c[d] : 0.);
@@ -261,9 +293,17 @@ namespace gyre
                   }
               }
         }
+  }
 
-    std::vector<InterfaceFace> faces[2];
-    std::vector<double>        face_volume[2];
+  template <int dim>
+  void
+  FiniteVolumeSpace<dim>::gather_interface_faces(
+    const std::array<std::vector<double>, 2>  &records,
+    const IndexSet                            &owned,
+    IndexSet                                  &ghosts,
+    std::array<std::vector<InterfaceFace>, 2> &faces,
+    std::array<std::vector<double>, 2>        &face_volume) const
+  {
     for (const int s : {0, 1})
       {
         const std::vector<double> all = all_gather(comm, records[s]);
@@ -284,12 +324,15 @@ namespace gyre
             faces[s].push_back(f);
           }
       }
-    ghosts.compress();
-    partitioner =
-      std::make_shared<Utilities::MPI::Partitioner>(owned, ghosts, comm);
-    n_ghost_cells = partitioner->n_ghost_indices();
+  }
 
-    // Cell geometry.
+  template <int dim>
+  void
+  FiniteVolumeSpace<dim>::compute_geometry(
+    SetupScratch                                    &scratch,
+    const std::array<std::vector<InterfaceFace>, 2> &faces,
+    const std::array<std::vector<double>, 2>        &face_volume)
+  {
     volume.assign(n_local(), 0.);
     centroid_reference.assign(n_local(), Point<dim>());
     on_rotor.assign(n_local(), false);
@@ -309,68 +352,83 @@ namespace gyre
         {
           if (!cell->is_locally_owned() && !cell->is_ghost())
             continue;
-          const unsigned int l = partitioner->global_to_local(global_of(p, cell));
-          const auto [v, c]    = cell_geometry(cell);
+          const unsigned int l = partitioner->global_to_local(global_cell_index(scratch, p, cell));
+          const auto [v, c]    = cell_geometry(scratch, cell);
           volume[l]             = v;
           centroid_reference[l] = c;
           on_rotor[l]           = p == Part::rotor;
           if (!cell->is_locally_owned())
             continue;
           for (const auto f : cell->face_indices())
-            {
-              const auto face = cell->face(f);
-              if (face->at_boundary() && face->boundary_id() == BoundaryIds::interface)
-                continue;
-              FvFace<dim> ff;
-              ff.on_rotor = p == Part::rotor;
-              ff.cell     = {{l, invalid}};
-              if (!face->at_boundary())
-                {
-                  const auto nb = cell->neighbor(f);
-                  AssertThrow(!nb->has_children() && nb->level() == cell->level(),
-                              ExcNotImplemented("hanging faces"));
-                  const types::global_dof_index g_nb = global_of(p, nb);
-                  if (nb->is_locally_owned() && g_nb < global_of(p, cell))
-                    continue; // counted from the other side
-                  ff.cell[1] = partitioner->global_to_local(g_nb);
-                }
-              // Each face is integrated from one side only, the cell with the
-              // smaller CellId, whichever rank does it, so that its two cells
-              // see exactly opposite area vectors and moments.
-              double sign = 1;
-              if (!face->at_boundary() && cell->neighbor(f)->id() < cell->id())
-                {
-                  fe_face_values.reinit(cell->neighbor(f), cell->neighbor_face_no(f));
-                  sign = -1;
-                }
-              else
-                fe_face_values.reinit(cell, f);
-              double area = 0;
-              for (unsigned int q = 0; q < face_quadrature.size(); ++q)
-                {
-                  const double         w = fe_face_values.JxW(q);
-                  const Tensor<1, dim> n = fe_face_values.normal_vector(q);
-                  const Point<dim>    &x = fe_face_values.quadrature_point(q);
-                  area += w;
-                  ff.area_vector += w * n;
-                  ff.centroid += w * x;
-                  ff.axial_moment += w * axial_moment_density(x, n);
-                }
-              ff.centroid /= area;
-              ff.area_vector *= sign;
-              ff.axial_moment *= sign;
-              if (dim == 3)
-                add_rim_segments(face, ff);
-              if (face->at_boundary())
-                {
-                  ff.boundary_id = face->boundary_id();
-                  boundary_reference.push_back(ff);
-                }
-              else
-                interior_reference.push_back(ff);
-            }
+            add_face(scratch, p, cell, f, l);
         }
+  }
 
+  template <int dim>
+  void
+  FiniteVolumeSpace<dim>::add_face(SetupScratch                                         &scratch,
+                                   const Part                                            p,
+                                   const typename DoFHandler<dim>::active_cell_iterator &cell,
+                                   const unsigned int                                    f,
+                                   const unsigned int                                    l)
+  {
+    const auto face = cell->face(f);
+    if (face->at_boundary() && face->boundary_id() == BoundaryIds::interface)
+      return;
+    FvFace<dim> ff;
+    ff.on_rotor = p == Part::rotor;
+    ff.cell     = {{l, invalid}};
+    if (!face->at_boundary())
+      {
+        const auto nb = cell->neighbor(f);
+        AssertThrow(!nb->has_children() && nb->level() == cell->level(),
+                    ExcNotImplemented("hanging faces"));
+        const types::global_dof_index g_nb = global_cell_index(scratch, p, nb);
+        if (nb->is_locally_owned() && g_nb < global_cell_index(scratch, p, cell))
+          return; // counted from the other side
+        ff.cell[1] = partitioner->global_to_local(g_nb);
+      }
+    // Each face is integrated from one side only, the cell with the
+    // smaller CellId, whichever rank does it, so that its two cells
+    // see exactly opposite area vectors and moments.
+    FEFaceValues<dim> &fe_face_values = scratch.fe_face_values;
+    double             sign           = 1;
+    if (!face->at_boundary() && cell->neighbor(f)->id() < cell->id())
+      {
+        fe_face_values.reinit(cell->neighbor(f), cell->neighbor_face_no(f));
+        sign = -1;
+      }
+    else
+      fe_face_values.reinit(cell, f);
+    double area = 0;
+    for (unsigned int q = 0; q < scratch.face_quadrature.size(); ++q)
+      {
+        const double         w = fe_face_values.JxW(q);
+        const Tensor<1, dim> n = fe_face_values.normal_vector(q);
+        const Point<dim>    &x = fe_face_values.quadrature_point(q);
+        area += w;
+        ff.area_vector += w * n;
+        ff.centroid += w * x;
+        ff.axial_moment += w * axial_moment_density(x, n);
+      }
+    ff.centroid /= area;
+    ff.area_vector *= sign;
+    ff.axial_moment *= sign;
+    if (dim == 3)
+      add_rim_segments(face, ff);
+    if (face->at_boundary())
+      {
+        ff.boundary_id = face->boundary_id();
+        boundary_reference.push_back(ff);
+      }
+    else
+      interior_reference.push_back(ff);
+  }
+
+  template <int dim>
+  void
+  FiniteVolumeSpace<dim>::install_interface(std::array<std::vector<InterfaceFace>, 2> &faces)
+  {
     for (const int s : {0, 1})
       {
         local_of_interface_face[s].resize(faces[s].size());
@@ -379,7 +437,30 @@ namespace gyre
       }
     interface = SlidingInterface<dim>(mesh.interface_radius);
     interface.set_faces(std::move(faces[0]), std::move(faces[1]));
+  }
 
+  template <int dim>
+  void
+  FiniteVolumeSpace<dim>::setup()
+  {
+    const IndexSet owned = number_cells();
+    IndexSet       ghosts(owned.size());
+
+    // Off-rank face neighbours, and the interface faces of all ranks.
+    SetupScratch                              scratch(fe);
+    std::array<std::vector<double>, 2>        records;
+    std::array<std::vector<InterfaceFace>, 2> faces;
+    std::array<std::vector<double>, 2>        face_volume;
+    record_interface_faces(scratch, ghosts, records);
+    gather_interface_faces(records, owned, ghosts, faces, face_volume);
+    ghosts.compress();
+    partitioner   = std::make_shared<Utilities::MPI::Partitioner>(owned, ghosts, comm);
+    n_ghost_cells = partitioner->n_ghost_indices();
+
+    compute_geometry(scratch, faces, face_volume);
+    install_interface(faces);
+
+    // The current geometry: the reference one at angle 0.
     if (mesh.has_rotor())
       rotor_vertices_reference = mesh.rotor.get_vertices();
     centroid       = centroid_reference;

@@ -16,8 +16,10 @@
 #include <gyre/interface/sliding_interface.h>
 #include <gyre/mesh/composite_mesh.h>
 
+#include <array>
 #include <functional>
 #include <memory>
+#include <utility>
 #include <vector>
 
 namespace gyre
@@ -221,6 +223,66 @@ namespace gyre
     void
     add_rim_segments(const typename Triangulation<dim>::face_iterator &face,
                      FvFace<dim>                                      &ff) const;
+
+    // setup() in stages, in the order it runs them, and what they share.
+    struct SetupScratch;
+
+    /// Global number of a cell of a part (setup() numbers before it has a
+    /// partitioner, so it cannot use local_index()).
+    types::global_dof_index
+    global_cell_index(SetupScratch                                  &scratch,
+                      const Part                                     p,
+                      const typename DoFHandler<dim>::cell_iterator &cell) const;
+
+    /// Volume and centroid of a cell, its side on the interface cylinder
+    /// taken circular; for interface records and the cell arrays alike.
+    std::pair<double, Point<dim>>
+    cell_geometry(SetupScratch                                         &scratch,
+                  const typename DoFHandler<dim>::active_cell_iterator &cell) const;
+
+    /// Distribute the unknowns of both parts and number them so that each
+    /// rank owns one contiguous range; returns that range.
+    IndexSet
+    number_cells();
+
+    /// Ghost the off-rank cells and record this rank's interface faces
+    /// (cell, its geometry, the face's polygon) for all ranks to gather.
+    void
+    record_interface_faces(SetupScratch                       &scratch,
+                           IndexSet                           &ghosts,
+                           std::array<std::vector<double>, 2> &records) const;
+
+    /// Gather every rank's interface faces, since the rotor may bring any of
+    /// them next to a cell of this rank, and ghost their cells.
+    void
+    gather_interface_faces(const std::array<std::vector<double>, 2>  &records,
+                           const IndexSet                            &owned,
+                           IndexSet                                  &ghosts,
+                           std::array<std::vector<InterfaceFace>, 2> &faces,
+                           std::array<std::vector<double>, 2>        &face_volume) const;
+
+    /// The cell arrays over owned and ghost cells, and the interior and
+    /// boundary faces of the owned cells, in the rotor's reference frame.
+    void
+    compute_geometry(SetupScratch                                    &scratch,
+                     const std::array<std::vector<InterfaceFace>, 2> &faces,
+                     const std::array<std::vector<double>, 2>        &face_volume);
+
+    /// Integrate face f of an owned cell (local index l) and append it to the
+    /// interior or boundary faces, unless it is on the interface or its other
+    /// cell counts it.
+    void
+    add_face(SetupScratch                                         &scratch,
+             const Part                                            p,
+             const typename DoFHandler<dim>::active_cell_iterator &cell,
+             const unsigned int                                    f,
+             const unsigned int                                    l);
+
+    /// Hand the gathered interface faces to the sliding interface, with the
+    /// local index of each face's cell for building the mortar faces.
+    void
+    install_interface(std::array<std::vector<InterfaceFace>, 2> &faces);
+
     double                    theta   = 0;
     unsigned int              version = 0;
   };
