@@ -44,16 +44,8 @@ namespace gyre
                                      const double inverse_tau_drag,
                                      const double shear_rate_squared) const
   {
-    KineticTheoryInputs in;
-    in.alpha_p     = particles.closure_alpha(alpha_p);
-    in.rho_p       = particles.density;
-    in.d_p         = particles.diameter;
-    in.e_c         = particles.restitution;
-    in.q2p         = std::max(q2p, particles.agitation_floor);
-    in.g0          = g0->evaluate(in.alpha_p).g0;
-    in.inverse_tau = inverse_tau_drag;
-    in.shear_rate_squared = particles.kinetic_anisotropy ? shear_rate_squared : 0.;
-    return simonin_kinetic_theory(in);
+    return simonin_kinetic_theory(
+      particles.kinetic_inputs(alpha_p, q2p, *g0, inverse_tau_drag, shear_rate_squared));
   }
 
   template <int dim>

@@ -207,18 +207,8 @@ namespace gyre
         inverse_tau[i]      = drag->evaluate(din).inverse_tau;
         drag_coefficient[i] = ac * density[solid] * inverse_tau[i];
 
-        const auto   rd = g0->evaluate(ac);
-        KineticTheoryInputs kin;
-        kin.alpha_p     = ac;
-        kin.rho_p       = density[solid];
-        kin.d_p         = pp.diameter;
-        kin.e_c         = pp.restitution;
-        kin.q2p         = q;
-        kin.g0          = rd.g0;
-        kin.inverse_tau = inverse_tau[i];
-        kin.shear_rate_squared = pp.kinetic_anisotropy ? strain[i] / 2 : 0.;
-        kin.dg0_dalpha  = rd.dg0_dalpha;
-        const auto kt   = simonin_kinetic_theory(kin);
+        const auto kt = simonin_kinetic_theory(
+          pp.kinetic_inputs(alpha_p.local_element(i), q, *g0, inverse_tau[i], strain[i] / 2));
         FrictionInputs fin;
         fin.alpha_p     = a;
         fin.strain_norm = strain[i];
@@ -239,18 +229,9 @@ namespace gyre
   typename TwoFluidProblem<dim>::ParticlePressure
   TwoFluidProblem<dim>::particle_pressure_of(const double alpha, const double agitation) const
   {
-    const auto  &pp = parameters.particles;
-    const double ak = pp.closure_alpha(alpha);
-    const auto   rd = g0->evaluate(ak);
-    KineticTheoryInputs kin;
-    kin.alpha_p     = ak;
-    kin.rho_p       = density[solid];
-    kin.d_p         = pp.diameter;
-    kin.e_c         = pp.restitution;
-    kin.q2p         = std::max(agitation, pp.agitation_floor);
-    kin.g0          = rd.g0;
-    kin.inverse_tau = 0; // P_p and its slope do not depend on the drag
-    kin.dg0_dalpha  = rd.dg0_dalpha;
+    // P_p and its slope depend on neither the drag nor the strain.
+    const KineticTheoryInputs kin =
+      parameters.particles.kinetic_inputs(alpha, agitation, *g0, 0., 0.);
     return particle_pressure_from(alpha, kin.q2p, simonin_kinetic_theory(kin));
   }
 

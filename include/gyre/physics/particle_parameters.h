@@ -12,6 +12,7 @@
 
 #include <gyre/physics/drag.h>
 #include <gyre/physics/friction.h>
+#include <gyre/physics/kinetic_theory.h>
 #include <gyre/physics/radial_distribution.h>
 
 #include <algorithm>
@@ -59,6 +60,31 @@ namespace gyre
     closure_alpha(const double alpha_p) const
     {
       return std::clamp(alpha_p, residual_alpha, alpha_max * (1 - 1e-10));
+    }
+
+    /// The kinetic theory's inputs of a cell: α_p as closure_alpha() gives
+    /// it, q2p floored at agitation_floor, g0 and dg0/dα_p there, and the
+    /// strain only where Kinetic stress anisotropy asks for it.
+    KineticTheoryInputs
+    kinetic_inputs(const double              alpha_p,
+                   const double              q2p,
+                   const RadialDistribution &g0,
+                   const double              inverse_tau,
+                   const double              shear_rate_squared) const
+    {
+      const double a  = closure_alpha(alpha_p);
+      const auto   rd = g0.evaluate(a);
+      KineticTheoryInputs in;
+      in.alpha_p            = a;
+      in.rho_p              = density;
+      in.d_p                = diameter;
+      in.e_c                = restitution;
+      in.q2p                = std::max(q2p, agitation_floor);
+      in.g0                 = rd.g0;
+      in.inverse_tau        = inverse_tau;
+      in.shear_rate_squared = kinetic_anisotropy ? shear_rate_squared : 0.;
+      in.dg0_dalpha         = rd.dg0_dalpha;
+      return in;
     }
 
     static void
