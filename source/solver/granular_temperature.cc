@@ -79,21 +79,6 @@ namespace gyre
       return state.inverse_tau_drag && !state.inverse_tau_drag->empty() ?
                (*state.inverse_tau_drag)[i] : 0.;
     };
-    // The particles' strain S = ∇U + ∇Uᵀ − (2/3)(∇·U) I and ∇·U of the
-    // owned cells: the production, and the kinetic viscosity's anisotropy.
-    std::vector<double> strain(n_owned), divergence(n_owned);
-    for (unsigned int i = 0; i < n_owned; ++i)
-      {
-        Tensor<2, dim> grad_u;
-        for (unsigned int d = 0; d < dim; ++d)
-          grad_u[d] = velocity_operators[d].gradients()[i];
-        const double   div = trace(grad_u);
-        Tensor<2, dim> S   = grad_u + transpose(grad_u);
-        for (unsigned int d = 0; d < dim; ++d)
-          S[d][d] -= 2. / 3. * div;
-        strain[i]     = scalar_product(S, S);
-        divergence[i] = div;
-      }
     for (unsigned int i = 0; i < n_local; ++i)
       {
         // α_p as the closures see it (floored at the residual volume
@@ -202,6 +187,23 @@ namespace gyre
     AgitationStepReport report;
     for (unsigned int d = 0; d < dim; ++d)
       velocity_operators[d].compute_gradients((*state.velocity)[d], false);
+    // The particles' strain S = ∇U + ∇Uᵀ − (2/3)(∇·U) I and ∇·U of the
+    // owned cells, once for all Newton iterations of the step: the
+    // production, and the kinetic viscosity's anisotropy.
+    strain.resize(space.n_owned());
+    divergence.resize(space.n_owned());
+    for (unsigned int i = 0; i < space.n_owned(); ++i)
+      {
+        Tensor<2, dim> grad_u;
+        for (unsigned int d = 0; d < dim; ++d)
+          grad_u[d] = velocity_operators[d].gradients()[i];
+        const double   div = trace(grad_u);
+        Tensor<2, dim> S   = grad_u + transpose(grad_u);
+        for (unsigned int d = 0; d < dim; ++d)
+          S[d][d] -= 2. / 3. * div;
+        strain[i]     = scalar_product(S, S);
+        divergence[i] = div;
+      }
 
     auto run = [&](const bool bdf2) {
       const BdfCoefficients bdf = bdf2_coefficients(bdf2 ? dt / previous_dt : 0.);

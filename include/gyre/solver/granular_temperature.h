@@ -132,6 +132,8 @@ namespace gyre
     ParticleParameters                  particles;
     std::unique_ptr<RadialDistribution> g0;
     std::vector<ScalarOperators<dim>>   velocity_operators; ///< one per component of U_p
+    /// S_p:S_p and ∇·U_p of the owned cells at the step's U_p (advance()).
+    std::vector<double> strain, divergence;
     ScalarOperators<dim>                structure; ///< holds the sparsity pattern
     const ScalarOperators<dim>         *shared_structure; ///< or lends it (may be null)
     TrilinosWrappers::SparseMatrix      matrix;
