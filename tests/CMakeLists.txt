@@ -75,6 +75,11 @@ add_test(NAME mpi2.two_fluid_whole_force_matches_serial
   $<TARGET_FILE:gyre> ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/prm/mpi-two-fluid.prm 1e-8 1e-12
   --set "Two-fluid/Particle pressure force=whole")
 set_tests_properties(mpi2.two_fluid_whole_force_matches_serial PROPERTIES ENVIRONMENT "${MPI_ENV}")
+add_test(NAME mpi2.two_fluid_packed_prediction_matches_serial
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compare_serial_parallel.sh
+  $<TARGET_FILE:gyre> ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/prm/mpi-two-fluid.prm 1e-8 1e-12
+  --set "Two-fluid/Particle pressure force=whole" --set "Two-fluid/Packed bed prediction=with-forces")
+set_tests_properties(mpi2.two_fluid_packed_prediction_matches_serial PROPERTIES ENVIRONMENT "${MPI_ENV}")
 
 # Checkpoint and restart: stopped after N steps and restarted, a run gives
 # the monitor of the uninterrupted one. The two-fluid drum (its rotor

@@ -301,6 +301,87 @@ TEST(TwoFluid, settling_in_a_box_packs_to_the_static_balance)
   EXPECT_GE(cfl_steps, s.n_steps - 10);
 }
 
+namespace
+{
+  /// The V4 box (prm/two-fluid/settling-box.prm, 3 s) with `two_fluid`
+  /// lines in subsection Two-fluid: the run's summary, the largest layer
+  /// difference from the static balance below the top layer, and the bottom
+  /// layer's.
+  struct V4Bed
+  {
+    TwoFluidSummary summary;
+    double          worst = 0, bottom = 0;
+  };
+  V4Bed
+  v4_bed(const std::string &two_fluid)
+  {
+    std::map<double, std::pair<double, double>> layers; // y -> (Σ α V, Σ V)
+    V4Bed                                       bed;
+    bed.summary = run_case(
+      "set Case = two-fluid\nsubsection Two-fluid\n" + two_fluid +
+        "end\nsubsection Output\n  set Directory = output-two-fluid-test\nend\n",
+      std::string(GYRE_SOURCE_DIR) + "/prm/two-fluid/settling-box.prm",
+      [&](const TwoFluidProblem<2> &problem) {
+        const auto &space = problem.fv_space();
+        for (unsigned int i = 0; i < space.n_owned(); ++i)
+          {
+            const double y = std::round(space.centroid[i][1] * 1e6) / 1e6;
+            layers[y].first += problem.alpha().local_element(i) * space.volume[i];
+            layers[y].second += space.volume[i];
+          }
+      });
+    std::vector<double> y, a;
+    for (const auto &[yl, sums] : layers)
+      {
+        y.push_back(yl);
+        a.push_back(sums.first / sums.second);
+      }
+    const double a_min = 0.5;
+    unsigned int k     = 0;
+    for (unsigned int j = 0; j + 1 < a.size(); ++j)
+      if (a[j] >= a_min && a[j + 1] < a_min)
+        k = j;
+    if (k < 3)
+      return bed;
+    const double y_s    = y[k] + (a[k] - a_min) / (a[k] - a[k + 1]) * (y[k + 1] - y[k]);
+    const double weight = (2500 - 1.2) * 9.81;
+    for (unsigned int j = 0; j < k; ++j)
+      bed.worst = std::max(bed.worst, std::abs(a[j] - static_bed_alpha(y[j], y_s, weight)));
+    bed.bottom = a[0] - static_bed_alpha(y[0], y_s, weight);
+    return bed;
+  }
+} // namespace
+
+// With the whole particle-pressure force the beads' impact heats the bed's
+// top, whose P_p packs the bed below beyond its static balance. Through the
+// face fluxes alone (force-free prediction) the packed bed relaxes hundreds
+// of times more slowly than its equations say: its bottom layer is still
+// about 0.009 above the balance at 3 s. With the packed cells' forces in
+// their prediction (Packed bed prediction = with-forces) it relaxes: 0.0004
+// at the bottom, 0.0037 at most below the top layer (V4 asks 0.005). (Its bed next to the side walls keeps circulating at about
+// 1.5e-4 m/s, which is why this is not the default; the speed is printed,
+// not checked.)
+TEST(TwoFluid, packed_bed_prediction_with_forces_relaxes_the_v4_bed_to_its_balance)
+{
+  ASSERT_EQ(Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD), 1u);
+  const std::string whole = "  set Particle pressure force = whole\n";
+  const V4Bed force_free  = v4_bed(whole);
+  const V4Bed with_forces = v4_bed(whole + "  set Packed bed prediction = with-forces\n");
+  for (const auto &[name, bed] : {std::make_pair("force-free", &force_free),
+                                  std::make_pair("with-forces", &with_forces)})
+    std::cout << "V4 box, whole Pi, " << name << ": bottom layer - balance " << bed->bottom
+              << ", largest below the top layer " << bed->worst << "; packed |U_p| "
+              << bed->summary.max_packed_speed << ", |U_g| " << bed->summary.max_packed_gas_speed
+              << " m/s; mass change " << bed->summary.particle_mass_change << std::endl;
+  EXPECT_GT(force_free.bottom, 0.005); // the slow relaxation this guards against
+  EXPECT_LE(std::abs(with_forces.bottom), 0.001);
+  EXPECT_LE(with_forces.worst, 0.005); // V4's criterion (force-free: 0.009)
+  EXPECT_LT(with_forces.summary.max_alpha, 0.64);
+  EXPECT_GE(with_forces.summary.min_alpha, 0.);
+  EXPECT_LE(with_forces.summary.particle_mass_change, 1e-12);
+  EXPECT_LE(with_forces.summary.gas_mass_change, 1e-12);
+}
+
 // The V4 column between symmetry planes instead of walls: nothing varies
 // across it, so ten cells across must give the one-cell column to solver
 // tolerance, and every row must stay uniform. A column one cell wide has

@@ -35,6 +35,7 @@ namespace gyre
       Utilities::string_to_double(Utilities::split_string_list(prm.get("Gravity")));
     const bool no_gravity = std::all_of(g.begin(), g.end(), [](double x) { return x == 0; });
     const std::string force = prm.get("Particle pressure force");
+    const std::string packed = prm.get("Packed bed prediction");
     prm.leave_subsection();
     AssertThrow(no_gravity,
                 ExcMessage("Two-fluid/Gravity does not apply to Case = incompressible-flow: one "
@@ -42,6 +43,9 @@ namespace gyre
                            "pressure; set it to 0, 0, 0 or use Case = two-fluid"));
     AssertThrow(force == "alpha-part",
                 ExcMessage("Two-fluid/Particle pressure force does not apply to Case = "
+                           "incompressible-flow, which has no particles"));
+    AssertThrow(packed == "force-free",
+                ExcMessage("Two-fluid/Packed bed prediction does not apply to Case = "
                            "incompressible-flow, which has no particles"));
   }
 

@@ -60,6 +60,21 @@ namespace gyre
                       "because with whole the V4 bed is packed 0.009 beyond its static "
                       "balance by its hot impact and still creeps at 9e-4 m/s at 3 s, "
                       "see doc/verification/v4-two-fluid.md).");
+    prm.declare_entry("Packed bed prediction", "force-free",
+                      Patterns::Selection("force-free|with-forces"),
+                      "Whether packed cells carry the particles' forces (gravity, the gas "
+                      "pressure and Π, as their faces carry them, fitted to the cell) in the "
+                      "particles' momentum prediction, as the gas does. force-free: they "
+                      "reach the particles through the face fluxes alone, with 1/a_p of a "
+                      "diagonal that the frictional viscosity makes some 5e4 times its time "
+                      "part, and a packed bed relaxes far more slowly than its equations "
+                      "say (the drum's packed ring stays 0.03 denser than its static "
+                      "balance). with-forces (needs Particle pressure force = whole): the "
+                      "drum's ring comes to its static balance within 5e-4 at the wall and "
+                      "the V4 bed's bottom to 0.0004, but a bed next to a no-slip wall keeps "
+                      "circulating at about 1.5e-4 m/s in the V4 box and 4e-3 m/s in the "
+                      "closed drum, which is why it is not the default yet "
+                      "(doc/verification/v4-two-fluid.md).");
     prm.declare_entry("Diverging speed factor", "50", Patterns::Double(0),
                       "A two-fluid run stops as diverging, saying which field, where "
                       "and when, as soon as a speed of either phase or √q2p exceeds this "
@@ -95,6 +110,12 @@ namespace gyre
     preconditioner_reuse    = prm.get_integer("Preconditioner reuse");
     momentum_ilu_fill       = prm.get_integer("Momentum ILU fill");
     whole_particle_pressure = prm.get("Particle pressure force") == "whole";
+    packed_prediction_forces = prm.get("Packed bed prediction") == "with-forces";
+    AssertThrow(!packed_prediction_forces || whole_particle_pressure,
+                ExcMessage("Two-fluid/Packed bed prediction = with-forces needs Two-fluid/"
+                           "Particle pressure force = whole: with the α_p part alone the "
+                           "faces carry a force that is not the cells' (the V4 box's α_p solve "
+                           "failed at 0.2 s)"));
     diverging_speed_factor  = prm.get_double("Diverging speed factor");
     prm.leave_subsection();
     for (const auto &[id, type] : gas.boundaries)

@@ -130,11 +130,11 @@ namespace gyre
         // The prediction saw the forces of t_n as cells see them; their
         // response (linear in them) comes off, so that Ū_k is force-free
         // and the faces put back the forces as they see them.
-        const Tensor<1, dim> f = cell_force(gas, i);
+        const Tensor<1, dim> f = prediction_force(gas, i), fp = prediction_force(solid, i);
         for (unsigned int d = 0; d < dim; ++d)
           {
-            eliminated[gas][d][i] -= ap * f[d] / det;
-            eliminated[solid][d][i] -= K * f[d] / det;
+            eliminated[gas][d][i] -= (ap * f[d] + K * fp[d]) / det;
+            eliminated[solid][d][i] -= (K * f[d] + ag * fp[d]) / det;
           }
       }
   }
@@ -237,6 +237,17 @@ namespace gyre
   }
 
   template <int dim>
+  Tensor<1, dim>
+  TwoFluidProblem<dim>::prediction_force(const unsigned int k, const unsigned int i) const
+  {
+    if (k == gas)
+      return cell_force(gas, i);
+    if (prediction_force_weight.empty() || prediction_force_weight[i] == 0)
+      return Tensor<1, dim>();
+    return prediction_force_weight[i] * fitted_particle_force[i];
+  }
+
+  template <int dim>
   void
   TwoFluidProblem<dim>::compute_force_gradients()
   {
@@ -249,6 +260,63 @@ namespace gyre
         return;
       }
     particle_pressure_gradient = particle_pressure_gradient_now();
+    if (!parameters.packed_prediction_forces)
+      {
+        fitted_particle_force.clear();
+        return;
+      }
+    // The particles' force as the faces carry it, F_f = α_p,f ρ_p g·S −
+    // α_p,f (a Δp + ∇p_f·k) − (a ΔΠ + ∇Π_f·k), walls and symmetry planes
+    // carrying none, fitted per cell as the velocities are (v minimising
+    // Σ_f (v·S_f − F_f)²/|S_f|). Where the faces balance (a bed at rest)
+    // the cell has no force either. The cells' least-squares gradients
+    // instead differ from the faces' differences at first order next to a
+    // curved wall, and through the small a_p of a packed cell that drove a
+    // circulation of 0.03 m/s in the closed drum's settled bed.
+    const unsigned int                   n_owned = space.n_owned();
+    std::vector<SymmetricTensor<2, dim>> M(n_owned);
+    std::vector<Tensor<1, dim>>          b(n_owned);
+    auto add = [&](const unsigned int c, const Tensor<1, dim> &S, const double F) {
+      if (c >= n_owned)
+        return;
+      const double area = S.norm();
+      M[c] += symmetrize(outer_product(S, S)) / area;
+      b[c] += S * (F / area);
+    };
+    for (const auto *faces : {&space.interior_faces, &space.mortar_faces})
+      for (const FvFace<dim> &face : *faces)
+        {
+          const unsigned int   l = face.cell[0], r = face.cell[1];
+          const double         a = two_point(face, space.centroid[l], space.centroid[r]);
+          const Tensor<1, dim> kvec =
+              face.area_vector - a * (space.centroid[r] - space.centroid[l]);
+          const double alpha_f = 0.5 * (alpha_p.local_element(l) + alpha_p.local_element(r));
+          const double F =
+              alpha_f * density[solid] * (gravity * face.area_vector) -
+              alpha_f * (a * (pressure.local_element(r) - pressure.local_element(l)) +
+                         0.5 * (pressure_gradient[l] + pressure_gradient[r]) * kvec) -
+              particle_pressure_force(l, r, a, kvec, particle_pressure_gradient);
+          add(l, face.area_vector, F);
+          add(r, face.area_vector, F);
+        }
+    for (const FvFace<dim> &face : space.boundary_faces)
+      add(face.cell[0], face.area_vector, 0.);
+    std::array<DistributedVector, dim> fitted;
+    for (unsigned int d = 0; d < dim; ++d)
+      fitted[d].reinit(space.get_partitioner());
+    for (unsigned int i = 0; i < n_owned; ++i)
+      {
+        const Tensor<1, dim> v = invert(M[i]) * b[i];
+        for (unsigned int d = 0; d < dim; ++d)
+          fitted[d].local_element(i) = v[d];
+      }
+    fitted_particle_force.resize(space.n_local());
+    for (unsigned int d = 0; d < dim; ++d)
+      {
+        fitted[d].update_ghost_values();
+        for (unsigned int i = 0; i < space.n_local(); ++i)
+          fitted_particle_force[i][d] = fitted[d].local_element(i);
+      }
   }
 
   template <int dim>
@@ -607,6 +675,7 @@ namespace gyre
   template void   TwoFluidProblem<DIM>::eliminate_drag();                                          \
   template void   TwoFluidProblem<DIM>::refresh_moved_fluxes();                                    \
   template Tensor<1, DIM> TwoFluidProblem<DIM>::cell_force(unsigned int, unsigned int) const;      \
+  template Tensor<1, DIM> TwoFluidProblem<DIM>::prediction_force(unsigned int, unsigned int) const;\
   template void           TwoFluidProblem<DIM>::compute_force_gradients();                         \
   template std::vector<Tensor<1, DIM>> TwoFluidProblem<DIM>::particle_pressure_gradient_now();     \
   template void                        TwoFluidProblem<DIM>::solve_pressure(double, double);       \

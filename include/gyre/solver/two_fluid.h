@@ -90,6 +90,10 @@ namespace gyre
     /// Two-fluid/Particle pressure force = whole: the faces carry the whole
     /// ΔΠ (its q2p part too); alpha-part: ∂Π/∂α_p Δα_p alone.
     bool whole_particle_pressure = false;
+    /// Two-fluid/Packed bed prediction = with-forces: packed cells carry
+    /// the particles' forces in their momentum prediction (needs the whole
+    /// particle-pressure force); force-free: none do.
+    bool packed_prediction_forces = false;
     /// A two-fluid run stops as diverging when a speed of either phase, or
     /// √q2p, exceeds this many times max(ω R, √(|g| L)), L the domain's size.
     double diverging_speed_factor = 50;
@@ -379,6 +383,10 @@ namespace gyre
     /// ρ_k α_k g − α_k ∇p [− ∇Π for the particles].
     Tensor<1, dim>
     cell_force(const unsigned int k, const unsigned int i) const;
+    /// The part of cell_force() that phase k's prediction carries: the
+    /// gas's whole, the particles' times prediction_force_weight.
+    Tensor<1, dim>
+    prediction_force(const unsigned int k, const unsigned int i) const;
     /// The face fluxes and the pressure of the step, in the stages below.
     void
     solve_pressure(const double t, const double dt);
@@ -542,10 +550,16 @@ namespace gyre
     std::array<FaceFluxes, 2>                         flux;         ///< absolute U_k·S
     /// Per local cell: a_k of the pressure–velocity coupling (the gas: time
     /// and drag parts of its diagonal; the particles: the whole diagonal of
-    /// their matrix per volume);
+    /// their matrix per volume, blended towards its time and drag parts by
+    /// prediction_force_weight);
     /// the partially eliminated velocities Ū_k (see eliminate_drag());
     /// drag K, particle viscosity, Π, ∂Π/∂α_p.
     std::array<std::vector<double>, 2> diagonal_per_volume;
+    /// Per local cell, with Packed bed prediction = with-forces: how much of
+    /// the particles' forces of t_n their prediction carries, from 0 (none:
+    /// a dilute cell, or one next to it) to 1 (a packed cell among packed
+    /// ones); see store_coupling_coefficients(). Empty when force-free.
+    std::vector<double> prediction_force_weight;
     /// Per local cell: the gas matrix's diagonal per volume less its time
     /// and drag parts (convection and viscosity), for interpolation_memory().
     std::vector<double> spatial_per_volume;
@@ -561,6 +575,11 @@ namespace gyre
     steady_interpolation() const;
     /// Least-squares cell gradients of p and Π at t_n (local cells).
     std::vector<Tensor<1, dim>> pressure_gradient, particle_pressure_gradient;
+    /// Per local cell, with Packed bed prediction = with-forces: the
+    /// particles' force of t_n as their faces carry it, fitted to the cell
+    /// (compute_force_gradients()); what prediction_force() gives a packed
+    /// cell.
+    std::vector<Tensor<1, dim>> fitted_particle_force;
     std::array<std::array<std::vector<double>, dim>, 2> eliminated;
     std::vector<double> drag_coefficient, inverse_tau, particle_viscosity, particle_bulk_viscosity,
         particle_pressure, particle_stiffness, kinetic_stiffness, friction_pressure;
