@@ -2,6 +2,7 @@
 // files and their instantiation: two_fluid.cc).
 
 #include <gyre/solver/two_fluid.h>
+#include <gyre/solver/two_fluid_internal.h>
 
 #include <algorithm>
 #include <cmath>
@@ -10,6 +11,8 @@
 
 namespace gyre
 {
+  using two_fluid_internal::FluxFit;
+
   namespace
   {
     /// v minimising Σ_f (v·S_f − ψ_f)²/|S_f| over a cell's faces (M v = b)
@@ -102,14 +105,11 @@ namespace gyre
         auto       base         = [&](const unsigned int d, const unsigned int i) {
           return fluxes_alone ? 0. : eliminated[k][d][i];
         };
-        std::vector<SymmetricTensor<2, dim>> M(n_owned);
-        std::vector<Tensor<1, dim>>          b(n_owned);
+        FluxFit<dim>                          fit(n_owned);
+        std::vector<SymmetricTensor<2, dim>> &M   = fit.M;
+        std::vector<Tensor<1, dim>>          &b   = fit.b;
         auto add = [&](const unsigned int c, const Tensor<1, dim> &S, const double psi) {
-          if (c >= n_owned)
-            return;
-          const double area = S.norm();
-          M[c] += symmetrize(outer_product(S, S)) / area;
-          b[c] += S * (psi / area);
+          fit.add(c, S, psi);
         };
         auto face_velocity = [&](const FvFace<dim> &face) {
           const unsigned int l = face.cell[0], r = face.cell[1];

@@ -16,6 +16,7 @@ namespace gyre
 {
   using two_fluid_internal::Coupling;
   using two_fluid_internal::face_stiffness;
+  using two_fluid_internal::FluxFit;
   using two_fluid_internal::two_point;
 
   template <int dim>
@@ -273,16 +274,8 @@ namespace gyre
     // instead differ from the faces' differences at first order next to a
     // curved wall, and through the small a_p of a packed cell that drove a
     // circulation of 0.03 m/s in the closed drum's settled bed.
-    const unsigned int                   n_owned = space.n_owned();
-    std::vector<SymmetricTensor<2, dim>> M(n_owned);
-    std::vector<Tensor<1, dim>>          b(n_owned);
-    auto add = [&](const unsigned int c, const Tensor<1, dim> &S, const double F) {
-      if (c >= n_owned)
-        return;
-      const double area = S.norm();
-      M[c] += symmetrize(outer_product(S, S)) / area;
-      b[c] += S * (F / area);
-    };
+    const unsigned int n_owned = space.n_owned();
+    FluxFit<dim>       fit(n_owned);
     for (const auto *faces : {&space.interior_faces, &space.mortar_faces})
       for (const FvFace<dim> &face : *faces)
         {
@@ -296,17 +289,17 @@ namespace gyre
               alpha_f * (a * (pressure.local_element(r) - pressure.local_element(l)) +
                          0.5 * (pressure_gradient[l] + pressure_gradient[r]) * kvec) -
               particle_pressure_force(l, r, a, kvec, particle_pressure_gradient);
-          add(l, face.area_vector, F);
-          add(r, face.area_vector, F);
+          fit.add(l, face.area_vector, F);
+          fit.add(r, face.area_vector, F);
         }
     for (const FvFace<dim> &face : space.boundary_faces)
-      add(face.cell[0], face.area_vector, 0.);
+      fit.add(face.cell[0], face.area_vector, 0.);
     std::array<DistributedVector, dim> fitted;
     for (unsigned int d = 0; d < dim; ++d)
       fitted[d].reinit(space.get_partitioner());
     for (unsigned int i = 0; i < n_owned; ++i)
       {
-        const Tensor<1, dim> v = invert(M[i]) * b[i];
+        const Tensor<1, dim> v = fit.solve(i);
         for (unsigned int d = 0; d < dim; ++d)
           fitted[d].local_element(i) = v[d];
       }

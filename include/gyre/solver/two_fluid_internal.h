@@ -1,24 +1,58 @@
 /**
  * @file
  * What the source files of TwoFluidProblem (source/solver/two_fluid*.cc)
- * share beyond the class itself: the momentum's volume fraction floor and
- * two face formulas. Not for other code: each of those files takes the names
+ * share beyond the class itself: the momentum's volume fraction floor, two
+ * face formulas and the fit of a cell vector to face fluxes. Not for other code: each of those files takes the names
  * it uses with a using-declaration.
  */
 #ifndef gyre_solver_two_fluid_internal_h
 #define gyre_solver_two_fluid_internal_h
+
+#include <deal.II/base/symmetric_tensor.h>
+#include <deal.II/base/tensor.h>
 
 #include <gyre/fv/finite_volume_space.h>
 #include <gyre/fv/scalar_operators.h>
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace gyre
 {
   namespace two_fluid_internal
   {
     template <int dim> using Coupling = typename ScalarOperators<dim>::FaceCoupling;
+
+    /// The least-squares fit of a vector per cell to its faces' normal
+    /// fluxes ψ_f: v minimising Σ_f (v·S_f − ψ_f)²/|S_f|, i.e. M v = b with
+    /// M = Σ_f S_f S_fᵀ/|S_f| and b = Σ_f S_f ψ_f/|S_f|; exact for a
+    /// uniform field. It makes the cell velocities from the face fluxes and a
+    /// packed cell's force from its faces' forces.
+    template <int dim>
+    struct FluxFit
+    {
+      explicit FluxFit(const unsigned int n_owned)
+          : M(n_owned), b(n_owned)
+      {}
+      /// Face S_f of cell c (ignored unless c is owned) with flux ψ.
+      void
+      add(const unsigned int c, const Tensor<1, dim> &S, const double psi)
+      {
+        if (c >= M.size())
+          return;
+        const double area = S.norm();
+        M[c] += symmetrize(outer_product(S, S)) / area;
+        b[c] += S * (psi / area);
+      }
+      Tensor<1, dim>
+      solve(const unsigned int i) const
+      {
+        return invert(M[i]) * b[i];
+      }
+      std::vector<SymmetricTensor<2, dim>> M;
+      std::vector<Tensor<1, dim>>          b;
+    };
 
     /// The two-point coefficient of a face between x_l and x_r.
     template <int dim>
