@@ -219,6 +219,61 @@ namespace
   }
 } // namespace
 
+namespace
+{
+  /// The V4 box (prm/two-fluid/settling-box.prm, 3 s) with `two_fluid`
+  /// lines in subsection Two-fluid: the run's summary, the largest layer
+  /// difference from the static balance below the top layer, and the bottom
+  /// layer's.
+  struct V4Bed
+  {
+    TwoFluidSummary     summary;
+    std::vector<double> y, a;   ///< the layers' heights and mean α_p
+    unsigned int        k = 0;  ///< the top layer (the highest at α_p ≥ α_min)
+    double              y_s = 0, weight = (2500 - 1.2) * 9.81;
+    double              worst = 0, bottom = 0;
+  };
+  V4Bed
+  v4_bed(const std::string &two_fluid)
+  {
+    std::map<double, std::pair<double, double>> layers; // y -> (Σ α V, Σ V)
+    V4Bed                                       bed;
+    bed.summary = run_case(
+      "set Case = two-fluid\nsubsection Two-fluid\n" + two_fluid +
+        "end\nsubsection Output\n  set Directory = output-two-fluid-test\nend\n",
+      std::string(GYRE_SOURCE_DIR) + "/prm/two-fluid/settling-box.prm",
+      [&](const TwoFluidProblem<2> &problem) {
+        const auto &space = problem.fv_space();
+        for (unsigned int i = 0; i < space.n_owned(); ++i)
+          {
+            const double y = std::round(space.centroid[i][1] * 1e6) / 1e6;
+            layers[y].first += problem.alpha().local_element(i) * space.volume[i];
+            layers[y].second += space.volume[i];
+          }
+      });
+    std::vector<double> &y = bed.y, &a = bed.a;
+    for (const auto &[yl, sums] : layers)
+      {
+        y.push_back(yl);
+        a.push_back(sums.first / sums.second);
+      }
+    // The surface: where the layer averages cross α_min, from the top.
+    const double a_min = 0.5;
+    for (unsigned int j = 0; j + 1 < a.size(); ++j)
+      if (a[j] >= a_min && a[j + 1] < a_min)
+        bed.k = j;
+    const unsigned int k = bed.k;
+    if (k < 3)
+      return bed;
+    bed.y_s = y[k] + (a[k] - a_min) / (a[k] - a[k + 1]) * (y[k + 1] - y[k]);
+    for (unsigned int j = 0; j < k; ++j)
+      bed.worst =
+        std::max(bed.worst, std::abs(a[j] - static_bed_alpha(y[j], bed.y_s, bed.weight)));
+    bed.bottom = a[0] - static_bed_alpha(y[0], bed.y_s, bed.weight);
+    return bed;
+  }
+} // namespace
+
 // V4: glass beads at α_p = 0.3 settling in air in a closed 0.05 m × 0.2 m box
 // (prm/two-fluid/settling-box.prm, 10 × 40 cells, 3 s): α_p < α_max in every
 // cell at every step, each phase's mass kept, and the bed's layer averages
@@ -226,52 +281,27 @@ namespace
 // highest layer at α_p ≥ α_min; above it α_p falls to the gas's in one cell).
 TEST(TwoFluid, settling_in_a_box_packs_to_the_static_balance)
 {
-  std::map<double, std::pair<double, double>> layers; // y -> (Σ α V, Σ V)
-  const auto s = run_case(
-    "set Case = two-fluid\nsubsection Output\n  set Directory = output-two-fluid-test\nend\n",
-    std::string(GYRE_SOURCE_DIR) + "/prm/two-fluid/settling-box.prm",
-    [&](const TwoFluidProblem<2> &problem) {
-      const auto &space = problem.fv_space();
-      for (unsigned int i = 0; i < space.n_owned(); ++i)
-        {
-          const double y = std::round(space.centroid[i][1] * 1e6) / 1e6;
-          layers[y].first += problem.alpha().local_element(i) * space.volume[i];
-          layers[y].second += space.volume[i];
-        }
-    });
   ASSERT_EQ(Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD), 1u);
+  const V4Bed                bed = v4_bed("");
+  const auto                &s   = bed.summary;
+  const std::vector<double> &y = bed.y, &a = bed.a;
+  const unsigned int         k = bed.k;
+  ASSERT_GT(k, 2u);
+  const double worst     = bed.worst;
   unsigned int cfl_steps = 0;
   for (const auto &h : s.dt_history)
     cfl_steps += h[2] == 1;
-  std::vector<double> y, a;
-  for (const auto &[yl, sums] : layers)
-    {
-      y.push_back(yl);
-      a.push_back(sums.first / sums.second);
-    }
-  // The surface: where the layer averages cross α_min, from the top.
-  const double a_min = 0.5;
-  unsigned int k     = 0;
-  for (unsigned int j = 0; j + 1 < a.size(); ++j)
-    if (a[j] >= a_min && a[j + 1] < a_min)
-      k = j;
-  ASSERT_GT(k, 2u);
-  const double y_s    = y[k] + (a[k] - a_min) / (a[k] - a[k + 1]) * (y[k + 1] - y[k]);
-  const double weight = (2500 - 1.2) * 9.81;
-  double       worst  = 0;
   std::cout << "V4 settling box, " << s.n_steps << " steps (" << cfl_steps
             << " CFL-limited, the others shortened to land on an output or the end); alpha_p in ["
             << s.min_alpha
             << ", " << s.max_alpha << "], mass change particles " << s.particle_mass_change
-            << ", gas " << s.gas_mass_change << "\nbed surface y_s = " << y_s
+            << ", gas " << s.gas_mass_change << "\nbed surface y_s = " << bed.y_s
             << " m; layer, alpha_p, static balance, difference:\n";
   for (unsigned int j = 0; j <= k; ++j)
     {
-      const double exact = static_bed_alpha(y[j], y_s, weight);
+      const double exact = static_bed_alpha(y[j], bed.y_s, bed.weight);
       std::cout << "  " << y[j] << "  " << a[j] << "  " << exact << "  " << a[j] - exact
                 << (j == k ? "  (top layer)" : "") << '\n';
-      if (j < k)
-        worst = std::max(worst, std::abs(a[j] - exact));
     }
   const char *limit_name[] = {"max", "cfl", "rotation", "profile", "end"};
   std::cout << "largest difference below the top layer " << worst
@@ -301,56 +331,6 @@ TEST(TwoFluid, settling_in_a_box_packs_to_the_static_balance)
   EXPECT_GE(cfl_steps, s.n_steps - 10);
 }
 
-namespace
-{
-  /// The V4 box (prm/two-fluid/settling-box.prm, 3 s) with `two_fluid`
-  /// lines in subsection Two-fluid: the run's summary, the largest layer
-  /// difference from the static balance below the top layer, and the bottom
-  /// layer's.
-  struct V4Bed
-  {
-    TwoFluidSummary summary;
-    double          worst = 0, bottom = 0;
-  };
-  V4Bed
-  v4_bed(const std::string &two_fluid)
-  {
-    std::map<double, std::pair<double, double>> layers; // y -> (Σ α V, Σ V)
-    V4Bed                                       bed;
-    bed.summary = run_case(
-      "set Case = two-fluid\nsubsection Two-fluid\n" + two_fluid +
-        "end\nsubsection Output\n  set Directory = output-two-fluid-test\nend\n",
-      std::string(GYRE_SOURCE_DIR) + "/prm/two-fluid/settling-box.prm",
-      [&](const TwoFluidProblem<2> &problem) {
-        const auto &space = problem.fv_space();
-        for (unsigned int i = 0; i < space.n_owned(); ++i)
-          {
-            const double y = std::round(space.centroid[i][1] * 1e6) / 1e6;
-            layers[y].first += problem.alpha().local_element(i) * space.volume[i];
-            layers[y].second += space.volume[i];
-          }
-      });
-    std::vector<double> y, a;
-    for (const auto &[yl, sums] : layers)
-      {
-        y.push_back(yl);
-        a.push_back(sums.first / sums.second);
-      }
-    const double a_min = 0.5;
-    unsigned int k     = 0;
-    for (unsigned int j = 0; j + 1 < a.size(); ++j)
-      if (a[j] >= a_min && a[j + 1] < a_min)
-        k = j;
-    if (k < 3)
-      return bed;
-    const double y_s    = y[k] + (a[k] - a_min) / (a[k] - a[k + 1]) * (y[k + 1] - y[k]);
-    const double weight = (2500 - 1.2) * 9.81;
-    for (unsigned int j = 0; j < k; ++j)
-      bed.worst = std::max(bed.worst, std::abs(a[j] - static_bed_alpha(y[j], y_s, weight)));
-    bed.bottom = a[0] - static_bed_alpha(y[0], y_s, weight);
-    return bed;
-  }
-} // namespace
 
 // With the whole particle-pressure force the beads' impact heats the bed's
 // top, whose P_p packs the bed below beyond its static balance. Through the
