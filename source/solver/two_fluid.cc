@@ -57,9 +57,10 @@ namespace gyre
                       "Appendix A), the α_p equation solved by Newton iterations. "
                       "alpha-part: ∂Π/∂α_p Δα_p alone, which loses the q2p part on "
                       "orthogonal faces (the version before; still the default "
-                      "because with whole the V4 bed is packed 0.009 beyond its static "
-                      "balance by its hot impact and still creeps at 9e-4 m/s at 3 s, "
-                      "see doc/verification/v4-two-fluid.md).");
+                      "because with whole and a force-free packed bed prediction the V4 "
+                      "bed is packed 0.009 beyond its static balance by its hot impact and "
+                      "still creeps at 7e-4 m/s at 3 s; see Packed bed prediction and "
+                      "doc/verification/v4-two-fluid.md).");
     prm.declare_entry("Packed bed prediction", "force-free",
                       Patterns::Selection("force-free|with-forces"),
                       "Whether packed cells carry the particles' forces (gravity, the gas "

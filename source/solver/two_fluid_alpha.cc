@@ -103,6 +103,41 @@ namespace gyre
 
   template <int dim>
   void
+  TwoFluidProblem<dim>::alpha_from_fluxes(const AlphaSystem &system, const double dt,
+                                          DistributedVector &a_new) const
+  {
+    // α^{n+1} from the faces' mass fluxes at the solution, so that Σ V α is
+    // conserved to round-off and not only to the solve's tolerance. Where a
+    // cell packs, the implicit particle pressure's couplings outweigh V/Δt
+    // by orders of magnitude and the residual target (relative to |diag(A) α|
+    // above) left a mass change of 2e-10 in the closed drum's settling.
+    const unsigned int  n_owned = space.n_owned();
+    {
+      std::vector<double> net(n_owned, 0.);
+      for (unsigned int kind = 0; kind < 2; ++kind)
+        {
+          const auto &faces = kind == 0 ? space.interior_faces : space.mortar_faces;
+          for (unsigned int f = 0; f < faces.size(); ++f)
+            {
+              const unsigned int l = faces[f].cell[0], r = faces[f].cell[1];
+              const double       al = a_new.local_element(l), ar = a_new.local_element(r);
+              const double       F  = system.F[kind][f];
+              const double out = std::max(F, 0.) * al + std::min(F, 0.) * ar -
+                                 system.upwind[kind][f] * system.D[kind][f] * (ar - al);
+              if (l < n_owned)
+                net[l] += out;
+              if (r < n_owned)
+                net[r] -= out;
+            }
+        }
+      for (unsigned int i = 0; i < n_owned; ++i)
+        a_new.local_element(i) = alpha_p.local_element(i) - dt / space.volume[i] * net[i];
+      a_new.update_ghost_values();
+    }
+  }
+
+  template <int dim>
+  void
   TwoFluidProblem<dim>::transport_alpha(const double t, const double dt)
   {
     // V (α^{n+1} − α^n)/Δt + Σ_f α_upwind^{n+1} φ_p,rel(α^{n+1}) = 0, where
@@ -226,33 +261,7 @@ namespace gyre
         iterate = a_new;
       }
     alpha_iterations += m + 1;
-    // α^{n+1} from the faces' mass fluxes at the solution, so that Σ V α is
-    // conserved to round-off and not only to the solve's tolerance. Where a
-    // cell packs, the implicit particle pressure's couplings outweigh V/Δt
-    // by orders of magnitude and the residual target (relative to |diag(A) α|
-    // above) left a mass change of 2e-10 in the closed drum's settling.
-    {
-      std::vector<double> net(n_owned, 0.);
-      for (unsigned int kind = 0; kind < 2; ++kind)
-        {
-          const auto &faces = kind == 0 ? space.interior_faces : space.mortar_faces;
-          for (unsigned int f = 0; f < faces.size(); ++f)
-            {
-              const unsigned int l = faces[f].cell[0], r = faces[f].cell[1];
-              const double       al = a_new.local_element(l), ar = a_new.local_element(r);
-              const double       F  = system.F[kind][f];
-              const double out = std::max(F, 0.) * al + std::min(F, 0.) * ar -
-                                 system.upwind[kind][f] * system.D[kind][f] * (ar - al);
-              if (l < n_owned)
-                net[l] += out;
-              if (r < n_owned)
-                net[r] -= out;
-            }
-        }
-      for (unsigned int i = 0; i < n_owned; ++i)
-        a_new.local_element(i) = alpha_p.local_element(i) - dt / space.volume[i] * net[i];
-      a_new.update_ghost_values();
-    }
+    alpha_from_fluxes(system, dt, a_new);
     // The particle flux (absolute) with its particle-pressure force at the
     // new α_p, as the last linearisation gives it.
     for (unsigned int kind = 0; kind < 2; ++kind)
@@ -274,6 +283,8 @@ namespace gyre
 #define GYRE_INSTANTIATE(DIM)                                                                      \
   template void TwoFluidProblem<DIM>::linearise_alpha(const DistributedVector &, AlphaSystem &)    \
       const;                                                                                       \
+  template void TwoFluidProblem<DIM>::alpha_from_fluxes(const AlphaSystem &, double,               \
+                                                        DistributedVector &) const;                \
   template double TwoFluidProblem<DIM>::alpha_linearisation_error(                                 \
       const DistributedVector &, const AlphaSystem &, double) const;                               \
   template void TwoFluidProblem<DIM>::transport_alpha(double, double);

@@ -163,58 +163,68 @@ namespace gyre
                                    two_point(face, space.centroid[face.cell[0]], face.centroid) /
                                    space.volume[face.cell[0]];
         ghosted_per_volume(minus, diagonal_per_volume[k]);
-        if (parameters.packed_prediction_forces)
-          {
-            // A packed bed carries its forces in the prediction, as the gas
-            // does. Its frictional viscosity makes the whole diagonal some
-            // 5e4 times its time and drag parts, and a long-wave force such
-            // as an excess of p_c meets a resistance μ k² far below the
-            // diagonal's μ/h². Through the faces alone, with the whole
-            // diagonal, such a force moved the bed hundreds of times more
-            // slowly than its equations say: the V4 bed, compacted by the
-            // impact, was still 0.009 above its static balance at 3 s and
-            // the drum's packed ring stayed at 0.576 against 0.5433. With
-            // the forces in the matrix's prediction the bed answers them
-            // with its whole operator, and the faces carry only what
-            // changes in the step, with a_p = a0 ρ_p α_p/Δt + K.
-            //
-            // Not in dilute cells nor next to them: with the cells'
-            // least-squares ∇Π, whose value at a bed's surface is far from
-            // its faces' ΔΠ, the difference over a small a_p made the V4
-            // box diverge at 0.7 s when every cell carried its forces. The
-            // weight rises linearly from 0 at α_p = 0 to 1 at α_min + 0.05
-            // and a cell takes the least of its own and its neighbours'.
-            // (With those gradients, a step at α_min left the bed's surface
-            // moving at 8e-4 m/s after 3 s, the ramp 1.1e-4. With the
-            // faces' forces, fitted (compute_force_gradients()), every cell
-            // carrying them diverged at 4.7 s and the cell's own weight
-            // alone gave the ramp's 1.5e-4 m/s.)
-            const double full = parameters.particles.alpha_min + 0.05;
-            std::vector<double> own(n_local);
-            for (unsigned int i = 0; i < n_local; ++i)
-              own[i] = std::clamp(alpha_p.local_element(i) / full, 0., 1.);
-            DistributedVector least(space.get_partitioner());
-            for (unsigned int i = 0; i < n_owned; ++i)
-              least.local_element(i) = own[i];
-            for (const auto *faces : {&space.interior_faces, &space.mortar_faces})
-              for (const FvFace<dim> &face : *faces)
-                for (const unsigned int side : {0u, 1u})
-                  if (const unsigned int i = face.cell[side]; i < n_owned)
-                    least.local_element(i) =
-                        std::min(least.local_element(i), own[face.cell[1 - side]]);
-            least.update_ghost_values();
-            prediction_force_weight.resize(n_local);
-            for (unsigned int i = 0; i < n_local; ++i)
-              {
-                const double w             = least.local_element(i);
-                prediction_force_weight[i] = w;
-                diagonal_per_volume[k][i] =
-                    w * (a0 * density[k] * alpha[i] / dt + drag_coefficient[i]) +
-                    (1 - w) * diagonal_per_volume[k][i];
-              }
-          }
-        else
-          prediction_force_weight.clear();
+        weigh_packed_prediction(system, dt);
+      }
+  }
+
+  template <int dim>
+  void
+  TwoFluidProblem<dim>::weigh_packed_prediction(const MomentumSystem &system, const double dt)
+  {
+    if (!parameters.packed_prediction_forces)
+      {
+        prediction_force_weight.clear();
+        return;
+      }
+    const unsigned int         n_owned = space.n_owned(), n_local = space.n_local();
+    const double               a0    = system.a0;
+    const std::vector<double> &alpha = system.alpha;
+    // A packed bed carries its forces in the prediction, as the gas
+    // does. Its frictional viscosity makes the whole diagonal some
+    // 5e4 times its time and drag parts, and a long-wave force such
+    // as an excess of p_c meets a resistance μ k² far below the
+    // diagonal's μ/h². Through the faces alone, with the whole
+    // diagonal, such a force moved the bed hundreds of times more
+    // slowly than its equations say: the V4 bed, compacted by the
+    // impact, was still 0.009 above its static balance at 3 s and
+    // the drum's packed ring stayed at 0.576 against 0.5433. With
+    // the forces in the matrix's prediction the bed answers them
+    // with its whole operator, and the faces carry only what
+    // changes in the step, with a_p = a0 ρ_p α_p/Δt + K.
+    //
+    // Not in dilute cells nor next to them: with the cells'
+    // least-squares ∇Π, whose value at a bed's surface is far from
+    // its faces' ΔΠ, the difference over a small a_p made the V4
+    // box diverge at 0.7 s when every cell carried its forces. The
+    // weight rises linearly from 0 at α_p = 0 to 1 at α_min + 0.05
+    // and a cell takes the least of its own and its neighbours'.
+    // (With those gradients, a step at α_min left the bed's surface
+    // moving at 8e-4 m/s after 3 s, the ramp 1.1e-4. With the
+    // faces' forces, fitted (compute_force_gradients()), every cell
+    // carrying them diverged at 4.7 s and the cell's own weight
+    // alone gave the ramp's 1.5e-4 m/s.)
+    const double full = parameters.particles.alpha_min + 0.05;
+    std::vector<double> own(n_local);
+    for (unsigned int i = 0; i < n_local; ++i)
+      own[i] = std::clamp(alpha_p.local_element(i) / full, 0., 1.);
+    DistributedVector least(space.get_partitioner());
+    for (unsigned int i = 0; i < n_owned; ++i)
+      least.local_element(i) = own[i];
+    for (const auto *faces : {&space.interior_faces, &space.mortar_faces})
+      for (const FvFace<dim> &face : *faces)
+        for (const unsigned int side : {0u, 1u})
+          if (const unsigned int i = face.cell[side]; i < n_owned)
+            least.local_element(i) =
+                std::min(least.local_element(i), own[face.cell[1 - side]]);
+    least.update_ghost_values();
+    prediction_force_weight.resize(n_local);
+    for (unsigned int i = 0; i < n_local; ++i)
+      {
+        const double w             = least.local_element(i);
+        prediction_force_weight[i] = w;
+        diagonal_per_volume[solid][i] =
+            w * (a0 * density[solid] * alpha[i] / dt + drag_coefficient[i]) +
+            (1 - w) * diagonal_per_volume[solid][i];
       }
   }
 
@@ -479,6 +489,7 @@ namespace gyre
   template void TwoFluidProblem<DIM>::predict(unsigned int, double, double);                       \
   template void TwoFluidProblem<DIM>::assemble_momentum(double, double, MomentumSystem &);         \
   template void TwoFluidProblem<DIM>::store_coupling_coefficients(const MomentumSystem &, double); \
+  template void TwoFluidProblem<DIM>::weigh_packed_prediction(const MomentumSystem &, double);      \
   template std::array<DistributedVector, DIM> TwoFluidProblem<DIM>::extrapolated_velocity(         \
       unsigned int, double) const;                                                                 \
   template void TwoFluidProblem<DIM>::explicit_convection(                                         \

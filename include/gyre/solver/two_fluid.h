@@ -328,6 +328,11 @@ namespace gyre
     /// a_k of the pressure–velocity coupling, taken from the matrix's diagonal before the solve.
     void
     store_coupling_coefficients(const MomentumSystem &system, const double dt);
+    /// With Packed bed prediction = with-forces: prediction_force_weight,
+    /// and the particles' a_p blended with it towards its time and drag
+    /// parts; else the weights cleared.
+    void
+    weigh_packed_prediction(const MomentumSystem &system, const double dt);
     /// U^n as explicit terms see it on the mesh of t_n+1: turned, extrapolated with BDF2.
     std::array<DistributedVector, dim>
     extrapolated_velocity(const unsigned int k, const double ratio) const;
@@ -459,6 +464,11 @@ namespace gyre
     double
     alpha_linearisation_error(const DistributedVector &a, const AlphaSystem &system,
                               const double dt) const;
+    /// α^{n+1} from the faces' mass fluxes at the solution `a_new` of the
+    /// last linearisation (replacing it), so that Σ V α_p is conserved to
+    /// round-off and not only to the solve's tolerance.
+    void
+    alpha_from_fluxes(const AlphaSystem &system, const double dt, DistributedVector &a_new) const;
     void
     transport_alpha(const double t, const double dt);
     void
@@ -558,7 +568,7 @@ namespace gyre
     /// Per local cell, with Packed bed prediction = with-forces: how much of
     /// the particles' forces of t_n their prediction carries, from 0 (none:
     /// a dilute cell, or one next to it) to 1 (a packed cell among packed
-    /// ones); see store_coupling_coefficients(). Empty when force-free.
+    /// ones); see weigh_packed_prediction(). Empty when force-free.
     std::vector<double> prediction_force_weight;
     /// Per local cell: the gas matrix's diagonal per volume less its time
     /// and drag parts (convection and viscosity), for interpolation_memory().
