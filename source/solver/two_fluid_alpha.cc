@@ -17,6 +17,31 @@ namespace gyre
   using two_fluid_internal::face_stiffness;
   using two_fluid_internal::two_point;
 
+  namespace
+  {
+    /// Per owned cell, the sum of `value(kind, f, l, r)` over its interior
+    /// (kind 0) and mortar (kind 1) faces, counted out of cell[0] and into
+    /// cell[1].
+    template <int dim, typename Value>
+    std::vector<double>
+    net_over_faces(const FiniteVolumeSpace<dim> &space, const Value &value)
+    {
+      FaceFluxes per_face;
+      per_face.boundary.assign(space.boundary_faces.size(), 0.);
+      for (unsigned int kind = 0; kind < 2; ++kind)
+        {
+          const auto &faces = kind == 0 ? space.interior_faces : space.mortar_faces;
+          auto       &out   = kind == 0 ? per_face.interior : per_face.mortar;
+          out.resize(faces.size());
+          for (unsigned int f = 0; f < faces.size(); ++f)
+            out[f] = value(kind, f, faces[f].cell[0], faces[f].cell[1]);
+        }
+      std::vector<double> net;
+      cell_flux_sums(space, per_face, &net);
+      return net;
+    }
+  } // namespace
+
   template <int dim>
   void
   TwoFluidProblem<dim>::linearise_alpha(const DistributedVector &a, AlphaSystem &system) const
@@ -77,24 +102,14 @@ namespace gyre
     // The cell residual of the nonlinear equation at `a` (system.pi is Π
     // of `a`) left by the last linearisation, in α_p units:
     // Δt/V Σ_f α_F [φ(a) − φ_linear(a)].
-    const unsigned int  n_owned = space.n_owned();
-    std::vector<double> error(n_owned, 0.);
-    for (unsigned int kind = 0; kind < 2; ++kind)
-      {
-        const auto &faces = kind == 0 ? space.interior_faces : space.mortar_faces;
-        for (unsigned int f = 0; f < faces.size(); ++f)
-          {
-            const unsigned int l = faces[f].cell[0], r = faces[f].cell[1];
-            const double       exact =
-                system.G[kind][f] - system.pa[kind][f] * (system.pi[r] - system.pi[l]);
-            const double linear = system.linear_flux(kind, f, l, r, a);
-            const double e      = system.upwind[kind][f] * (exact - linear);
-            if (l < n_owned)
-              error[l] += e;
-            if (r < n_owned)
-              error[r] -= e;
-          }
-      }
+    const unsigned int        n_owned = space.n_owned();
+    const std::vector<double> error   = net_over_faces(
+        space, [&](const unsigned int kind, const unsigned int f, const unsigned int l,
+                   const unsigned int r) {
+          const double exact =
+              system.G[kind][f] - system.pa[kind][f] * (system.pi[r] - system.pi[l]);
+          return system.upwind[kind][f] * (exact - system.linear_flux(kind, f, l, r, a));
+        });
     double worst = 0;
     for (unsigned int i = 0; i < n_owned; ++i)
       worst = std::max(worst, std::abs(error[i]) * dt / space.volume[i]);
@@ -110,30 +125,19 @@ namespace gyre
     // conserved to round-off and not only to the solve's tolerance. Where a
     // cell packs, the implicit particle pressure's couplings outweigh V/Δt
     // by orders of magnitude and the residual target (relative to |diag(A) α|
-    // above) left a mass change of 2e-10 in the closed drum's settling.
-    const unsigned int  n_owned = space.n_owned();
-    {
-      std::vector<double> net(n_owned, 0.);
-      for (unsigned int kind = 0; kind < 2; ++kind)
-        {
-          const auto &faces = kind == 0 ? space.interior_faces : space.mortar_faces;
-          for (unsigned int f = 0; f < faces.size(); ++f)
-            {
-              const unsigned int l = faces[f].cell[0], r = faces[f].cell[1];
-              const double       al = a_new.local_element(l), ar = a_new.local_element(r);
-              const double       F  = system.F[kind][f];
-              const double out = std::max(F, 0.) * al + std::min(F, 0.) * ar -
-                                 system.upwind[kind][f] * system.D[kind][f] * (ar - al);
-              if (l < n_owned)
-                net[l] += out;
-              if (r < n_owned)
-                net[r] -= out;
-            }
-        }
-      for (unsigned int i = 0; i < n_owned; ++i)
-        a_new.local_element(i) = alpha_p.local_element(i) - dt / space.volume[i] * net[i];
-      a_new.update_ghost_values();
-    }
+    // above) left a mass change of 2e-10 in the closed drum's settling with
+    // Packed bed prediction = with-forces.
+    const std::vector<double> net = net_over_faces(
+        space, [&](const unsigned int kind, const unsigned int f, const unsigned int l,
+                   const unsigned int r) {
+          const double al = a_new.local_element(l), ar = a_new.local_element(r);
+          const double F  = system.F[kind][f];
+          return std::max(F, 0.) * al + std::min(F, 0.) * ar -
+                 system.upwind[kind][f] * system.D[kind][f] * (ar - al);
+        });
+    for (unsigned int i = 0; i < space.n_owned(); ++i)
+      a_new.local_element(i) = alpha_p.local_element(i) - dt / space.volume[i] * net[i];
+    a_new.update_ghost_values();
   }
 
   template <int dim>
