@@ -72,6 +72,25 @@ namespace
       f.flux.mortar[k] =
         gamma * space.mortar_faces[k].centroid[1] * space.mortar_faces[k].area_vector[0];
   }
+
+  /// `steps` steps of Δt of the q2p equation on the fields f (held
+  /// fixed but q2p), with the drag's 1/τ_F per cell if given.
+  void
+  advance_steps(GranularTemperature<2> &agitation, Fields &f, const double dt,
+                const unsigned int steps, const std::vector<double> *inverse_tau = nullptr)
+  {
+    ParticleState<2> state;
+    state.alpha    = &f.alpha;
+    state.velocity = &f.u;
+    state.flux             = &f.flux;
+    state.inverse_tau_drag = inverse_tau;
+    double previous_dt     = 0;
+    for (unsigned int step = 0; step < steps; ++step)
+      {
+        agitation.advance(state, dt, previous_dt, f.q, f.q_old);
+        previous_dt = dt;
+      }
+  }
 } // namespace
 
 // V3: uniform α_p = 0.44, e_c = 0.9, d_p = 3 mm, Θ0 = 0.01 m²/s², at rest,
@@ -197,16 +216,7 @@ TEST(Agitation, homogeneous_shear_balances_production_and_dissipation)
         }
       const double q_root = std::sqrt(lo * hi);
 
-      ParticleState<2> state;
-      state.alpha    = &f.alpha;
-      state.velocity = &f.u;
-      state.flux     = &f.flux;
-      double previous_dt = 0;
-      for (unsigned int step = 0; step < 60; ++step)
-        {
-          agitation.advance(state, 1.0, previous_dt, f.q, f.q_old);
-          previous_dt = 1.0;
-        }
+      advance_steps(agitation, f, 1.0, 60);
       double worst = 0;
       for (unsigned int i = 0; i < space.n_owned(); ++i)
         worst = std::max(worst, std::abs(f.q.local_element(i) / q_root - 1));
@@ -249,17 +259,7 @@ TEST(Agitation, dilute_shear_cannot_feed_agitation_that_the_drag_removes)
       initialise(space, f, 1e-7, q0);
       impose_simple_shear(space, f, gamma);
       const std::vector<double> inverse_tau(space.n_local(), 1. / 60);
-      ParticleState<2>          state;
-      state.alpha            = &f.alpha;
-      state.velocity         = &f.u;
-      state.flux             = &f.flux;
-      state.inverse_tau_drag = &inverse_tau;
-      double previous_dt     = 0;
-      for (unsigned int step = 0; step < 100; ++step)
-        {
-          agitation.advance(state, 0.01, previous_dt, f.q, f.q_old);
-          previous_dt = 0.01;
-        }
+      advance_steps(agitation, f, 0.01, 100, &inverse_tau);
       double largest = 0;
       for (unsigned int i = 0; i < space.n_owned(); ++i)
         largest = std::max(largest, f.q.local_element(i));
