@@ -74,7 +74,8 @@ namespace gyre
                       "drum's ring comes to its static balance within 5e-4 at the wall and "
                       "the V4 bed's bottom to 0.0004, but a bed next to a no-slip wall keeps "
                       "circulating at about 1.5e-4 m/s in the V4 box and 4e-3 m/s in the "
-                      "closed drum, which is why it is not the default yet "
+                      "closed drum, and on the V4 box refined to 20 x 80 cells the surface "
+                      "cells at the walls spike to 0.1-0.17 m/s; it is not the default "
                       "(doc/verification/v4-two-fluid.md).");
     prm.declare_entry("Diverging speed factor", "50", Patterns::Double(0),
                       "A two-fluid run stops as diverging, saying which field, where "
