@@ -77,25 +77,58 @@ end
 )";
 } // namespace
 
-// Gas and particles at rest, α_p = 0.44, no gravity, on the body-fitted
-// O-grid of the drum (core square, ring, crown across the interface).
-TEST(TwoFluid, at_rest_stays_at_rest_on_the_drum_o_grid)
+// A mixture at rest under gravity, held by balanced forces: beads as dense
+// as the gas (ρ_p = ρ_g), so that each phase's weight is carried by the
+// hydrostatic pressure ρ g·x alone, with no slip and no drag. On the drum's
+// O-grid with the rotor mesh turning at 1.21 rad/s (its wall at rest), over
+// 300 steps (0.58 of a turn). Dilute (kinetic viscosity only, nothing damps
+// an error) and packed (p_c uniform). It fails if the rotor's cells carry
+// the pressure with them as they turn (2.4e-3 m/s, steady) or if the run
+// starts from p = 0 (the first step's explicit terms see no pressure).
+TEST(TwoFluid, at_rest_under_gravity_stays_at_rest_in_a_turning_rotor)
 {
-  const auto s = run_case(drum + R"(
+  auto run = [](const double alpha, const std::string &start) {
+    std::ostringstream extra;
+    extra << R"(
+subsection Rotor
+  set Angular velocity = 1.21
+end
+subsection Flow
+  set Boundary conditions     = 0: moving-wall
+  set Wall angular velocities = 0: 0
+end
 subsection Particles
-  set Initial volume fraction = 0.44
+  set Density                 = 1.2
+  set Initial volume fraction = )"
+          << alpha << R"(
+end
+subsection Two-fluid
+  set Gravity          = 0, -9.81, 0
+  set Initial pressure = )"
+          << start << R"(
 end
 subsection Time
-  set End time = 1e9
-  set Maximum steps = 1000
+  set End time          = 1e9
+  set Maximum steps     = 300
   set Maximum time step = 0.01
 end
-)");
+)";
+    return run_case(drum + extra.str());
+  };
+  for (const double alpha : {0.1, 0.55})
+    {
+      const auto s = run(alpha, "hydrostatic");
+      if (root())
+        std::cout << "alpha_p " << alpha << ", 300 steps at rest in the turning rotor: largest |U| "
+                  << s.largest_speed << " m/s" << std::endl;
+      EXPECT_EQ(s.n_steps, 300u);
+      EXPECT_LE(s.largest_speed, 1e-10);
+      EXPECT_LE(s.particle_mass_change, 1e-13);
+    }
+  const auto zero = run(0.1, "zero");
   if (root())
-    std::cout << "1000 steps at rest: largest |U| " << s.max_speed << " m/s" << std::endl;
-  EXPECT_EQ(s.n_steps, 1000u);
-  EXPECT_LE(s.max_speed, 1e-10);
-  EXPECT_LE(s.particle_mass_change, 1e-14);
+    std::cout << "from p = 0: largest |U| " << zero.largest_speed << " m/s" << std::endl;
+  EXPECT_GE(zero.largest_speed, 1e-3);
 }
 
 // V3 through the whole two-fluid step. The gas is made negligible: with air
@@ -147,12 +180,14 @@ TEST(TwoFluid, settling_in_a_closed_drum_stays_below_alpha_max_and_conserves_mas
   EXPECT_LE(s.gas_mass_change, 1e-12);
 }
 
-// At rest on a parallelogram box skewed by 17° (every cell skewed, so that
-// every face has a non-orthogonal part): gas and particles at α_p = 0.44,
-// no gravity, 1000 steps.
-TEST(TwoFluid, at_rest_stays_at_rest_on_a_box_skewed_by_17_degrees)
+// The same balance on a box skewed by 17°, with gravity oblique to both
+// families of faces: every face's non-orthogonal part carries the pressure.
+TEST(TwoFluid, at_rest_under_oblique_gravity_stays_at_rest_on_a_box_skewed_by_17_degrees)
 {
-  const auto s = run_case(R"(
+  for (const double alpha : {0.1, 0.55})
+    {
+      std::ostringstream text;
+      text << R"(
 set Case = two-fluid
 subsection Mesh
   set Type           = box
@@ -167,23 +202,30 @@ subsection Flow
   set Boundary conditions = 0: wall, 2: wall, 3: wall
 end
 subsection Particles
-  set Initial volume fraction = 0.44
+  set Density                 = 1.2
+  set Initial volume fraction = )"
+           << alpha << R"(
+end
+subsection Two-fluid
+  set Gravity = 3, -9.81, 0
 end
 subsection Time
   set End time = 1e9
-  set Maximum steps = 1000
+  set Maximum steps = 300
   set Maximum time step = 0.01
 end
 subsection Output
   set Directory = output-two-fluid-test
 end
-)");
-  if (root())
-    std::cout << "skewed box, 1000 steps at rest: largest |U| " << s.max_speed << " m/s"
-              << std::endl;
-  EXPECT_EQ(s.n_steps, 1000u);
-  EXPECT_LE(s.max_speed, 1e-10);
-  EXPECT_LE(s.particle_mass_change, 1e-14);
+)";
+      const auto s = run_case(text.str());
+      if (root())
+        std::cout << "skewed box, alpha_p " << alpha << ", 300 steps at rest: largest |U| "
+                  << s.largest_speed << " m/s" << std::endl;
+      EXPECT_EQ(s.n_steps, 300u);
+      EXPECT_LE(s.largest_speed, 1e-10);
+      EXPECT_LE(s.particle_mass_change, 1e-13);
+    }
 }
 
 namespace

@@ -39,6 +39,13 @@ namespace gyre
                       "g [m/s²] as x, y, z (in 2D the z component is ignored). The gas "
                       "is described by subsection Flow (density, viscosity, boundary "
                       "types, rotation method), the particles by subsection Particles.");
+    prm.declare_entry("Initial pressure", "hydrostatic", Patterns::Selection("hydrostatic|zero"),
+                      "The gas pressure at t = 0. hydrostatic: the gas's own, ρ_g g·x, so "
+                      "that a mixture at rest whose forces balance (a packed bed, or a "
+                      "neutrally buoyant suspension) starts in balance. zero: p = 0, and "
+                      "the first step finds the pressure; its explicit terms then see "
+                      "none, and under gravity on the settling drum's O-grid the first "
+                      "step gave a fluid at rest 0.023 m/s.");
     prm.declare_entry("Momentum time scheme", "bdf2", Patterns::Selection("backward-euler|bdf2"),
                       "Time discretisation of both phases' momentum along each cell's "
                       "path: bdf2 (second order, backward Euler on the first step; the "
@@ -109,6 +116,7 @@ namespace gyre
     for (unsigned int d = 0; d < 3; ++d)
       gravity[d] = g[d];
     bdf2                    = prm.get("Momentum time scheme") == "bdf2";
+    hydrostatic_start       = prm.get("Initial pressure") == "hydrostatic";
     preconditioner_reuse    = prm.get_integer("Preconditioner reuse");
     momentum_ilu_fill       = prm.get_integer("Momentum ILU fill");
     whole_particle_pressure = prm.get("Particle pressure force") == "whole";
@@ -375,6 +383,9 @@ namespace gyre
         }
     else // no particle phase: any positive a_p decouples it (K = 0)
       diagonal_per_volume[solid].assign(space.n_local(), 1.);
+    if (parameters.hydrostatic_start)
+      for (unsigned int i = 0; i < space.n_local(); ++i)
+        pressure.local_element(i) = density[gas] * (gravity * space.centroid[i]);
     alpha_p_old = alpha_p;
     q2p_old     = q2p;
     for (auto &f : flux)

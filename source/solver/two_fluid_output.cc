@@ -495,6 +495,7 @@ namespace gyre
       }
     check_particle_speeds(step, t, umax, qmax);
     summary.max_speed            = std::max(umax[0], umax[1]);
+    summary.largest_speed        = std::max(summary.largest_speed, summary.max_speed);
     summary.max_packed_speed     = upacked[1];
     summary.max_packed_gas_speed = upacked[0];
     summary.max_q2p              = qmax;

@@ -363,8 +363,30 @@ namespace gyre
     const double theta     = motion.advance_to(t);
     if (parameters.gas.method == RotationMethod::rotor_stator)
       {
+        // The pressure is not carried by the turning cells, as the
+        // transported fields are: it is the field at the points where the
+        // cells now are. Carried, a hydrostatic p turned with the rotor, and
+        // a mixture at rest under gravity in a turning rotor moved at 2 % of
+        // its wall speed. p at a rotor cell's new centroid, to first order
+        // from the gradient before the turn (exact for a linear p).
+        const bool turning = theta != theta_old;
+        std::vector<Tensor<1, dim>> before;
+        std::vector<Point<dim>>     where;
+        if (turning)
+          {
+            operators.compute_gradients(pressure, false);
+            before = operators.gradients();
+            where  = space.centroid;
+          }
         space.set_rotor_angle(theta);
         step_rotation = theta - theta_old;
+        if (!before.empty())
+          {
+            for (unsigned int i = 0; i < space.n_owned(); ++i)
+              if (space.on_rotor[i])
+                pressure.local_element(i) += before[i] * (space.centroid[i] - where[i]);
+            pressure.update_ghost_values();
+          }
         refresh_moved_fluxes();
       }
   }

@@ -94,6 +94,8 @@ namespace gyre
     /// the particles' forces in their momentum prediction (needs the whole
     /// particle-pressure force); force-free: none do.
     bool packed_prediction_forces = false;
+    /// Initial pressure = hydrostatic: p(t = 0) = ρ_g g·x.
+    bool hydrostatic_start = true;
     /// A two-fluid run stops as diverging when a speed of either phase, or
     /// √q2p, exceeds this many times max(ω R, √(|g| L)), L the domain's size.
     double diverging_speed_factor = 50;
@@ -118,6 +120,7 @@ namespace gyre
     double particle_mass_change = 0, gas_mass_change = 0;
     double min_alpha = 1, max_alpha = 0; ///< over all cells and steps
     double max_speed = 0;                ///< largest |U_k| at the end [m/s]
+    double largest_speed = 0;            ///< largest |U_k| over all steps [m/s]
     /// Largest |U_p| at the end where α_p ≥ α_min (the packed bed) [m/s].
     double max_packed_speed = 0;
     /// Largest |U_g| at the end where α_p ≥ α_min [m/s].
