@@ -161,6 +161,10 @@ new end-time-zero;         expect "'End time' in subsection Time must be positiv
 new omega-division-by-zero; expect "angular velocity '1/0' is inf at t = 0" -- "$gyre" "${O[@]}" --set "Rotor/Angular velocity=1/0" "$TF"
 new omega-sqrt-negative;   expect "angular velocity 'sqrt\(-1\)' is -?nan" -- "$gyre" "${O[@]}" --set "Rotor/Angular velocity=sqrt(-1)" "$TF"
 new omega-scalar;          expect "angular velocity '1/0' is inf" -- "$gyre" "${O[@]}" --set "Rotor/Angular velocity=1/0" "$SCALAR"
+new alpha-expression-bad;  expect "Initial volume fraction = '0.5 \\* q' is neither a number nor an expression of x, y, z" -- "$gyre" "${O[@]}" --set "Particles/Initial volume fraction=0.5 * q" "$TF"
+new alpha-expression-z-in-2d; expect "Initial volume fraction = '0.3 \\+ z' is neither a number nor an expression of x, y \\(in 2D\\)" -- "$gyre" "${O[@]}" --set "Particles/Initial volume fraction=0.3 + z" "$TF"
+new alpha-expression-over; expect "Initial volume fraction = 'if\\(y < 0, 0.7, 0.3\\)' is 0.7 at \\(.*\\) m; it must be in \\[0, Maximum volume fraction = 0.64\\)" -- "$gyre" "${O[@]}" --set "Particles/Initial volume fraction=if(y < 0, 0.7, 0.3)" "$TF"
+new alpha-expression-over-mpi; expect "Initial volume fraction = 'if\\(y < 0, 0.7, 0.3\\)' is 0.7 at \\(.*\\) m" --ranks 2 -- "$gyre" "${O[@]}" --set "Particles/Initial volume fraction=if(y < 0, 0.7, 0.3)" "$TF"
 new gmsh-garbage;          echo "this is no mesh" > junk.msh
 prmfile g.prm "subsection Mesh" "  set Type = gmsh" "  set Stator file = junk.msh" "  set Rotor file = junk.msh" "end"
 expect "cannot read the mesh file 'junk.msh'" -- "$gyre" "${O[@]}" g.prm

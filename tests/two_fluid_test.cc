@@ -700,3 +700,144 @@ TEST(TwoFluid, settling_with_the_whole_particle_pressure_stays_below_alpha_max)
   EXPECT_LE(s.particle_mass_change, 1e-12);
   EXPECT_LE(s.gas_mass_change, 1e-12);
 }
+
+namespace
+{
+  /// The message of what `f` throws, as one line ("" if it throws nothing).
+  std::string
+  thrown_message(const std::function<void()> &f)
+  {
+    try
+      {
+        f();
+      }
+    catch (const std::exception &e)
+      {
+        // deal.II wraps the message over lines: compare it as one line.
+        std::string one_line;
+        for (const char c : std::string(e.what()))
+          if (!std::isspace(static_cast<unsigned char>(c)))
+            one_line += c;
+          else if (!one_line.empty() && one_line.back() != ' ')
+            one_line += ' ';
+        return one_line;
+      }
+    return "";
+  }
+
+  /// α_p of every owned cell (and its centroid and volume) after one step
+  /// of 1e-12 s at rest: the initial field, to round-off.
+  struct InitialField
+  {
+    std::vector<Point<2>> x;
+    std::vector<double>   alpha, volume;
+  };
+  InitialField
+  initial_field(const std::string &alpha)
+  {
+    InitialField field;
+    run_case(drum + "subsection Particles\n  set Initial volume fraction = " + alpha +
+               "\nend\nsubsection Time\n  set End time = 1e-12\nend\n",
+             "", [&](const TwoFluidProblem<2> &problem) {
+               const auto &space = problem.fv_space();
+               for (unsigned int i = 0; i < space.n_owned(); ++i)
+                 {
+                   field.x.push_back(space.centroid[i]);
+                   field.alpha.push_back(problem.alpha().local_element(i));
+                   field.volume.push_back(space.volume[i]);
+                 }
+             });
+    return field;
+  }
+} // namespace
+
+// Particles/Initial volume fraction as a number gives every cell exactly
+// that number; as an expression of x, y, each cell's average of it: a
+// linear field its value at the centroid, a bed below a level line each
+// cell its share of the bed, so that the charge is the segment's area times
+// the bed's α_p.
+TEST(TwoFluid, initial_volume_fraction_expression_gives_each_cell_its_average)
+{
+  ASSERT_EQ(Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD), 1u);
+  const InitialField uniform = initial_field("0.44");
+  for (const double a : uniform.alpha)
+    EXPECT_EQ(a, 0.44);
+
+  const InitialField linear = initial_field("0.2 + 0.5*x - 0.3*y");
+  double             worst  = 0;
+  for (unsigned int i = 0; i < linear.x.size(); ++i)
+    worst = std::max(worst, std::abs(linear.alpha[i] -
+                                     (0.2 + 0.5 * linear.x[i][0] - 0.3 * linear.x[i][1])));
+  // The crown's cells are averaged with straight sides, their centroids
+  // taken with circular ones (5e-5 m apart on this mesh at most).
+  EXPECT_LE(worst, 1e-4);
+
+  const double       R = 0.12, h = 0.03, bed = 0.59, above = 1e-6;
+  const InitialField step = initial_field("if(y < -0.03, 0.59, 1e-6)");
+  const double       segment = R * R * std::acos(h / R) - h * std::sqrt(R * R - h * h);
+  double             charge = 0, centre_charge = 0, area = 0;
+  unsigned int       n_cut = 0;
+  for (unsigned int i = 0; i < step.x.size(); ++i)
+    {
+      const double a = step.alpha[i];
+      charge += a * step.volume[i];
+      centre_charge += (step.x[i][1] < -h ? bed : above) * step.volume[i];
+      area += step.volume[i];
+      EXPECT_GE(a, above * (1 - 1e-12));
+      EXPECT_LE(a, bed * (1 + 1e-12));
+      if (a > above * (1 + 1e-9) && a < bed * (1 - 1e-9))
+        ++n_cut;
+    }
+  const double exact = bed * segment + above * (area - segment);
+  std::cout << "bed below y = -0.03 m on " << step.x.size() << " cells (" << n_cut
+            << " cut by the line): charge error " << charge / exact - 1
+            << " (cell averages), " << centre_charge / exact - 1 << " (cell centres); "
+            << "area " << area / (numbers::PI * R * R) - 1 << " off pi R^2" << std::endl;
+  EXPECT_GT(n_cut, 0u);
+  // The wall of this mesh is a polygon of 64 sides: it holds 0.25 % less
+  // than the circle, some 0.3 % of the segment along the segment's arc. At
+  // its cell centres alone the bed is 4 % light here.
+  EXPECT_LE(std::abs(charge / exact - 1), 4e-3);
+  EXPECT_LE(std::abs(charge / exact - 1), 0.1 * std::abs(centre_charge / exact - 1));
+}
+
+// A bad expression is refused when the file is read; one that leaves
+// [0, α_max) somewhere stops the run before it writes anything, naming the
+// point where it does.
+TEST(TwoFluid, initial_volume_fraction_expression_out_of_range_is_refused)
+{
+  auto parse = [](const std::string &alpha) {
+    return thrown_message([&] {
+      ParameterHandler prm;
+      declare_all_parameters(prm);
+      prm.parse_input_from_string("subsection Particles\n  set Initial volume fraction = " +
+                                    alpha + "\nend\n",
+                                  "", true);
+      ParticleParameters p;
+      p.parse(prm);
+    });
+  };
+  EXPECT_EQ(parse("if(y < -0.03, 0.59, 1e-6)"), "");
+  EXPECT_NE(parse("0.5 * q").find("in subsection Particles: Initial volume fraction = '0.5 * q' "
+                                  "is neither a number nor an expression of x, y, z"),
+            std::string::npos);
+  EXPECT_NE(parse("if(y < 0, 0.59").find("is neither a number nor an expression"),
+            std::string::npos);
+  EXPECT_NE(parse("0.7").find("Initial volume fraction = 0.7 must be in [0, Maximum volume "
+                              "fraction = 0.64)"),
+            std::string::npos);
+
+  const std::string over = thrown_message([] { initial_field("if(y < -0.1, 0.7, 0.3)"); });
+  EXPECT_NE(over.find("Initial volume fraction = 'if(y < -0.1, 0.7, 0.3)' is 0.7 at ("),
+            std::string::npos)
+    << over;
+  EXPECT_NE(over.find("it must be in [0, Maximum volume fraction = 0.64)"), std::string::npos)
+    << over;
+  const std::string negative = thrown_message([] { initial_field("0.1 - x"); });
+  EXPECT_NE(negative.find("is -"), std::string::npos) << negative;
+  // z is no variable of a 2D case.
+  const std::string in_2d = thrown_message([] { initial_field("0.3 + z"); });
+  EXPECT_NE(in_2d.find("is neither a number nor an expression of x, y (in 2D)"),
+            std::string::npos)
+    << in_2d;
+}

@@ -1,5 +1,9 @@
+#include <deal.II/base/function_parser.h>
+
 #include <gyre/physics/particle_parameters.h>
 
+#include <cmath>
+#include <iostream>
 #include <sstream>
 
 namespace gyre
@@ -43,8 +47,19 @@ namespace gyre
                       "φ [degrees].");
     prm.declare_entry("Initial volume fraction",
                       "0.44",
-                      Patterns::Double(),
-                      "Uniform α_p at t = 0, in [0, α_max).");
+                      Patterns::Anything(),
+                      "α_p at t = 0, in [0, α_max): a number (uniform), or an expression "
+                      "of the position x, y (and z in 3D) [m] in deal.II's FunctionParser "
+                      "syntax (muparser: +, -, *, /, ^, sin, exp, sqrt, min, max, pi, "
+                      "comparisons, and `if(cond, a, b)`), e.g. a bed below y = -0.03 m: "
+                      "`if(y < -0.03, 0.55, 1e-3)`. A number gives every cell exactly "
+                      "that value. An expression is averaged over each cell (32 × 32 Gauss "
+                      "points in 2D, 8³ in 3D, at the cells' positions at t = 0), so a "
+                      "step such as a bed surface gives each cell it cuts its share of "
+                      "the bed, to about 2 % of the cell in 2D, rather than all or nothing; every "
+                      "point where it is evaluated, each cell's centre included, must give "
+                      "a value in [0, α_max), else the run stops naming the point. Rotor "
+                      "cells are placed at the rotor's angle at t = 0 (zero).");
     prm.declare_entry("Initial granular temperature",
                       "0",
                       Patterns::Double(),
@@ -93,7 +108,7 @@ namespace gyre
     friction_r          = prm.get_double("Friction exponent r");
     friction_s          = prm.get_double("Friction exponent s");
     friction_angle      = prm.get_double("Angle of internal friction");
-    initial_alpha       = prm.get_double("Initial volume fraction");
+    initial_alpha_expression = prm.get("Initial volume fraction");
     initial_temperature = prm.get_double("Initial granular temperature");
     agitation_tolerance = prm.get_double("Agitation iteration tolerance");
     kinetic_anisotropy  = prm.get_bool("Kinetic stress anisotropy");
@@ -117,14 +132,71 @@ namespace gyre
     check(alpha_min >= 0 && alpha_min < alpha_max,
           "Minimum frictional volume fraction = " + str(alpha_min) +
             " must be below Maximum volume fraction = " + str(alpha_max));
-    check(initial_alpha >= 0 && initial_alpha < alpha_max,
-          "Initial volume fraction = " + str(initial_alpha) +
-            " must be in [0, Maximum volume fraction = " + str(alpha_max) + ")");
+    // A number is checked here, an expression where it is evaluated (each
+    // cell, when the mesh is built), after a test that it parses.
+    {
+      const std::string &e    = initial_alpha_expression;
+      std::size_t        used = 0;
+      try
+        {
+          initial_alpha = std::stod(e, &used);
+        }
+      catch (const std::exception &)
+        {
+          used = 0;
+        }
+      while (used < e.size() && std::isspace(static_cast<unsigned char>(e[used])))
+        ++used;
+      initial_alpha_uniform = used > 0 && used == e.size();
+      if (initial_alpha_uniform)
+        check(initial_alpha >= 0 && initial_alpha < alpha_max,
+              "Initial volume fraction = " + str(initial_alpha) +
+                " must be in [0, Maximum volume fraction = " + str(alpha_max) + ")");
+      else
+        (void)initial_alpha_function<3>();
+    }
     check(residual_alpha > 0 && residual_alpha <= 1e-3,
           "Residual volume fraction = " + str(residual_alpha) + " must be in (0, 1e-3]");
     check(initial_temperature >= 0,
           "Initial granular temperature = " + str(initial_temperature) + " must not be negative");
   }
+
+  template <int dim>
+  std::function<double(const Point<dim> &)>
+  ParticleParameters::initial_alpha_function() const
+  {
+    if (initial_alpha_uniform)
+      {
+        const double a = initial_alpha;
+        return [a](const Point<dim> &) { return a; };
+      }
+    const std::string variables = dim == 2 ? "x,y" : "x,y,z";
+    auto              f         = std::make_shared<FunctionParser<dim>>(1);
+    // muparser's own account of a bad expression goes to std::cerr before
+    // deal.II throws; the message below says it once, as every input error.
+    std::ostringstream muted;
+    std::streambuf    *cerr_buffer = std::cerr.rdbuf(muted.rdbuf());
+    try
+      {
+        f->initialize(variables, initial_alpha_expression, {{"pi", numbers::PI}}, false);
+        f->value(Point<dim>());
+        std::cerr.rdbuf(cerr_buffer);
+      }
+    catch (const std::exception &)
+      {
+        std::cerr.rdbuf(cerr_buffer);
+        AssertThrow(false,
+                    ExcMessage("in subsection Particles: Initial volume fraction = '" +
+                               initial_alpha_expression + "' is neither a number nor an "
+                               "expression of " + (dim == 2 ? "x, y (in 2D)" : "x, y, z")));
+      }
+    return [f](const Point<dim> &x) { return f->value(x); };
+  }
+
+  template std::function<double(const Point<2> &)>
+  ParticleParameters::initial_alpha_function<2>() const;
+  template std::function<double(const Point<3> &)>
+  ParticleParameters::initial_alpha_function<3>() const;
 
   std::unique_ptr<DragLaw>
   ParticleParameters::make_drag() const

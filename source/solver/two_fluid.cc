@@ -25,6 +25,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <string>
 
 namespace gyre
@@ -367,11 +368,15 @@ namespace gyre
       for (auto &v : phase)
         v.assign(space.n_local(), 0.);
     if (parameters.with_particles)
-      for (unsigned int i = 0; i < space.n_local(); ++i)
-        {
-          alpha_p.local_element(i) = parameters.particles.initial_alpha;
-          q2p.local_element(i)     = 1.5 * parameters.particles.initial_temperature;
-        }
+      {
+        for (unsigned int i = 0; i < space.n_local(); ++i)
+          {
+            alpha_p.local_element(i) = parameters.particles.initial_alpha;
+            q2p.local_element(i)     = 1.5 * parameters.particles.initial_temperature;
+          }
+        if (!parameters.particles.initial_alpha_uniform)
+          initialize_alpha_p();
+      }
     else // no particle phase: any positive a_p decouples it (K = 0)
       diagonal_per_volume[solid].assign(space.n_local(), 1.);
     alpha_p_old = alpha_p;
@@ -387,6 +392,42 @@ namespace gyre
          {&drag_coefficient, &inverse_tau, &particle_viscosity, &particle_bulk_viscosity,
           &particle_pressure, &particle_stiffness, &kinetic_stiffness, &friction_pressure})
       v->assign(n_local, 0.);
+  }
+
+  template <int dim>
+  void
+  TwoFluidProblem<dim>::initialize_alpha_p()
+  {
+    const ParticleParameters &pp    = parameters.particles;
+    const auto                alpha = pp.initial_alpha_function<dim>();
+    // Each cell's average, so that a cell cut by a bed surface holds its
+    // share of the bed: sampled at the cell centres alone, the bed of
+    // prm/drum-gravity (5120 cells) came out 0.35 % too heavy, averaged
+    // 0.022 % too light (most of it the polygonal wall's missing area).
+    // Every value the expression takes is checked, the first bad one named
+    // (on every rank).
+    std::ostringstream bad;
+    const double       alpha_max = pp.alpha_max;
+    const auto         checked   = [&](const Point<dim> &x) {
+      const double a = alpha(x);
+      if (bad.tellp() == 0 && !(a >= 0 && a < alpha_max))
+        bad << "in subsection Particles: Initial volume fraction = '"
+            << pp.initial_alpha_expression << "' is " << a << " at (" << x
+            << ") m; it must be in [0, Maximum volume fraction = " << alpha_max << ")";
+      return a;
+    };
+    for (unsigned int i = 0; i < space.n_owned(); ++i)
+      checked(space.centroid[i]);
+    std::vector<double> average;
+    space.cell_averages(checked, average, dim == 2 ? 32 : 8);
+    const unsigned int rank  = Utilities::MPI::this_mpi_process(comm);
+    const unsigned int owner = Utilities::MPI::min(
+        bad.tellp() == 0 ? numbers::invalid_unsigned_int : rank, comm);
+    AssertThrow(owner == numbers::invalid_unsigned_int,
+                ExcMessage(Utilities::MPI::broadcast(comm, bad.str(), owner)));
+    for (unsigned int i = 0; i < space.n_owned(); ++i)
+      alpha_p.local_element(i) = average[i];
+    alpha_p.update_ghost_values();
   }
 
   template <int dim>

@@ -9,6 +9,7 @@
 #define gyre_physics_particle_parameters_h
 
 #include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/point.h>
 
 #include <gyre/physics/drag.h>
 #include <gyre/physics/friction.h>
@@ -16,6 +17,7 @@
 #include <gyre/physics/radial_distribution.h>
 
 #include <algorithm>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -37,7 +39,13 @@ namespace gyre
     std::string drag                = "gobin";
     std::string radial_distribution = "lun-savage";
     std::string friction            = "srivastava-sundaresan";
-    double initial_alpha       = 0.44; ///< α_p at t = 0
+    /// Initial volume fraction as written: a number or an expression of
+    /// x, y (, z).
+    std::string initial_alpha_expression = "0.44";
+    /// Whether initial_alpha_expression is a plain number; then α_p at
+    /// t = 0 is initial_alpha in every cell, exactly.
+    bool   initial_alpha_uniform = true;
+    double initial_alpha       = 0.44; ///< α_p at t = 0 where uniform
     double initial_temperature = 0;    ///< Θ0 = 2 q2p(0) / 3 [m²/s²]
     /// Floor of q2p in the closures' square roots only (q2p itself is kept
     /// positive by the scheme) [m²/s²].
@@ -86,6 +94,14 @@ namespace gyre
       in.dg0_dalpha         = rd.dg0_dalpha;
       return in;
     }
+
+    /// α_p at t = 0 as a function of the position: the constant
+    /// initial_alpha, or the parsed expression in x, y (and z in 3D).
+    /// Throws a message naming the expression if it is not one of these
+    /// variables (a 2D case's expression that uses z, say).
+    template <int dim>
+    std::function<double(const Point<dim> &)>
+    initial_alpha_function() const;
 
     static void
     declare(ParameterHandler &prm);

@@ -283,6 +283,11 @@ namespace gyre
     /// state (run() and the test entries start with it).
     void
     setup_system();
+    /// α_p at t = 0 from Particles/Initial volume fraction's expression:
+    /// each owned cell's average of it (ghosts updated), every value it
+    /// takes checked to be in [0, α_max).
+    void
+    initialize_alpha_p();
     /// Π = P_p + p_c of one cell and its derivatives at fixed q2p.
     struct ParticlePressure
     {
