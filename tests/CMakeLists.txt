@@ -153,6 +153,14 @@ foreach(case drum/rotor-stator drum/sliding-wall)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_short.sh $<TARGET_FILE:gyre>
     ${CMAKE_SOURCE_DIR}/prm/${case}.prm --set "Time/End time=3")
 endforeach()
+# The drum with gravity runs 26 s; CI runs its first 0.5 s (its bed from
+# the expression of Particles/Initial volume fraction).
+foreach(case drum-gravity/rotor-stator drum-gravity/sliding-wall)
+  string(REPLACE "/" "." name ${case})
+  add_test(NAME prm.${name}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_short.sh $<TARGET_FILE:gyre>
+    ${CMAKE_SOURCE_DIR}/prm/${case}.prm --set "Time/End time=0.5")
+endforeach()
 # A bad override is refused with a message naming it.
 add_test(NAME input.bad-override
   COMMAND bash -c "! $<TARGET_FILE:gyre> --set 'Time/End time=soon' ${CMAKE_SOURCE_DIR}/prm/drum/rotor-stator.prm 2> err.txt && grep -q 'End time=soon.*does not match' err.txt")
