@@ -13,6 +13,7 @@ packages=(
   openmpi-bin             # mpirun for the MPI tests
   numdiff                 # tolerant comparison of test outputs
   python3 python3-matplotlib python3-numpy  # plotting and post-processing scripts
+  python3-scipy           # scripts/compare-drum-gravity.py (a KD-tree; minutes without it)
 )
 
 missing=()
