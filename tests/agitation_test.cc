@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 #include <gyre/solver/granular_temperature.h>
 
+#include "thrown_message.h"
+
 #include <cmath>
 #include <fstream>
 #include <iomanip>
@@ -283,22 +285,7 @@ namespace
     ParticleParameters::declare(prm);
     prm.parse_input_from_string("subsection Particles\n" + text + "\nend\n");
     ParticleParameters p;
-    try
-      {
-        p.parse(prm);
-      }
-    catch (const std::exception &e)
-      {
-        // deal.II wraps the message over lines: compare it as one line.
-        std::string one_line;
-        for (const char c : std::string(e.what()))
-          if (!std::isspace(static_cast<unsigned char>(c)))
-            one_line += c;
-          else if (!one_line.empty() && one_line.back() != ' ')
-            one_line += ' ';
-        return one_line;
-      }
-    return "";
+    return gyre_test::thrown_message([&]() { p.parse(prm); });
   }
 } // namespace
 

@@ -14,6 +14,8 @@
 #include <gyre/physics/radial_distribution.h>
 #include <gyre/solver/two_fluid.h>
 
+#include "thrown_message.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -77,6 +79,35 @@ end
 )";
 } // namespace
 
+namespace
+{
+  /// Beads as dense as the gas at α_p `alpha`, gravity `g`, the start
+  /// `start` (Initial pressure), 300 steps of 0.01 s.
+  std::string
+  neutrally_buoyant_at_rest(const double alpha, const std::string &g, const std::string &start)
+  {
+    std::ostringstream text;
+    text << "subsection Particles\n  set Density = 1.2\n  set Initial volume fraction = " << alpha
+         << "\nend\nsubsection Two-fluid\n  set Gravity = " << g
+         << "\n  set Initial pressure = " << start
+         << "\nend\nsubsection Time\n  set End time = 1e9\n  set Maximum steps = 300\n"
+            "  set Maximum time step = 0.01\nend\n";
+    return text.str();
+  }
+
+  /// All 300 steps taken, no velocity above 1e-10 m/s at any step, mass kept.
+  void
+  expect_at_rest(const TwoFluidSummary &s, const std::string &what)
+  {
+    if (root())
+      std::cout << what << ", 300 steps at rest: largest |U| " << s.largest_speed << " m/s"
+                << std::endl;
+    EXPECT_EQ(s.n_steps, 300u);
+    EXPECT_LE(s.largest_speed, 1e-10);
+    EXPECT_LE(s.particle_mass_change, 1e-13);
+  }
+} // namespace
+
 // A mixture at rest under gravity, held by balanced forces: beads as dense
 // as the gas (ρ_p = ρ_g), so that each phase's weight is carried by the
 // hydrostatic pressure ρ g·x alone, with no slip and no drag. On the drum's
@@ -88,8 +119,7 @@ end
 TEST(TwoFluid, at_rest_under_gravity_stays_at_rest_in_a_turning_rotor)
 {
   auto run = [](const double alpha, const std::string &start) {
-    std::ostringstream extra;
-    extra << R"(
+    return run_case(drum + neutrally_buoyant_at_rest(alpha, "0, -9.81, 0", start) + R"(
 subsection Rotor
   set Angular velocity = 1.21
 end
@@ -97,34 +127,11 @@ subsection Flow
   set Boundary conditions     = 0: moving-wall
   set Wall angular velocities = 0: 0
 end
-subsection Particles
-  set Density                 = 1.2
-  set Initial volume fraction = )"
-          << alpha << R"(
-end
-subsection Two-fluid
-  set Gravity          = 0, -9.81, 0
-  set Initial pressure = )"
-          << start << R"(
-end
-subsection Time
-  set End time          = 1e9
-  set Maximum steps     = 300
-  set Maximum time step = 0.01
-end
-)";
-    return run_case(drum + extra.str());
+)");
   };
   for (const double alpha : {0.1, 0.55})
-    {
-      const auto s = run(alpha, "hydrostatic");
-      if (root())
-        std::cout << "alpha_p " << alpha << ", 300 steps at rest in the turning rotor: largest |U| "
-                  << s.largest_speed << " m/s" << std::endl;
-      EXPECT_EQ(s.n_steps, 300u);
-      EXPECT_LE(s.largest_speed, 1e-10);
-      EXPECT_LE(s.particle_mass_change, 1e-13);
-    }
+    expect_at_rest(run(alpha, "hydrostatic"),
+                   "alpha_p " + std::to_string(alpha) + ", in the turning rotor");
   const auto zero = run(0.1, "zero");
   if (root())
     std::cout << "from p = 0: largest |U| " << zero.largest_speed << " m/s" << std::endl;
@@ -185,9 +192,7 @@ TEST(TwoFluid, settling_in_a_closed_drum_stays_below_alpha_max_and_conserves_mas
 TEST(TwoFluid, at_rest_under_oblique_gravity_stays_at_rest_on_a_box_skewed_by_17_degrees)
 {
   for (const double alpha : {0.1, 0.55})
-    {
-      std::ostringstream text;
-      text << R"(
+    expect_at_rest(run_case(R"(
 set Case = two-fluid
 subsection Mesh
   set Type           = box
@@ -201,31 +206,11 @@ subsection Flow
   set Rotation method     = sliding-wall
   set Boundary conditions = 0: wall, 2: wall, 3: wall
 end
-subsection Particles
-  set Density                 = 1.2
-  set Initial volume fraction = )"
-           << alpha << R"(
-end
-subsection Two-fluid
-  set Gravity = 3, -9.81, 0
-end
-subsection Time
-  set End time = 1e9
-  set Maximum steps = 300
-  set Maximum time step = 0.01
-end
 subsection Output
   set Directory = output-two-fluid-test
 end
-)";
-      const auto s = run_case(text.str());
-      if (root())
-        std::cout << "skewed box, alpha_p " << alpha << ", 300 steps at rest: largest |U| "
-                  << s.largest_speed << " m/s" << std::endl;
-      EXPECT_EQ(s.n_steps, 300u);
-      EXPECT_LE(s.largest_speed, 1e-10);
-      EXPECT_LE(s.particle_mass_change, 1e-13);
-    }
+)" + neutrally_buoyant_at_rest(alpha, "3, -9.81, 0", "hydrostatic")),
+                   "alpha_p " + std::to_string(alpha) + ", on the skewed box");
 }
 
 namespace
@@ -745,27 +730,7 @@ TEST(TwoFluid, settling_with_the_whole_particle_pressure_stays_below_alpha_max)
 
 namespace
 {
-  /// The message of what `f` throws, as one line ("" if it throws nothing).
-  std::string
-  thrown_message(const std::function<void()> &f)
-  {
-    try
-      {
-        f();
-      }
-    catch (const std::exception &e)
-      {
-        // deal.II wraps the message over lines: compare it as one line.
-        std::string one_line;
-        for (const char c : std::string(e.what()))
-          if (!std::isspace(static_cast<unsigned char>(c)))
-            one_line += c;
-          else if (!one_line.empty() && one_line.back() != ' ')
-            one_line += ' ';
-        return one_line;
-      }
-    return "";
-  }
+  using gyre_test::thrown_message;
 
   /// α_p of every owned cell (and its centroid and volume) after one step
   /// of 1e-12 s at rest: the initial field, to round-off.
