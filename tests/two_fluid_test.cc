@@ -21,6 +21,7 @@
 #include <cmath>
 #include <functional>
 #include <map>
+#include <iomanip>
 #include <iostream>
 #include <sstream>
 
@@ -136,6 +137,114 @@ end
   if (root())
     std::cout << "from p = 0: largest |U| " << zero.largest_speed << " m/s" << std::endl;
   EXPECT_GE(zero.largest_speed, 1e-3);
+}
+
+// A packed bed of glass beads at rest under gravity, held by its own p_c:
+// a closed box filled to its lid, 20 layers of 5 mm, each layer's α_p from
+// the one above it by the faces' balance
+//   Π(α_l) − Π(α_r) = (α_l + α_r)/2 (ρ_p − ρ_g) |g| h,
+// Π = P_p(α_p, q2p at its floor) + p_c(α_p) as the closures give it, the
+// gas hydrostatic. The top layer is at α_p = 0.52 (p_c = 2.6 Pa), the
+// bottom near 0.59. It fails if a face carries a force that the balance
+// does not: built without the gas's buoyancy, the same bed moves.
+// (Only on a mesh whose faces are orthogonal is this balance the discrete
+// one: on the skewed box the non-orthogonal parts carry the cells'
+// least-squares ∇Π, which differs from −α_p (ρ_p − ρ_g) g at O(h²).)
+// Backward Euler: with BDF2, whose explicit stress is extrapolated to
+// t_n+1, this rest is unstable. Round-off grows 5.5-fold every 0.2 s at
+// Δt = 0.01 s and faster at smaller steps (3.6e6-fold in 0.4 s at 2.5 ms),
+// to 1e-3 m/s; with that stress at U^n it stays at 4e-16 m/s, but then the
+// closed drum's settled bed does not come to rest (0.12 m/s at 30 s).
+// Open: doc/verification/v4-two-fluid.md.
+TEST(TwoFluid, packed_bed_on_its_discrete_balance_stays_at_rest)
+{
+  ParameterHandler prm;
+  ParticleParameters::declare(prm);
+  prm.parse_input_from_string("subsection Particles\nend\n");
+  ParticleParameters pp;
+  pp.parse(prm);
+  const auto g0       = pp.make_radial_distribution();
+  const auto friction = pp.make_friction();
+  auto       pi       = [&](const double a) {
+    const KineticTheoryInputs kin = pp.kinetic_inputs(a, 0., *g0, 0., 0.);
+    FrictionInputs            fin;
+    fin.alpha_p     = a;
+    fin.strain_norm = 0;
+    fin.q2p         = kin.q2p;
+    fin.d_p         = pp.diameter;
+    return simonin_kinetic_theory(kin).pressure + friction->evaluate(fin).pressure;
+  };
+  const double rho_p = pp.density, rho_g = 1.2, g = 9.81, h = 0.005;
+  const unsigned int layers = 20;
+  auto profile = [&](const double buoyancy) {
+    std::vector<double> a(layers);
+    a[layers - 1] = 0.52;
+    for (int j = layers - 2; j >= 0; --j)
+      {
+        // Π(x) − Π(a_r) − (x + a_r)/2 (ρ_p − buoyancy ρ_g) g h = 0 by
+        // bisection (Π rises with α_p).
+        const double ar = a[j + 1], target = pi(ar);
+        double       lo = ar, hi = pp.alpha_max * (1 - 1e-9);
+        for (unsigned int it = 0; it < 200; ++it)
+          {
+            const double mid = 0.5 * (lo + hi);
+            (pi(mid) - target - 0.5 * (mid + ar) * (rho_p - buoyancy * rho_g) * g * h > 0 ? hi : lo) =
+                mid;
+          }
+        a[j] = 0.5 * (lo + hi);
+      }
+    std::ostringstream e;
+    e << std::setprecision(17);
+    for (unsigned int j = 0; j + 1 < layers; ++j)
+      e << "if(y < " << (j + 1) * h << ", " << a[j] << ", ";
+    e << a[layers - 1] << std::string(layers - 1, ')');
+    return std::make_pair(e.str(), a);
+  };
+  auto run = [&](const std::string &alpha) {
+    return run_case(R"(
+set Case = two-fluid
+subsection Mesh
+  set Type        = box
+  set Box width   = 0.05
+  set Box height  = 0.1
+  set Box cells x = 10
+  set Box cells y = 20
+end
+subsection Flow
+  set Rotation method     = sliding-wall
+  set Boundary conditions = 0: wall, 2: wall, 3: wall
+end
+subsection Particles
+  set Initial volume fraction = )" + alpha + R"(
+end
+subsection Two-fluid
+  set Gravity              = 0, -9.81, 0
+  set Momentum time scheme = backward-euler
+end
+subsection Time
+  set End time = 1e9
+  set Maximum steps = 300
+  set Maximum time step = 0.01
+end
+subsection Output
+  set Directory = output-two-fluid-test
+end
+)");
+  };
+  const auto [balanced, a] = profile(1.);
+  EXPECT_GT(a[0], 0.58);
+  const auto s = run(balanced);
+  if (root())
+    std::cout << "packed bed on its balance (alpha_p " << a[layers - 1] << " to " << a[0]
+              << "), 300 steps: largest |U| " << s.largest_speed << " m/s" << std::endl;
+  EXPECT_EQ(s.n_steps, 300u);
+  EXPECT_LE(s.largest_speed, 1e-10);
+  EXPECT_LE(s.particle_mass_change, 1e-13);
+  const auto off = run(profile(0.).first);
+  if (root())
+    std::cout << "built without the gas's buoyancy: largest |U| " << off.largest_speed << " m/s"
+              << std::endl;
+  EXPECT_GE(off.largest_speed, 1e3 * std::max(s.largest_speed, 1e-15));
 }
 
 // V3 through the whole two-fluid step. The gas is made negligible: with air
