@@ -82,6 +82,22 @@ end
 
 namespace
 {
+  /// A closed box of walls, `nx` × `ny` cells of `width` × `height` m, its
+  /// sides `skew` degrees from the vertical, by the sliding-wall method.
+  std::string
+  closed_box(const double width, const double height, const unsigned int nx,
+             const unsigned int ny, const double skew = 0)
+  {
+    std::ostringstream text;
+    text << "set Case = two-fluid\nsubsection Mesh\n  set Type = box\n  set Box width = " << width
+         << "\n  set Box height = " << height << "\n  set Box cells x = " << nx
+         << "\n  set Box cells y = " << ny << "\n  set Box skew angle = " << skew
+         << "\nend\nsubsection Flow\n  set Rotation method = sliding-wall\n"
+            "  set Boundary conditions = 0: wall, 2: wall, 3: wall\nend\n"
+            "subsection Output\n  set Directory = output-two-fluid-test\nend\n";
+    return text.str();
+  }
+
   /// Beads as dense as the gas at α_p `alpha`, gravity `g`, the start
   /// `start` (Initial pressure), 300 steps of 0.01 s.
   std::string
@@ -201,19 +217,7 @@ TEST(TwoFluid, packed_bed_on_its_discrete_balance_stays_at_rest)
     return std::make_pair(e.str(), a);
   };
   auto run = [&](const std::string &alpha) {
-    return run_case(R"(
-set Case = two-fluid
-subsection Mesh
-  set Type        = box
-  set Box width   = 0.05
-  set Box height  = 0.1
-  set Box cells x = 10
-  set Box cells y = 20
-end
-subsection Flow
-  set Rotation method     = sliding-wall
-  set Boundary conditions = 0: wall, 2: wall, 3: wall
-end
+    return run_case(closed_box(0.05, 0.1, 10, 20) + R"(
 subsection Particles
   set Initial volume fraction = )" + alpha + R"(
 end
@@ -225,9 +229,6 @@ subsection Time
   set End time = 1e9
   set Maximum steps = 300
   set Maximum time step = 0.01
-end
-subsection Output
-  set Directory = output-two-fluid-test
 end
 )");
   };
@@ -301,24 +302,8 @@ TEST(TwoFluid, settling_in_a_closed_drum_stays_below_alpha_max_and_conserves_mas
 TEST(TwoFluid, at_rest_under_oblique_gravity_stays_at_rest_on_a_box_skewed_by_17_degrees)
 {
   for (const double alpha : {0.1, 0.55})
-    expect_at_rest(run_case(R"(
-set Case = two-fluid
-subsection Mesh
-  set Type           = box
-  set Box width      = 0.05
-  set Box height     = 0.05
-  set Box cells x    = 12
-  set Box cells y    = 12
-  set Box skew angle = 17
-end
-subsection Flow
-  set Rotation method     = sliding-wall
-  set Boundary conditions = 0: wall, 2: wall, 3: wall
-end
-subsection Output
-  set Directory = output-two-fluid-test
-end
-)" + neutrally_buoyant_at_rest(alpha, "3, -9.81, 0", "hydrostatic")),
+    expect_at_rest(run_case(closed_box(0.05, 0.05, 12, 12, 17) +
+                            neutrally_buoyant_at_rest(alpha, "3, -9.81, 0", "hydrostatic")),
                    "alpha_p " + std::to_string(alpha) + ", on the skewed box");
 }
 
