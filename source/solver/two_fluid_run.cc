@@ -370,21 +370,21 @@ namespace gyre
         // its wall speed. p at a rotor cell's new centroid, to first order
         // from the gradient before the turn (exact for a linear p).
         const bool turning = theta != theta_old;
-        std::vector<Tensor<1, dim>> before;
-        std::vector<Point<dim>>     where;
         if (turning)
-          {
-            operators.compute_gradients(pressure, false);
-            before = operators.gradients();
-            where  = space.centroid;
-          }
+          operators.compute_gradients(pressure, false);
         space.set_rotor_angle(theta);
         step_rotation = theta - theta_old;
-        if (!before.empty())
+        if (turning)
           {
+            // (The gradients are still those of the mesh before the turn.)
+            const std::vector<Tensor<1, dim>> &before = operators.gradients();
             for (unsigned int i = 0; i < space.n_owned(); ++i)
               if (space.on_rotor[i])
-                pressure.local_element(i) += before[i] * (space.centroid[i] - where[i]);
+                {
+                  const Point<dim> &x = space.centroid[i];
+                  pressure.local_element(i) +=
+                      before[i] * (x - RotorMotion::rotate<dim>(x, -step_rotation));
+                }
             pressure.update_ghost_values();
           }
         refresh_moved_fluxes();
