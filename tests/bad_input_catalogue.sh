@@ -122,7 +122,7 @@ new set-unknown-nested;    expect "there is no subsection 'Nope' in subsection '
 new set-unknown-key;       expect "--set 'Time/Nope=1'.*Nope" -- "$gyre" --set "Time/Nope=1" "$SCALAR"
 new set-bad-value;         expect "End time=soon.*does not match" -- "$gyre" --set "Time/End time=soon" "$SCALAR"
 new flow-gravity;          expect "Two-fluid/Gravity does not apply to Case = incompressible-flow" -- "$gyre" "${O[@]}" --set "Two-fluid/Gravity=0,-9.81,0" "$prm/mpi-couette.prm"
-new flow-particle-force;   expect "Two-fluid/Particle pressure force does not apply to Case = incompressible-flow" -- "$gyre" "${O[@]}" --set "Two-fluid/Particle pressure force=whole" "$prm/mpi-couette.prm"
+new flow-particle-force;   expect "Two-fluid/Particle pressure force does not apply to Case = incompressible-flow" -- "$gyre" "${O[@]}" --set "Two-fluid/Particle pressure force=alpha-part" "$prm/mpi-couette.prm"
 new flow-packed-prediction; expect "Two-fluid/Packed bed prediction does not apply to Case = incompressible-flow" -- "$gyre" "${O[@]}" --set "Two-fluid/Packed bed prediction=with-forces" "$prm/mpi-couette.prm"
 new packed-prediction-alpha-part; expect "Packed bed prediction = with-forces needs Two-fluid/Particle pressure force = whole" -- "$gyre" "${O[@]}" --set "Two-fluid/Packed bed prediction=with-forces" --set "Two-fluid/Particle pressure force=alpha-part" "$prm/mpi-two-fluid.prm"
 new restart-scalar;        expect "rotating-scalar case has no checkpoints" -- "$gyre" "${O[@]}" --restart "$SCALAR"

@@ -2,12 +2,12 @@
 # A bed at rest runs for as long as asked: the settling drum run on to 30 s
 # settles and stays settled (doc/verification/v4-two-fluid.md). Its
 # freeboard empties to α_p ~ 1e-35 and below; there the particles' momentum
-# and q2p equations keep the residual volume fraction (1e-6) as mass. With
-# 1e-8, q2p and U_p run away in those cells (at 9.1 s while the q2p equation
-# saw the raw α_p, near 19.9 s now): the second run checks that they still
-# do. A third run checks that a run going faster than its
-# Two-fluid/Diverging speed factor allows stops, says so and keeps its
-# checkpoint.
+# and q2p equations keep the residual volume fraction (1e-6) as mass. (With
+# 1e-8 and the α_p part of the particle-pressure force alone, q2p and U_p
+# ran away in those cells near 19.9 s; with the whole force, the default,
+# that run stays at rest to 30 s too.) A second run checks that a run going
+# faster than its Two-fluid/Diverging speed factor allows stops, says so and
+# keeps its checkpoint.
 #   settling_drum_stays_at_rest.sh gyre case.prm [end time]
 set -u
 gyre=$1
@@ -34,15 +34,6 @@ awk -F, -v end="$end" 'NR == 2 { m0 = $5 }
     if (!ok) { print "FAIL: not at rest (bounds: |U_p| < 2, q2p < 0.05, packed |U_p| < 0.01, mass 1e-10)"; exit 1 }
   }' rest/monitor.csv || exit 1
 
-run floor8 --set 'Particles/Residual volume fraction=1e-8'
-status=$?
-[ $status -ne 0 ] || { echo "FAIL: with a residual volume fraction of 1e-8 the run went to t = $end s (update this test?)"; exit 1; }
-# Where the runaway first shows (the speed check or a q2p solve) depends on
-# round-off: either must stop the run with one message.
-grep '^gyre: error' floor8.txt
-grep -q '^gyre: error: the two-fluid run diverges at step [0-9]*, t = \|^gyre: error: the agitation (q2p) solve' floor8.txt ||
-  { echo "FAIL: with 1e-8, not stopped as diverging or by the q2p solve"; exit 1; }
-
 # The divergence check itself, deterministically: a speed factor of 0.3
 # (0.54 m/s here) stops the beads' first fall.
 "$gyre" --set 'Time/End time=2' --set Output/Directory=slow --set 'Output/Write VTU=false' \
@@ -53,4 +44,4 @@ grep '^gyre: error' slow.txt
 grep -q '^gyre: error: the two-fluid run diverges at step [0-9]*, t = ' slow.txt ||
   { echo "FAIL: not stopped as diverging"; exit 1; }
 [ -f slow/checkpoint/info ] || { echo "FAIL: no checkpoint kept"; exit 1; }
-echo "OK: at rest for $end s; with 1e-8 it runs away; the divergence stop keeps the checkpoint of $(head -n 2 slow/checkpoint/info | tr '\n' ' ')"
+echo "OK: at rest for $end s; the divergence stop keeps the checkpoint of $(head -n 2 slow/checkpoint/info | tr '\n' ' ')"

@@ -400,10 +400,13 @@ namespace
 // cell at every step, each phase's mass kept, and the bed's layer averages
 // of α_p on the static balance within 0.005 below its top cell layer (the
 // highest layer at α_p ≥ α_min; above it α_p falls to the gas's in one cell).
-TEST(TwoFluid, settling_in_a_box_packs_to_the_static_balance)
+// With the α_p part of the particle-pressure force alone: with the whole
+// force (the default) the bed's hot impact packs it 0.009 beyond the
+// balance, which the next test asserts, and V4 is open there.
+TEST(TwoFluid, settling_in_a_box_with_the_alpha_part_force_packs_to_the_static_balance)
 {
   ASSERT_EQ(Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD), 1u);
-  const V4Bed                bed = v4_bed("");
+  const V4Bed                bed = v4_bed("  set Particle pressure force = alpha-part\n");
   const auto                &s   = bed.summary;
   const std::vector<double> &y = bed.y, &a = bed.a;
   const unsigned int         k = bed.k;
@@ -555,9 +558,11 @@ namespace
   ///   mu_p(q) gamma² = 2 alpha_p rho_p q / tau_F(q) + alpha_p rho_p (1 - e_c²) q / (3 tau_c(q)),
   /// tau_F from Gobin's drag at <|v_r|> = sqrt(|V_r|² + 2 q). Production
   /// grows like q^(1/2) and the sinks like q^(3/2): one root, by bisection
-  /// in ln q.
+  /// in ln q. `conduction`: a given ∇·(α_p ρ_p K ∇q2p) added to the
+  /// balance [W/m³].
   double
-  shear_balance_q2p(const double alpha, const double gamma, const double vr2)
+  shear_balance_q2p(const double alpha, const double gamma, const double vr2,
+                    const double conduction = 0)
   {
     const LunSavageRadialDistribution g0(0.64);
     const GobinDrag                   drag;
@@ -578,9 +583,18 @@ namespace
       in.g0          = g0.evaluate(alpha).g0;
       in.inverse_tau = drag.evaluate(din).inverse_tau;
       const KineticTheoryOutputs k = simonin_kinetic_theory(in);
-      return k.viscosity * gamma * gamma - 2 * alpha * 2500 * in.inverse_tau * q - k.dissipation;
+      return k.viscosity * gamma * gamma - 2 * alpha * 2500 * in.inverse_tau * q - k.dissipation +
+             conduction;
     };
+    // With a conduction, the root near the local balance's (a negative
+    // conduction makes the residual negative at q → 0 as well).
     double lo = std::log(1e-12), hi = std::log(10.);
+    if (conduction != 0)
+      {
+        const double local = shear_balance_q2p(alpha, gamma, vr2);
+        lo                 = std::log(0.5 * local);
+        hi                 = std::log(2 * local);
+      }
     EXPECT_GT(residual(std::exp(lo)), 0.);
     EXPECT_LT(residual(std::exp(hi)), 0.);
     for (unsigned int it = 0; it < 200; ++it)
@@ -598,8 +612,9 @@ TEST(TwoFluid, granular_shear_core_matches_the_local_agitation_balance)
   const double d_p = 3e-3, rho_p = 2500, e_c = 0.9;
   for (const double alpha0 : {0.44, 0.55})
     {
-      // Ring r -> Σ α V, Σ q2p V, Σ (u_θ/r) V, Σ |U_p − U_g|² V, Σ V.
-      std::map<double, std::array<double, 5>> rings;
+      // Ring r -> Σ α V, Σ q2p V, Σ (u_θ/r) V, Σ |U_p − U_g|² V, Σ V,
+      // and the ring's smallest and largest α_p.
+      std::map<double, std::array<double, 7>> rings;
       const auto s = run_case(
         "set Case = two-fluid\nsubsection Particles\n  set Initial volume fraction = " +
           std::to_string(alpha0) +
@@ -618,8 +633,13 @@ TEST(TwoFluid, granular_shear_core_matches_the_local_agitation_balance)
               };
               const double omega = (x[0] * u(1, 1) - x[1] * u(1, 0)) / (r * r);
               const double vr2   = std::pow(u(1, 0) - u(0, 0), 2) + std::pow(u(1, 1) - u(0, 1), 2);
-              auto        &ring  = rings[std::round(r * 1e7) / 1e7];
+              const double key   = std::round(r * 1e7) / 1e7;
+              const bool   fresh = rings.find(key) == rings.end();
+              auto        &ring  = rings[key];
               const double V     = space.volume[i];
+              const double a     = problem.alpha().local_element(i);
+              ring[5]            = fresh ? a : std::min(ring[5], a);
+              ring[6]            = fresh ? a : std::max(ring[6], a);
               ring[0] += problem.alpha().local_element(i) * V;
               ring[1] += problem.agitation().local_element(i) * V;
               ring[2] += omega * V;
@@ -628,8 +648,10 @@ TEST(TwoFluid, granular_shear_core_matches_the_local_agitation_balance)
             }
         });
       std::vector<double> r, alpha, q, omega, vr2;
+      double              spread_along = 0; // the largest α_p spread within a ring
       for (const auto &[rr, sums] : rings)
         {
+          spread_along = std::max(spread_along, sums[6] - sums[5]);
           r.push_back(rr);
           alpha.push_back(sums[0] / sums[4]);
           q.push_back(sums[1] / sums[4]);
@@ -638,22 +660,51 @@ TEST(TwoFluid, granular_shear_core_matches_the_local_agitation_balance)
         }
       ASSERT_EQ(r.size(), 16u); // the mesh's radial layers
 
-      // The middle half of the gap, away from the walls.
+      // The middle half of the gap, away from the walls. The whole
+      // particle-pressure force holds Π(α_p, q2p) level across the gap
+      // (less the rings' centrifugal weight), so α_p and q2p vary with r
+      // and the conduction ∇·(α_p ρ_p K ∇q2p) takes part in the balance:
+      // it is taken from the rings' q2p by central differences, K from the
+      // closures at each ring's α_p and q2p. Without it the rings are up to
+      // 2.4 % off the local balance.
+      const GobinDrag                   drag_law;
+      const LunSavageRadialDistribution radial(0.64);
+      auto diffusivity = [&](const unsigned int j) {
+        DragInputs din{alpha[j], 1.2, rho_p, d_p, 1.85e-5, std::sqrt(vr2[j] + 2 * q[j])};
+        const KineticTheoryOutputs k = simonin_kinetic_theory(
+          {alpha[j], rho_p, d_p, e_c, q[j], radial.evaluate(alpha[j]).g0,
+           drag_law.evaluate(din).inverse_tau});
+        return alpha[j] * rho_p * (k.K_kinetic + k.K_collisional);
+      };
       std::cout << "granular shear, alpha_p(0) = " << alpha0 << ": " << s.n_steps
                 << " steps to t = " << s.time << " s, mass change particles "
                 << s.particle_mass_change << ", gas " << s.gas_mass_change
-                << "\n  r [m]      alpha_p   gamma [1/s]  Theta/(gamma d)^2  balance  difference\n";
-      double worst = 0;
+                << "\n  r [m]      alpha_p   gamma [1/s]  Theta/(gamma d)^2  balance  difference"
+                   "  (without conduction)\n";
+      double worst = 0, worst_local = 0;
       for (unsigned int j = 4; j < 12; ++j)
         {
           // Shear rate r d(u_θ/r)/dr, central differences over the rings.
           const double gamma = r[j] * (omega[j + 1] - omega[j - 1]) / (r[j + 1] - r[j - 1]);
-          const double root  = shear_balance_q2p(alpha[j], std::abs(gamma), vr2[j]);
+          // (1/r) d/dr (r D dq/dr), D at the midpoints as the rings' mean.
+          const double rp = 0.5 * (r[j] + r[j + 1]), rm = 0.5 * (r[j - 1] + r[j]);
+          const double flux_p = rp * 0.5 * (diffusivity(j) + diffusivity(j + 1)) *
+                                (q[j + 1] - q[j]) / (r[j + 1] - r[j]);
+          const double flux_m = rm * 0.5 * (diffusivity(j - 1) + diffusivity(j)) *
+                                (q[j] - q[j - 1]) / (r[j] - r[j - 1]);
+          const double conduction = (flux_p - flux_m) / (r[j] * (rp - rm));
+          const double root  = shear_balance_q2p(alpha[j], std::abs(gamma), vr2[j], conduction);
+          const double local = shear_balance_q2p(alpha[j], std::abs(gamma), vr2[j]);
           const double scale = 1.5 * std::pow(gamma * d_p, 2); // Θ = 2 q2p / 3
           worst              = std::max(worst, std::abs(q[j] / root - 1));
+          worst_local        = std::max(worst_local, std::abs(q[j] / local - 1));
           std::cout << "  " << r[j] << "  " << alpha[j] << "  " << std::abs(gamma) << "  "
-                    << q[j] / scale << "  " << root / scale << "  " << q[j] / root - 1 << '\n';
+                    << q[j] / scale << "  " << root / scale << "  " << q[j] / root - 1 << "  ("
+                    << q[j] / local - 1 << ")\n";
         }
+      std::cout << "  largest difference without conduction " << worst_local
+                << "; largest alpha_p spread along a ring " << spread_along
+                << ", across the gap " << s.max_alpha - s.min_alpha << '\n';
 
       // The stress ratio in the middle of the gap: shear (kinetic-collisional
       // plus frictional, μ_f as the solver evaluates it) over normal stress.
@@ -675,11 +726,12 @@ TEST(TwoFluid, granular_shear_core_matches_the_local_agitation_balance)
                 << ", frictional " << f.viscosity * std::abs(gamma) / normal << "), sin(phi) = "
                 << std::sin(25 * M_PI / 180) << std::endl;
       EXPECT_LE(s.particle_mass_change, 1e-12);
-      EXPECT_LE(worst, 0.01) << "alpha_p(0) = " << alpha0;
-      // The layer stays homogeneous (a wave along the flow once grew at
-      // 0.55 until α_p left [0, α_max)), and every step is a CFL step but
-      // those shortened to land on an output or the end.
-      EXPECT_LE(s.max_alpha - s.min_alpha, 0.01) << "alpha_p(0) = " << alpha0;
+      // (Without the conduction: 0.024 and 0.018.)
+      EXPECT_LE(worst, 0.005) << "alpha_p(0) = " << alpha0;
+      // The layer stays homogeneous along the flow (a wave along the flow
+      // once grew at 0.55 until α_p left [0, α_max)), and every step is a
+      // CFL step but those shortened to land on an output or the end.
+      EXPECT_LE(spread_along, 0.01) << "alpha_p(0) = " << alpha0;
       unsigned int other = 0;
       for (const auto &h : s.dt_history)
         other += h[2] != 1 && h[2] != 3 && h[2] != 4;

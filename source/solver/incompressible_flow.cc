@@ -41,7 +41,7 @@ namespace gyre
                 ExcMessage("Two-fluid/Gravity does not apply to Case = incompressible-flow: one "
                            "phase of constant density, on which gravity only adds a hydrostatic "
                            "pressure; set it to 0, 0, 0 or use Case = two-fluid"));
-    AssertThrow(force == "alpha-part",
+    AssertThrow(force == "whole",
                 ExcMessage("Two-fluid/Particle pressure force does not apply to Case = "
                            "incompressible-flow, which has no particles"));
     AssertThrow(packed == "force-free",

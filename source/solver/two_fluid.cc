@@ -57,18 +57,18 @@ namespace gyre
                       "(GMRES). Drum, first 30 s, sliding wall: 0 takes 18.4 GMRES "
                       "iterations per particle component and step and 24 s of momentum, "
                       "1 takes 12.6 and 19.5 s, 2 takes 10.3 and 18.6 s.");
-    prm.declare_entry("Particle pressure force", "alpha-part",
+    prm.declare_entry("Particle pressure force", "whole",
                       Patterns::Selection("alpha-part|whole"),
                       "What the particle-pressure force of each face carries. whole: "
                       "the whole difference of Π = P_p(α_p, q2p) + p_c(α_p), its q2p "
                       "part (∂P_p/∂q2p) ∇q2p included (design §3, the paper's "
                       "Appendix A), the α_p equation solved by Newton iterations. "
                       "alpha-part: ∂Π/∂α_p Δα_p alone, which loses the q2p part on "
-                      "orthogonal faces (the version before; still the default "
-                      "because with whole and a force-free packed bed prediction the V4 "
-                      "bed is packed 0.009 beyond its static balance by its hot impact and "
-                      "still creeps at 7e-4 m/s at 3 s; see Packed bed prediction and "
-                      "doc/verification/v4-two-fluid.md).");
+                      "orthogonal faces: the heated shear layer at a wall no longer "
+                      "pushes beads away from itself. It is kept to compare with "
+                      "(doc/validation/drum.md); its V4 bed settles closer to its "
+                      "balance (doc/verification/v4-two-fluid.md), but it is not the "
+                      "model's equation.");
     prm.declare_entry("Packed bed prediction", "force-free",
                       Patterns::Selection("force-free|with-forces"),
                       "Whether packed cells carry the particles' forces (gravity, the gas "

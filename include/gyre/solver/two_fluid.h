@@ -89,7 +89,7 @@ namespace gyre
     unsigned int momentum_ilu_fill = 1;
     /// Two-fluid/Particle pressure force = whole: the faces carry the whole
     /// ΔΠ (its q2p part too); alpha-part: ∂Π/∂α_p Δα_p alone.
-    bool whole_particle_pressure = false;
+    bool whole_particle_pressure = true;
     /// Two-fluid/Packed bed prediction = with-forces: packed cells carry
     /// the particles' forces in their momentum prediction (needs the whole
     /// particle-pressure force); force-free: none do.
