@@ -124,6 +124,8 @@ new set-bad-value;         expect "End time=soon.*does not match" -- "$gyre" --s
 new flow-gravity;          expect "Two-fluid/Gravity does not apply to Case = incompressible-flow" -- "$gyre" "${O[@]}" --set "Two-fluid/Gravity=0,-9.81,0" "$prm/mpi-couette.prm"
 new flow-particle-force;   expect "Two-fluid/Particle pressure force does not apply to Case = incompressible-flow" -- "$gyre" "${O[@]}" --set "Two-fluid/Particle pressure force=alpha-part" "$prm/mpi-couette.prm"
 new flow-packed-prediction; expect "Two-fluid/Packed bed prediction does not apply to Case = incompressible-flow" -- "$gyre" "${O[@]}" --set "Two-fluid/Packed bed prediction=with-forces" "$prm/mpi-couette.prm"
+new frame-translating-wall; expect "a translating wall does not move steadily in the rotating frame" -- "$gyre" "${O[@]}" --set "Flow/Rotation method=rotating-frame" --set "Rotor/Angular velocity=1" --set "Flow/Wall velocities=3: 0.1 0" "$prm/bad-wall-velocity-normal.prm"
+new frame-box-wall;        expect "rotating-frame: boundary id [0-9]* is a wall that does not turn with the rotor and is not a surface of revolution" -- "$gyre" "${O[@]}" --set "Flow/Rotation method=rotating-frame" --set "Rotor/Angular velocity=1" --set "Flow/Wall velocities=" "$prm/bad-wall-velocity-normal.prm"
 new packed-prediction-alpha-part; expect "Packed bed prediction = with-forces needs Two-fluid/Particle pressure force = whole" -- "$gyre" "${O[@]}" --set "Two-fluid/Packed bed prediction=with-forces" --set "Two-fluid/Particle pressure force=alpha-part" "$prm/mpi-two-fluid.prm"
 new restart-scalar;        expect "rotating-scalar case has no checkpoints" -- "$gyre" "${O[@]}" --restart "$SCALAR"
 

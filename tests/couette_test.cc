@@ -120,6 +120,14 @@ TEST(Couette, rotor_stator_converges_at_second_order_with_exact_torque)
   expect_second_order_with_exact_torque("rotor-stator");
 }
 
+// In the frame of the inner wall (Flow/Rotation method = rotating-frame):
+// the inner wall at rest, the outer one turning at −ω, the Coriolis and
+// centrifugal forces in the equations, u_θ compared in the absolute frame.
+TEST(Couette, rotating_frame_converges_at_second_order_with_exact_torque)
+{
+  expect_second_order_with_exact_torque("rotating-frame");
+}
+
 TEST(Couette, outer_wall_turning_converges_at_second_order_both_methods)
 {
   // The other way round: the rotor is the outer half, next to the turning

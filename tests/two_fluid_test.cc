@@ -155,6 +155,42 @@ end
   EXPECT_GE(zero.largest_speed, 1e-3);
 }
 
+// The same mixture in rigid rotation with the drum at 1.21 rad/s, computed
+// in the drum's frame (Flow/Rotation method = rotating-frame): at rest in
+// the frame, its weight and the centrifugal force carried by the pressure
+// ρ_g (g′·x + ω² |x|²/2), with the gravity g′ turning in the frame. It
+// holds to round-off only if the centrifugal force enters the faces as the
+// pressure's difference does, and the turning gravity is paired in time
+// with the pressure that balances it (with the gradient of the new
+// potential in the explicit parts: 2.5e-3 m/s). It fails if the run starts
+// from p = 0 (1.7e-4 m/s).
+TEST(TwoFluid, rigid_rotation_is_at_rest_in_the_rotating_frame)
+{
+  auto run = [](const double alpha, const std::string &g, const std::string &start) {
+    return run_case(drum + neutrally_buoyant_at_rest(alpha, g, start) + R"(
+subsection Rotor
+  set Angular velocity = 1.21
+end
+subsection Flow
+  set Rotation method     = rotating-frame
+  set Boundary conditions = 0: wall
+end
+subsection Two-fluid
+  set Initial rotation = 1.21
+end
+)");
+  };
+  for (const double alpha : {0.1, 0.55})
+    for (const std::string g : {"0, 0, 0", "0, -9.81, 0"})
+      expect_at_rest(run(alpha, g, "hydrostatic"),
+                     "alpha_p " + std::to_string(alpha) + ", gravity " + g +
+                         ", rigid rotation in the rotating frame");
+  const auto zero = run(0.1, "0, 0, 0", "zero");
+  if (root())
+    std::cout << "from p = 0: largest |U| " << zero.largest_speed << " m/s" << std::endl;
+  EXPECT_GE(zero.largest_speed, 1e-4);
+}
+
 // A packed bed of glass beads at rest under gravity, held by its own p_c:
 // a closed box filled to its lid, 20 layers of 5 mm, each layer's α_p from
 // the one above it by the faces' balance

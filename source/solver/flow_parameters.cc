@@ -29,7 +29,15 @@ namespace gyre
   std::string
   name_of(const RotationMethod method)
   {
-    return method == RotationMethod::rotor_stator ? "rotor-stator" : "sliding-wall";
+    switch (method)
+      {
+        case RotationMethod::rotor_stator:
+          return "rotor-stator";
+        case RotationMethod::sliding_wall:
+          return "sliding-wall";
+        default:
+          return "rotating-frame";
+      }
   }
 
   RotationMethod
@@ -37,9 +45,11 @@ namespace gyre
   {
     if (name == "rotor-stator")
       return RotationMethod::rotor_stator;
+    if (name == "rotating-frame")
+      return RotationMethod::rotating_frame;
     AssertThrow(name == "sliding-wall",
                 ExcMessage("unknown Flow/Rotation method '" + name +
-                           "': use rotor-stator or sliding-wall"));
+                           "': use rotor-stator, sliding-wall or rotating-frame"));
     return RotationMethod::sliding_wall;
   }
 
@@ -49,11 +59,21 @@ namespace gyre
     prm.enter_subsection("Flow");
     prm.declare_entry("Rotation method",
                       "rotor-stator",
-                      Patterns::Selection("rotor-stator|sliding-wall"),
+                      Patterns::Selection("rotor-stator|sliding-wall|rotating-frame"),
                       "rotor-stator: the rotor mesh turns at the rotor's angular "
                       "velocity and its walls with it. sliding-wall: no mesh "
                       "moves; boundaries of type moving-wall have the tangential "
-                      "velocity ω e_z × x. (The rotating frame comes later.)");
+                      "velocity ω e_z × x. rotating-frame: no mesh moves; both "
+                      "phases' equations are written in the frame turning with the "
+                      "rotor at ω(t) about the z axis, with the Coriolis force "
+                      "−2ρα ω×U, the centrifugal force −ρα ω×(ω×x) (in the face fluxes "
+                      "as gravity, which turns in the frame), and −ρα (dω/dt)×x. The "
+                      "rotor's walls are at rest in the frame; every other wall, and "
+                      "every moving wall whose angular velocity is not the rotor's, "
+                      "must be a surface of revolution about the axis (it moves at its "
+                      "own ω less the frame's). Velocities are computed relative to the "
+                      "frame; profiles, u_θ and the exact-solution errors are reported "
+                      "in the absolute frame, and the output has both.");
     prm.declare_entry("Density", "1.2", Patterns::Double(0), "ρ [kg/m³].");
     prm.declare_entry("Viscosity", "1.85e-5", Patterns::Double(0), "μ [Pa s].");
     prm.declare_entry("Boundary conditions",

@@ -47,6 +47,14 @@ namespace gyre
                       "the first step finds the pressure; its explicit terms then see "
                       "none, and under gravity on the settling drum's O-grid the first "
                       "step gave a fluid at rest 0.023 m/s.");
+    prm.declare_entry("Initial rotation", "0", Patterns::Double(),
+                      "ω₀ [rad/s]: both phases start in rigid rotation about the z axis, "
+                      "U = ω₀ e_z × x in the absolute frame (with Flow/Rotation method = "
+                      "rotating-frame, (ω₀ − ω(0)) e_z × x relative to the frame), with "
+                      "their face fluxes, and with Initial pressure = hydrostatic the "
+                      "gas's centrifugal pressure ρ_g ω₀² |x_⊥|²/2 added. 0: at rest in "
+                      "the absolute frame, whatever the rotation method, so that the "
+                      "three methods start from the same state.");
     prm.declare_entry("Momentum time scheme", "bdf2", Patterns::Selection("backward-euler|bdf2"),
                       "Time discretisation of both phases' momentum along each cell's "
                       "path: bdf2 (second order, backward Euler on the first step; the "
@@ -118,6 +126,7 @@ namespace gyre
       gravity[d] = g[d];
     bdf2                    = prm.get("Momentum time scheme") == "bdf2";
     hydrostatic_start       = prm.get("Initial pressure") == "hydrostatic";
+    initial_rotation        = prm.get_double("Initial rotation");
     preconditioner_reuse    = prm.get_integer("Preconditioner reuse");
     momentum_ilu_fill       = prm.get_integer("Momentum ILU fill");
     whole_particle_pressure = prm.get("Particle pressure force") == "whole";
@@ -143,14 +152,16 @@ namespace gyre
         pcout(std::cout, Utilities::MPI::this_mpi_process(comm) == 0), mesh(comm),
         space(mesh, comm), operators(space), motion(p.gas.rotor_omega),
         walls(p.gas.boundaries, p.gas.wall_velocities, p.gas.wall_angular_velocities,
-              p.gas.method == RotationMethod::rotor_stator, motion),
+              p.gas.method == RotationMethod::rotor_stator, motion,
+              p.gas.method == RotationMethod::rotating_frame),
         drag(p.particles.make_drag()), g0(p.particles.make_radial_distribution()),
         friction(p.particles.make_friction()), temperature(space, p.particles, &operators),
         reconstruction(reconstruction_from_name(p.gas.reconstruction))
   {
     for (unsigned int d = 0; d < dim; ++d)
       gravity[d] = p.gravity[d];
-    density = {{p.gas.density, p.particles.density}};
+    density        = {{p.gas.density, p.particles.density}};
+    rotating_frame = p.gas.method == RotationMethod::rotating_frame;
   }
 
   template <int dim>
@@ -364,6 +375,7 @@ namespace gyre
     for (const auto &face : space.boundary_faces)
       boundary_type(face.boundary_id);
     walls.check_translations(space, comm);
+    walls.check_frame_walls(space, comm);
     for (auto *v : {&alpha_p, &alpha_p_old, &pressure, &q2p, &q2p_old})
       space.initialize_vector(*v);
     for (auto &phase : velocity)
@@ -388,16 +400,41 @@ namespace gyre
       }
     else // no particle phase: any positive a_p decouples it (K = 0)
       diagonal_per_volume[solid].assign(space.n_local(), 1.);
+    update_body_forces(motion.time(), motion.angle(), motion.time());
+    // The initial state: a rigid rotation at ω₀ (Initial rotation; 0: at
+    // rest) in the absolute frame, relative to the frame it is computed in;
+    // its pressure hydrostatic, with the centrifugal part of ω₀.
+    const double omega0   = parameters.initial_rotation;
+    const double relative = omega0 - walls.frame_omega(motion.time());
     if (parameters.hydrostatic_start)
       for (unsigned int i = 0; i < space.n_local(); ++i)
-        pressure.local_element(i) = density[gas] * (gravity * space.centroid[i]);
+        {
+          const Point<dim> &x = space.centroid[i];
+          pressure.local_element(i) =
+              density[gas] * (gravity * x + 0.5 * omega0 * omega0 * (x[0] * x[0] + x[1] * x[1]));
+        }
+    if (relative != 0)
+      for (unsigned int k = 0; k < 2; ++k)
+        for (unsigned int i = 0; i < space.n_local(); ++i)
+          for (unsigned int d = 0; d < dim; ++d)
+            velocity[k][d].local_element(i) = velocity_old[k][d].local_element(i) =
+                rotation_velocity(relative, space.centroid[i])[d];
     alpha_p_old = alpha_p;
     q2p_old     = q2p;
     for (auto &f : flux)
       {
-        f.interior.assign(space.interior_faces.size(), 0.);
+        // A rigid rotation's flux through a plane face is its value at the
+        // centroid times S; the walls (surfaces of revolution, or at rest
+        // with the rotor) and symmetry planes carry none.
+        f.interior.resize(space.interior_faces.size());
+        for (unsigned int j = 0; j < space.interior_faces.size(); ++j)
+          f.interior[j] = rotation_velocity(relative, space.interior_faces[j].centroid) *
+                          space.interior_faces[j].area_vector;
+        f.mortar.resize(space.mortar_faces.size());
+        for (unsigned int j = 0; j < space.mortar_faces.size(); ++j)
+          f.mortar[j] = rotation_velocity(relative, space.mortar_faces[j].centroid) *
+                        space.mortar_faces[j].area_vector;
         f.boundary.assign(space.boundary_faces.size(), 0.);
-        f.mortar.assign(space.mortar_faces.size(), 0.);
       }
     const unsigned int n_local = space.n_local();
     for (auto *v :

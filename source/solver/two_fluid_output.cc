@@ -63,7 +63,7 @@ namespace gyre
           if (type == FlowBoundary::moving_wall)
             return walls.moving_wall_omega(id, t);
           if (type == FlowBoundary::wall && on_rotor)
-            return mesh_omega(t);
+            return parameters.gas.method == RotationMethod::sliding_wall ? 0. : motion.omega(t);
           return 0.;
         };
         const bool   rotor_out = mesh_parameters.rotor_outside;
@@ -84,8 +84,8 @@ namespace gyre
           {
             const Point<dim> &x = space.centroid[i];
             const double      r = std::hypot(x[0], x[1]);
-            const double      u_theta =
-                (-x[1] * velocity[0].local_element(i) + x[0] * velocity[1].local_element(i)) / r;
+            const Tensor<1, dim> u       = absolute_velocity(gas, i);
+            const double         u_theta = (-x[1] * u[0] + x[0] * u[1]) / r;
             e += space.volume[i] * std::pow(u_theta - (A * r + B / r), 2);
             v += space.volume[i];
           }
@@ -184,8 +184,7 @@ namespace gyre
   {
     // Volume-weighted averages over rings of equal width between the
     // smallest and largest radius of the domain.
-    const unsigned int  n        = parameters.gas.profile_bins;
-    const auto         &velocity = this->velocity[gas];
+    const unsigned int  n  = parameters.gas.profile_bins;
     const double        r0 = mesh_parameters.type == "annulus" ? mesh_parameters.inner_radius : 0.;
     const double        r1 = mesh_parameters.outer_radius;
     std::vector<double> volume(n, 0.), rm(n, 0.), ut(n, 0.), ur(n, 0.), p(n, 0.);
@@ -195,8 +194,9 @@ namespace gyre
         const double       r = std::hypot(x[0], x[1]);
         const unsigned int k =
             std::min<unsigned int>(n - 1, static_cast<unsigned int>((r - r0) / (r1 - r0) * n));
-        const double ux = velocity[0].local_element(i), uy = velocity[1].local_element(i);
-        const double v = space.volume[i];
+        const Tensor<1, dim> u  = absolute_velocity(gas, i);
+        const double         ux = u[0], uy = u[1];
+        const double         v  = space.volume[i];
         volume[k] += v;
         rm[k] += v * r;
         ut[k] += v * (-x[1] * ux + x[0] * uy) / std::max(r, 1e-300);
@@ -251,10 +251,9 @@ namespace gyre
         mesh_parameters.type == "annulus" ? mesh_parameters.inner_radius : 0.,
         mesh_parameters.outer_radius, radius,
         [this, radius](const unsigned int phase, const unsigned int i) {
-          const Point<dim> &x = space.centroid[i];
-          return (-x[1] * velocity[phase][0].local_element(i) +
-                  x[0] * velocity[phase][1].local_element(i)) /
-                 std::max(radius(i), 1e-300);
+          const Point<dim>    &x = space.centroid[i];
+          const Tensor<1, dim> u = absolute_velocity(phase, i);
+          return (-x[1] * u[0] + x[0] * u[1]) / std::max(radius(i), 1e-300);
         },
         false);
   }
@@ -332,11 +331,17 @@ namespace gyre
           });
         fields.emplace_back("pressure",
                             [this](const unsigned int i) { return pressure.local_element(i); });
+        // (u_θ in the absolute frame; with the rotating frame u_x… are
+        // relative to it, and u_abs_x… are added.)
+        if (rotating_frame)
+          for (unsigned int d = 0; d < dim; ++d)
+            fields.emplace_back(std::string("u_abs_") + "xyz"[d], [this, d](const unsigned int i) {
+              return absolute_velocity(gas, i)[d];
+            });
         fields.emplace_back("u_theta", [this](const unsigned int i) {
-          const Point<dim> &x = space.centroid[i];
-          return (-x[1] * velocity[gas][0].local_element(i) +
-                  x[0] * velocity[gas][1].local_element(i)) /
-                 std::max(std::hypot(x[0], x[1]), 1e-300);
+          const Point<dim>    &x = space.centroid[i];
+          const Tensor<1, dim> u = absolute_velocity(gas, i);
+          return (-x[1] * u[0] + x[0] * u[1]) / std::max(std::hypot(x[0], x[1]), 1e-300);
         });
         fields.emplace_back("vorticity_z",
                             [grad](const unsigned int i) { return grad[1][i][0] - grad[0][i][1]; });
@@ -359,6 +364,16 @@ namespace gyre
         fields.emplace_back(names[k][d], [this, k, d](const unsigned int i) {
           return velocity[k][d].local_element(i);
         });
+    if (rotating_frame)
+      {
+        const char *absolute[2][3] = {{"u_g_abs_x", "u_g_abs_y", "u_g_abs_z"},
+                                      {"u_p_abs_x", "u_p_abs_y", "u_p_abs_z"}};
+        for (unsigned int k = 0; k < 2; ++k)
+          for (unsigned int d = 0; d < dim; ++d)
+            fields.emplace_back(absolute[k][d], [this, k, d](const unsigned int i) {
+              return absolute_velocity(k, i)[d];
+            });
+      }
     const std::string dir   = parameters.gas.output_directory + "/";
     const auto        files = write_composite_vtu(space, fields, dir, output_count, t);
     on_root_collectively(comm, [&]() { pvd.add(t, files, dir + "solution.pvd"); });

@@ -199,7 +199,8 @@ namespace gyre
                 // ∇p is that of their force, ρ g − f.)
                 auto cell_gradient = [&](const unsigned int c) {
                   return k == gas && !fitted_force.empty()
-                             ? Tensor<1, dim>(density[gas] * gravity - cell_force(gas, c))
+                             ? Tensor<1, dim>(density[gas] * body_acceleration(c) -
+                                              cell_force(gas, c))
                              : grad_p[c];
                 };
                 const Tensor<1, dim> gp  = wl * cell_gradient(l) + (1 - wl) * cell_gradient(r);
@@ -231,10 +232,98 @@ namespace gyre
                  : fitted_force[i];
     const double   a  = alpha_p.local_element(i);
     const double   ak = k == solid ? a : 1 - a;
-    Tensor<1, dim> f  = density[k] * ak * gravity - ak * pressure_gradient[i];
+    Tensor<1, dim> f  = density[k] * ak * body_acceleration(i) - ak * pressure_gradient[i];
     if (k == solid)
       f -= particle_pressure_gradient[i];
     return f;
+  }
+
+  template <int dim>
+  void
+  TwoFluidProblem<dim>::update_body_forces(const double t_old, const double theta_old,
+                                           const double t)
+  {
+    if (!rotating_frame)
+      return;
+    // The frame turns by θ(t) about z: a fixed gravity turns by −θ in it.
+    auto potential = [&](const double time, const double theta, const Point<dim> &x) {
+      const double   omega = motion.omega(time);
+      Tensor<1, dim> g     = gravity;
+      if (theta != 0)
+        g = RotorMotion::rotate<dim>(gravity, -theta);
+      return -(g * x) - 0.5 * omega * omega * (x[0] * x[0] + x[1] * x[1]);
+    };
+    const double h = 1e-6 * std::max(1., std::abs(t));
+    frame_angular_acceleration =
+        motion.is_constant() ? 0. : (motion.omega(t + h) - motion.omega(std::max(t - h, 0.))) /
+                                        (t + h - std::max(t - h, 0.));
+    // Φ of t_n+1 for the faces' two-point part, which the new pressure
+    // balances; the gradient of Φ^n for the cells and the faces'
+    // non-orthogonal part, which the pressure of t_n balances (they see
+    // its gradient). With Φ^n+1 there too, a mixture in rigid rotation
+    // under gravity (turning in the frame) moved at 2.5e-3 m/s.
+    DistributedVector phi(space.get_partitioner());
+    for (unsigned int i = 0; i < space.n_owned(); ++i)
+      phi.local_element(i) = potential(t_old, theta_old, space.centroid[i]);
+    phi.update_ghost_values();
+    operators.compute_gradients(phi, false);
+    body_potential_gradient = operators.gradients();
+    for (unsigned int i = 0; i < space.n_owned(); ++i)
+      phi.local_element(i) = potential(t, motion.angle(), space.centroid[i]);
+    phi.update_ghost_values();
+    body_potential.resize(space.n_local());
+    for (unsigned int i = 0; i < space.n_local(); ++i)
+      body_potential[i] = phi.local_element(i);
+  }
+
+  template <int dim>
+  Tensor<1, dim>
+  TwoFluidProblem<dim>::body_acceleration(const unsigned int i) const
+  {
+    if (!rotating_frame)
+      return gravity;
+    return -body_potential_gradient[i] -
+           rotation_velocity(frame_angular_acceleration, space.centroid[i]);
+  }
+
+  template <int dim>
+  double
+  TwoFluidProblem<dim>::body_flux(const FvFace<dim> &face, const unsigned int l,
+                                  const unsigned int r) const
+  {
+    if (!rotating_frame)
+      return gravity * face.area_vector;
+    const double euler =
+        rotation_velocity(frame_angular_acceleration, face.centroid) * face.area_vector;
+    if (l == r)
+      {
+        // A boundary face: the exact acceleration at its centroid.
+        const double   omega = motion.omega(motion.time());
+        Tensor<1, dim> g     = gravity;
+        if (motion.angle() != 0)
+          g = RotorMotion::rotate<dim>(gravity, -motion.angle());
+        Tensor<1, dim> centrifugal;
+        centrifugal[0] = omega * omega * face.centroid[0];
+        centrifugal[1] = omega * omega * face.centroid[1];
+        return (g + centrifugal) * face.area_vector - euler;
+      }
+    const double         a    = two_point(face, space.centroid[l], space.centroid[r]);
+    const Tensor<1, dim> kvec = face.area_vector - a * (space.centroid[r] - space.centroid[l]);
+    return -(a * (body_potential[r] - body_potential[l]) +
+             0.5 * (body_potential_gradient[l] + body_potential_gradient[r]) * kvec) -
+           euler;
+  }
+
+  template <int dim>
+  Tensor<1, dim>
+  TwoFluidProblem<dim>::absolute_velocity(const unsigned int k, const unsigned int i) const
+  {
+    Tensor<1, dim> u;
+    for (unsigned int d = 0; d < dim; ++d)
+      u[d] = velocity[k][d].local_element(i);
+    if (rotating_frame)
+      u += rotation_velocity(motion.omega(motion.time()), space.centroid[i]);
+    return u;
   }
 
   template <int dim>
@@ -285,7 +374,7 @@ namespace gyre
               face.area_vector - a * (space.centroid[r] - space.centroid[l]);
           const double alpha_f = 0.5 * (alpha_p.local_element(l) + alpha_p.local_element(r));
           const double F =
-              alpha_f * density[solid] * (gravity * face.area_vector) -
+              alpha_f * density[solid] * body_flux(face, l, r) -
               alpha_f * (a * (pressure.local_element(r) - pressure.local_element(l)) +
                          0.5 * (pressure_gradient[l] + pressure_gradient[r]) * kvec) -
               particle_pressure_force(l, r, a, kvec, particle_pressure_gradient);
@@ -426,7 +515,7 @@ namespace gyre
             Tensor<1, dim> u;
             for (unsigned int d = 0; d < dim; ++d)
               u[d] = wl * eliminated[k][d][l] + (1 - wl) * eliminated[k][d][r];
-            double phi = u * face.area_vector + G_f * (gravity * face.area_vector) -
+            double phi = u * face.area_vector + G_f * body_flux(face, l, r) -
                          c_f * (0.5 * (grad_p[l] + grad_p[r]) * kvec);
             // The particle pressure, the whole ΔΠ of t_n: explicit here;
             // its α_p part is made implicit in the α_p equation, its q2p
@@ -448,8 +537,8 @@ namespace gyre
                     // by half a cell per step.)
                     const double         extra = c_f / (1 - interpolation_memory(l, r)) - c_f;
                     const Tensor<1, dim> gp =
-                        wl * (density[gas] * gravity - cell_force(gas, l)) +
-                        (1 - wl) * (density[gas] * gravity - cell_force(gas, r));
+                        wl * (density[gas] * body_acceleration(l) - cell_force(gas, l)) +
+                        (1 - wl) * (density[gas] * body_acceleration(r) - cell_force(gas, r));
                     const double m =
                         extra * (gp * face.area_vector - 0.5 * (grad_p[l] + grad_p[r]) * kvec);
                     memory_flux.mortar[f] = m;
@@ -510,7 +599,7 @@ namespace gyre
                 for (unsigned int d = 0; d < dim; ++d)
                   u[d] = eliminated[k][d][i];
                 hat[k].boundary[f] =
-                    u * face.area_vector + fc.gravity[k] * (gravity * face.area_vector);
+                    u * face.area_vector + fc.gravity[k] * body_flux(face, i, i);
                 outlet_coefficient[f] += fc.alpha[k] * fc.pressure[k] *
                                          two_point(face, space.centroid[i], face.centroid);
               }
@@ -668,6 +757,12 @@ namespace gyre
   template void   TwoFluidProblem<DIM>::eliminate_drag();                                          \
   template void   TwoFluidProblem<DIM>::refresh_moved_fluxes();                                    \
   template Tensor<1, DIM> TwoFluidProblem<DIM>::cell_force(unsigned int, unsigned int) const;      \
+  template void TwoFluidProblem<DIM>::update_body_forces(double, double, double);                  \
+  template Tensor<1, DIM> TwoFluidProblem<DIM>::body_acceleration(unsigned int) const;             \
+  template double TwoFluidProblem<DIM>::body_flux(const FvFace<DIM> &, unsigned int, unsigned int) \
+      const;                                                                                       \
+  template Tensor<1, DIM> TwoFluidProblem<DIM>::absolute_velocity(unsigned int, unsigned int)     \
+      const;                                                                                       \
   template Tensor<1, DIM> TwoFluidProblem<DIM>::prediction_force(unsigned int, unsigned int) const;\
   template void           TwoFluidProblem<DIM>::compute_force_gradients();                         \
   template std::vector<Tensor<1, DIM>> TwoFluidProblem<DIM>::particle_pressure_gradient_now();     \

@@ -43,7 +43,10 @@ namespace gyre
     // largest Σ_f |S_f| / (2V) (for any direction of the gain). A bed at
     // rest then takes √(CFL h / a), and the first step from rest no longer
     // overfills the cells the beads land in.
-    const double a = gravity.norm() * std::max(0., 1. - density[gas] / density[solid]);
+    // (In the rotating frame the centrifugal ω² R adds to it.)
+    const double w = walls.frame_omega(t);
+    const double a = (gravity.norm() + w * w * mesh_parameters.outer_radius) *
+                     std::max(0., 1. - density[gas] / density[solid]);
     const double b = a * inverse_cell_size;
     // The CFL step when the walls slide at their fastest over [t, t_end]
     // (a moving wall drags its cells along at its own speed).
@@ -196,7 +199,9 @@ namespace gyre
           store_polar_velocity(loop.previous);
         {
           TimerOutput::Scope scope(timer, "rotation + interface rebuild");
+          const double theta_n = motion.angle();
           turn_rotor(t + dt);
+          update_body_forces(t, theta_n, t + dt);
         }
         {
           TimerOutput::Scope scope(timer, "closures");
@@ -205,6 +210,7 @@ namespace gyre
         }
         {
           TimerOutput::Scope scope(timer, "momentum prediction");
+          coriolis_first = loop.step % 2;
           predict(gas, t + dt, dt);
           if (particles)
             predict(solid, t + dt, dt);

@@ -22,11 +22,13 @@ namespace gyre
   /// How the rotor's rotation enters the flow (Flow/Rotation method).
   enum class RotationMethod
   {
-    rotor_stator, ///< the rotor mesh turns; mortar faces couple it
-    sliding_wall  ///< no mesh moves; moving walls have ω e_z × x
+    rotor_stator,  ///< the rotor mesh turns; mortar faces couple it
+    sliding_wall,  ///< no mesh moves; moving walls have ω e_z × x
+    rotating_frame ///< no mesh moves; the equations are written in the rotor's frame
   };
 
-  /// The parameter's name of a method ("rotor-stator", "sliding-wall").
+  /// The parameter's name of a method ("rotor-stator", "sliding-wall",
+  /// "rotating-frame").
   std::string
   name_of(RotationMethod method);
 

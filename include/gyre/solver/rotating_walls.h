@@ -49,13 +49,70 @@ namespace gyre
                   const std::map<types::boundary_id, std::vector<double>> &translations,
                   const std::map<types::boundary_id, double>              &wall_omegas,
                   const bool                                               rotor_stator,
-                  const RotorMotion                                       &motion)
+                  const RotorMotion                                       &motion,
+                  const bool                                               rotating_frame = false)
       : boundaries(boundaries)
       , translations(translations)
       , wall_omegas(wall_omegas)
       , rotor_stator(rotor_stator)
+      , rotating_frame(rotating_frame)
       , motion(motion)
     {}
+
+    /// Angular velocity of the frame the velocities are computed in: the
+    /// rotor's with the rotating frame, else 0 (the absolute frame).
+    double
+    frame_omega(const double t) const
+    {
+      return rotating_frame ? motion.omega(t) : 0.;
+    }
+
+    /// In the rotating frame a wall that does not turn with the frame moves
+    /// through it at (ω_wall − ω) e_z × x, which is a flow through the wall
+    /// unless the wall is a surface of revolution about the axis: such
+    /// walls (every wall of the stator, and every moving wall whose angular
+    /// velocity is not the rotor's) are checked to be, as are the walls'
+    /// translations to be absent. An error names the boundary id.
+    template <int dim>
+    void
+    check_frame_walls(const FiniteVolumeSpace<dim> &space, const MPI_Comm comm) const
+    {
+      if (!rotating_frame || (motion.is_constant() && motion.omega(0) == 0))
+        return; // (a frame at rest is the absolute one)
+      AssertThrow(translations.empty(),
+                  ExcMessage("Flow/Wall velocities: a translating wall does not move steadily in "
+                             "the rotating frame (Flow/Rotation method = rotating-frame); use "
+                             "rotor-stator or sliding-wall"));
+      double worst    = 0;
+      int    worst_id = -1;
+      for (const FvFace<dim> &face : space.boundary_faces)
+        {
+          const FlowBoundary t = type(face.boundary_id);
+          const bool turns_with_frame =
+              (t == FlowBoundary::wall && face.on_rotor) ||
+              (t == FlowBoundary::moving_wall && wall_omegas.count(face.boundary_id) == 0);
+          if (turns_with_frame || (t != FlowBoundary::wall && t != FlowBoundary::moving_wall))
+            continue;
+          const Tensor<1, dim> v = rotation_velocity(1., face.centroid);
+          const double         r = std::abs(v * face.area_vector) /
+                           std::max(v.norm() * face.area_vector.norm(), 1e-300);
+          if (r > worst)
+            {
+              worst    = r;
+              worst_id = face.boundary_id;
+            }
+        }
+      const double global = Utilities::MPI::max(worst, comm);
+      const int    id     = Utilities::MPI::max(global == worst ? worst_id : -1, comm);
+      AssertThrow(global <= 1e-8,
+                  ExcMessage("Flow/Rotation method = rotating-frame: boundary id " +
+                             std::to_string(id) +
+                             " is a wall that does not turn with the rotor and is not a surface "
+                             "of revolution about the z axis (|(e_z x x).n|/(|e_z x x||n|) = " +
+                             std::to_string(global) +
+                             "), so it would sweep through the fluid in the rotor's frame; use "
+                             "rotor-stator"));
+    }
 
     /// Every wall translation has dim components and is tangential to every
     /// face of its id (a wall lets nothing through); an error names the id.
@@ -123,15 +180,16 @@ namespace gyre
       return it != wall_omegas.end() ? it->second : motion.omega(t);
     }
 
-    /// Angular velocity of the wall a boundary face belongs to.
+    /// Angular velocity of the wall a boundary face belongs to, in the
+    /// absolute frame.
     template <int dim>
     double
-    wall_omega(const FvFace<dim> &face, const double t) const
+    absolute_wall_omega(const FvFace<dim> &face, const double t) const
     {
       switch (type(face.boundary_id))
         {
           case FlowBoundary::wall:
-            return face.on_rotor ? mesh_omega(t) : 0.;
+            return face.on_rotor && (rotor_stator || rotating_frame) ? motion.omega(t) : 0.;
           case FlowBoundary::moving_wall:
             return moving_wall_omega(face.boundary_id, t);
           default:
@@ -139,8 +197,21 @@ namespace gyre
         }
     }
 
-    /// Velocity of the wall a boundary face belongs to, at the point x:
-    /// ω_wall e_z × x plus the id's translation, if any.
+    /// Angular velocity of the wall a boundary face belongs to, relative
+    /// to the frame the velocities are computed in (frame_omega()).
+    template <int dim>
+    double
+    wall_omega(const FvFace<dim> &face, const double t) const
+    {
+      const FlowBoundary t_ = type(face.boundary_id);
+      if (t_ != FlowBoundary::wall && t_ != FlowBoundary::moving_wall)
+        return 0.;
+      return absolute_wall_omega(face, t) - frame_omega(t);
+    }
+
+    /// Velocity of the wall a boundary face belongs to, at the point x, in
+    /// the frame of the velocities: ω_wall e_z × x (ω_wall relative to the
+    /// frame) plus the id's translation, if any.
     template <int dim>
     Tensor<1, dim>
     wall_velocity(const FvFace<dim> &face, const double t, const Point<dim> &x) const
@@ -226,6 +297,7 @@ namespace gyre
     std::map<types::boundary_id, std::vector<double>> translations;
     std::map<types::boundary_id, double>              wall_omegas;
     bool                                       rotor_stator;
+    bool                                       rotating_frame;
     const RotorMotion                         &motion;
   };
 } // namespace gyre

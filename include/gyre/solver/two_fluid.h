@@ -94,8 +94,11 @@ namespace gyre
     /// the particles' forces in their momentum prediction (needs the whole
     /// particle-pressure force); force-free: none do.
     bool packed_prediction_forces = false;
-    /// Initial pressure = hydrostatic: p(t = 0) = ρ_g g·x.
+    /// Initial pressure = hydrostatic: p(t = 0) = ρ_g (g·x + ω₀² |x_⊥|²/2).
     bool hydrostatic_start = true;
+    /// Initial rotation: ω₀ of the rigid rotation both phases start in, in
+    /// the absolute frame [rad/s] (0: at rest).
+    double initial_rotation = 0;
     /// A two-fluid run stops as diverging when a speed of either phase, or
     /// √q2p, exceeds this many times max(ω R, √(|g| L)), L the domain's size.
     double diverging_speed_factor = 50;
@@ -392,6 +395,27 @@ namespace gyre
     /// Cell gradients of p and Π at t_n (pressure_gradient, …).
     void
     compute_force_gradients();
+    /// The frame's body forces of a step from t_old (the frame's angle then
+    /// theta_old) to t, the rotor's motion advanced to t (rotating frame;
+    /// else nothing): body_potential of t, the gradient of that of t_old,
+    /// dω/dt at t.
+    void
+    update_body_forces(const double t_old, const double theta_old, const double t);
+    /// The body acceleration of cell i: g, or in the rotating frame
+    /// −∇Φ_i − (dω/dt) e_z × x_i (the centrifugal part through the
+    /// pressure's gradient operator, so that p = −ρ Φ balances it exactly).
+    Tensor<1, dim>
+    body_acceleration(const unsigned int i) const;
+    /// The body acceleration through the face between cells l and r, as
+    /// the pressure's force through it is formed: g·S, or in the rotating
+    /// frame −(a_f (Φ_r − Φ_l) + ∇Φ_f·k_f) − (dω/dt)(e_z × x_f)·S (a
+    /// boundary face, l = r: the exact acceleration at its centroid).
+    double
+    body_flux(const FvFace<dim> &face, const unsigned int l, const unsigned int r) const;
+    /// Phase k's velocity in the absolute frame in cell i (the rotating
+    /// frame adds ω e_z × x).
+    Tensor<1, dim>
+    absolute_velocity(const unsigned int k, const unsigned int i) const;
     /// Phase k's force per volume in cell i as cells see it at t_n:
     /// ρ_k α_k g − α_k ∇p [− ∇Π for the particles].
     Tensor<1, dim>
@@ -556,6 +580,20 @@ namespace gyre
     GranularTemperature<dim>            temperature;
     Tensor<1, dim>                      gravity;
     std::array<double, 2>               density;
+    /// Flow/Rotation method = rotating-frame: the velocities are relative
+    /// to the frame turning with the rotor at ω(t) about the z axis.
+    bool rotating_frame = false;
+    /// In the rotating frame, per local cell: the potential of the frame's
+    /// body acceleration, Φ = −g′·x − ω² |x_⊥|²/2 (g′ the gravity as the
+    /// frame sees it, turned by −θ(t)), and its least-squares gradient, the
+    /// same operator as the pressure's, that of t_n (update_body_forces()).
+    std::vector<double>         body_potential;
+    std::vector<Tensor<1, dim>> body_potential_gradient;
+    /// dω/dt of the frame at the step's time (its Euler force −(dω/dt) e_z × x).
+    double frame_angular_acceleration = 0;
+    /// Which component the Coriolis force's Gauss–Seidel sweep takes first
+    /// (x on even steps, y on odd ones; solve_momentum()).
+    unsigned int coriolis_first = 0;
     /// Largest Σ_f |S_f| / (2V) of a cell (the time step's gravity bound).
     double inverse_cell_size = 0;
     /// The diagonal of the cell centroids' bounding box (all ranks).
