@@ -80,6 +80,13 @@ add_test(NAME mpi2.two_fluid_packed_prediction_matches_serial
   $<TARGET_FILE:gyre> ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/prm/mpi-two-fluid.prm 1e-8 1e-12
   --set "Two-fluid/Particle pressure force=whole" --set "Two-fluid/Packed bed prediction=with-forces")
 set_tests_properties(mpi2.two_fluid_packed_prediction_matches_serial PROPERTIES ENVIRONMENT "${MPI_ENV}")
+# The rotating frame: the drum turning at 2 rad/s, its gravity turning in
+# the frame, the Coriolis and centrifugal forces.
+add_test(NAME mpi2.two_fluid_rotating_frame_matches_serial
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compare_serial_parallel.sh
+  $<TARGET_FILE:gyre> ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/prm/mpi-two-fluid.prm 1e-8 1e-12
+  --set "Flow/Rotation method=rotating-frame" --set "Rotor/Angular velocity=2")
+set_tests_properties(mpi2.two_fluid_rotating_frame_matches_serial PROPERTIES ENVIRONMENT "${MPI_ENV}")
 
 # Checkpoint and restart: stopped after N steps and restarted, a run gives
 # the monitor of the uninterrupted one. The two-fluid drum (its rotor
@@ -93,6 +100,11 @@ add_test(NAME restart.two_fluid_drum_is_exact
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/restart_matches_uninterrupted.sh
   $<TARGET_FILE:gyre> ${MPIEXEC_EXECUTABLE} 1 ${CMAKE_CURRENT_SOURCE_DIR}/prm/mpi-two-fluid.prm
   12 0 0 ${RESTART_DRUM})
+# (The rotating frame: the Coriolis sweep's order follows the step number.)
+add_test(NAME restart.two_fluid_rotating_frame_is_exact
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/restart_matches_uninterrupted.sh
+  $<TARGET_FILE:gyre> ${MPIEXEC_EXECUTABLE} 1 ${CMAKE_CURRENT_SOURCE_DIR}/prm/mpi-two-fluid.prm
+  12 0 0 ${RESTART_DRUM} --set "Flow/Rotation method=rotating-frame")
 add_test(NAME mpi2.restart_two_fluid_drum_is_exact
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/restart_matches_uninterrupted.sh
   $<TARGET_FILE:gyre> ${MPIEXEC_EXECUTABLE} 2 ${CMAKE_CURRENT_SOURCE_DIR}/prm/mpi-two-fluid.prm
@@ -109,6 +121,7 @@ add_test(NAME mpi2.restart_refuses_other_ranks
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/restart_refuses_other_ranks.sh
   $<TARGET_FILE:gyre> ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/prm/mpi-couette.prm)
 set_tests_properties(restart.two_fluid_drum_is_exact mpi2.restart_two_fluid_drum_is_exact
+  restart.two_fluid_rotating_frame_is_exact
   restart.couette_sliding_wall
   mpi2.restart_couette_rotor_stator mpi2.restart_refuses_other_ranks
   PROPERTIES ENVIRONMENT "${MPI_ENV}")

@@ -415,10 +415,14 @@ namespace gyre
         }
     if (relative != 0)
       for (unsigned int k = 0; k < 2; ++k)
-        for (unsigned int i = 0; i < space.n_local(); ++i)
-          for (unsigned int d = 0; d < dim; ++d)
-            velocity[k][d].local_element(i) = velocity_old[k][d].local_element(i) =
-                rotation_velocity(relative, space.centroid[i])[d];
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            for (unsigned int i = 0; i < space.n_owned(); ++i)
+              velocity[k][d].local_element(i) = velocity_old[k][d].local_element(i) =
+                  rotation_velocity(relative, space.centroid[i])[d];
+            velocity[k][d].update_ghost_values();
+            velocity_old[k][d].update_ghost_values();
+          }
     alpha_p_old = alpha_p;
     q2p_old     = q2p;
     for (auto &f : flux)
