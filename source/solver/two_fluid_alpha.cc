@@ -209,11 +209,13 @@ namespace gyre
       {
         linearise_alpha(iterate, system);
         operators.assemble_matrix(diagonal, system.coupling[0], system.coupling[1], matrix);
-        // (Past the first iteration the matrix has changed with α_p's
-        // stiffness, by orders of magnitude where a cell packs: its ILU is
-        // built anew.)
-        if (m > 0)
-          alpha_ilu.reset();
+        // One ILU serves the step's iterations, and the steps after, as the
+        // other systems' do: the matrix changes with α_p's stiffness, by
+        // orders of magnitude where a cell packs, but a solve that takes
+        // 1.5 times (+2) the iterations of the first one after a build, or
+        // fails, builds it anew. (Built anew at every iteration, the drum's
+        // α_p took 43 % of its first 10 s, 5.8 s; kept, 3.4 s, the profiles
+        // the same to 1e-13.)
         const auto &ilu = alpha_ilu.get(matrix);
         a_new           = iterate;
         // With the whole Π the residual is made small against |diag(A) α|
