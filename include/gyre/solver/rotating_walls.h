@@ -14,6 +14,7 @@
 #include <limits>
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace gyre
@@ -83,27 +84,17 @@ namespace gyre
                   ExcMessage("Flow/Wall velocities: a translating wall does not move steadily in "
                              "the rotating frame (Flow/Rotation method = rotating-frame); use "
                              "rotor-stator or sliding-wall"));
-      double worst    = 0;
-      int    worst_id = -1;
-      for (const FvFace<dim> &face : space.boundary_faces)
-        {
-          const FlowBoundary t = type(face.boundary_id);
-          const bool turns_with_frame =
-              (t == FlowBoundary::wall && face.on_rotor) ||
-              (t == FlowBoundary::moving_wall && wall_omegas.count(face.boundary_id) == 0);
-          if (turns_with_frame || (t != FlowBoundary::wall && t != FlowBoundary::moving_wall))
-            continue;
-          const Tensor<1, dim> v = rotation_velocity(1., face.centroid);
-          const double         r = std::abs(v * face.area_vector) /
-                           std::max(v.norm() * face.area_vector.norm(), 1e-300);
-          if (r > worst)
-            {
-              worst    = r;
-              worst_id = face.boundary_id;
-            }
-        }
-      const double global = Utilities::MPI::max(worst, comm);
-      const int    id     = Utilities::MPI::max(global == worst ? worst_id : -1, comm);
+      const auto [global, id] = largest_over_faces(space, comm, [&](const FvFace<dim> &face) {
+        const FlowBoundary t = type(face.boundary_id);
+        const bool         turns_with_frame =
+            (t == FlowBoundary::wall && face.on_rotor) ||
+            (t == FlowBoundary::moving_wall && wall_omegas.count(face.boundary_id) == 0);
+        if (turns_with_frame || (t != FlowBoundary::wall && t != FlowBoundary::moving_wall))
+          return -1.;
+        const Tensor<1, dim> v = rotation_velocity(1., face.centroid);
+        return std::abs(v * face.area_vector) /
+               std::max(v.norm() * face.area_vector.norm(), 1e-300);
+      });
       AssertThrow(global <= 1e-8,
                   ExcMessage("Flow/Rotation method = rotating-frame: boundary id " +
                              std::to_string(id) +
@@ -125,28 +116,18 @@ namespace gyre
                     ExcMessage("Flow/Wall velocities: boundary id " + std::to_string(id) + " has " +
                                std::to_string(v.size()) + " components; this is a " +
                                std::to_string(dim) + "D run"));
-      double worst = 0;
-      int    worst_id = -1;
-      for (const FvFace<dim> &face : space.boundary_faces)
-        {
-          const auto it = translations.find(face.boundary_id);
-          if (it == translations.end())
-            continue;
-          double vn = 0, vv = 0;
-          for (unsigned int d = 0; d < dim; ++d)
-            {
-              vn += it->second[d] * face.area_vector[d];
-              vv += it->second[d] * it->second[d];
-            }
-          const double r = std::abs(vn) / (std::sqrt(vv) * face.area_vector.norm());
-          if (r > worst)
-            {
-              worst    = r;
-              worst_id = face.boundary_id;
-            }
-        }
-      const double global = Utilities::MPI::max(worst, comm);
-      const int    id     = Utilities::MPI::max(global == worst ? worst_id : -1, comm);
+      const auto [global, id] = largest_over_faces(space, comm, [&](const FvFace<dim> &face) {
+        const auto it = translations.find(face.boundary_id);
+        if (it == translations.end())
+          return -1.;
+        double vn = 0, vv = 0;
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            vn += it->second[d] * face.area_vector[d];
+            vv += it->second[d] * it->second[d];
+          }
+        return std::abs(vn) / (std::sqrt(vv) * face.area_vector.norm());
+      });
       AssertThrow(global <= 1e-10,
                   ExcMessage("Flow/Wall velocities: the velocity of boundary id " + std::to_string(id) +
                              " is not tangential to its wall (|v.n|/|v| = " + std::to_string(global) +
@@ -293,6 +274,25 @@ namespace gyre
     }
 
   private:
+    /// The largest ratio(face) over the boundary faces of all ranks (a
+    /// negative ratio: the face is not checked) and the boundary id of a
+    /// face that has it (−1 if none).
+    template <int dim, typename Ratio>
+    static std::pair<double, int>
+    largest_over_faces(const FiniteVolumeSpace<dim> &space, const MPI_Comm comm, const Ratio &ratio)
+    {
+      double worst    = 0;
+      int    worst_id = -1;
+      for (const FvFace<dim> &face : space.boundary_faces)
+        if (const double r = ratio(face); r > worst)
+          {
+            worst    = r;
+            worst_id = face.boundary_id;
+          }
+      const double global = Utilities::MPI::max(worst, comm);
+      return {global, Utilities::MPI::max(global == worst ? worst_id : -1, comm)};
+    }
+
     std::map<types::boundary_id, FlowBoundary>        boundaries;
     std::map<types::boundary_id, std::vector<double>> translations;
     std::map<types::boundary_id, double>              wall_omegas;
