@@ -58,17 +58,9 @@ namespace gyre
     const double R1 = mesh_parameters.inner_radius, R2 = mesh_parameters.outer_radius;
     if (parameters.gas.exact_solution == "couette")
       {
-        auto omega_of_wall = [&](const types::boundary_id id, const bool on_rotor) {
-          const FlowBoundary type = boundary_type(id);
-          if (type == FlowBoundary::moving_wall)
-            return walls.moving_wall_omega(id, t);
-          if (type == FlowBoundary::wall && on_rotor)
-            return parameters.gas.method == RotationMethod::sliding_wall ? 0. : motion.omega(t);
-          return 0.;
-        };
         const bool   rotor_out = mesh_parameters.rotor_outside;
-        const double w1        = omega_of_wall(BoundaryIds::inner_wall, !rotor_out);
-        const double w2        = omega_of_wall(BoundaryIds::outer_wall, rotor_out);
+        const double w1        = walls.absolute_wall_omega(BoundaryIds::inner_wall, !rotor_out, t);
+        const double w2        = walls.absolute_wall_omega(BoundaryIds::outer_wall, rotor_out, t);
         double       A         = (w2 * R2 * R2 - w1 * R1 * R1) / (R2 * R2 - R1 * R1);
         double       B         = (w1 - w2) * R1 * R1 * R2 * R2 / (R2 * R2 - R1 * R1);
         // An outlet as the outer boundary: zero normal gradient of the

@@ -239,19 +239,23 @@ namespace gyre
   }
 
   template <int dim>
+  Tensor<1, dim>
+  TwoFluidProblem<dim>::frame_gravity(const double theta) const
+  {
+    // The frame turns by θ(t) about z: a fixed gravity turns by −θ in it.
+    return theta != 0 ? RotorMotion::rotate<dim>(gravity, -theta) : gravity;
+  }
+
+  template <int dim>
   void
   TwoFluidProblem<dim>::update_body_forces(const double t_old, const double theta_old,
                                            const double t)
   {
     if (!rotating_frame)
       return;
-    // The frame turns by θ(t) about z: a fixed gravity turns by −θ in it.
     auto potential = [&](const double time, const double theta, const Point<dim> &x) {
-      const double   omega = motion.omega(time);
-      Tensor<1, dim> g     = gravity;
-      if (theta != 0)
-        g = RotorMotion::rotate<dim>(gravity, -theta);
-      return -(g * x) - 0.5 * omega * omega * (x[0] * x[0] + x[1] * x[1]);
+      const double omega = motion.omega(time);
+      return -(frame_gravity(theta) * x) - 0.5 * omega * omega * (x[0] * x[0] + x[1] * x[1]);
     };
     const double h = 1e-6 * std::max(1., std::abs(t));
     frame_angular_acceleration =
@@ -299,13 +303,10 @@ namespace gyre
       {
         // A boundary face: the exact acceleration at its centroid.
         const double   omega = motion.omega(motion.time());
-        Tensor<1, dim> g     = gravity;
-        if (motion.angle() != 0)
-          g = RotorMotion::rotate<dim>(gravity, -motion.angle());
         Tensor<1, dim> centrifugal;
         centrifugal[0] = omega * omega * face.centroid[0];
         centrifugal[1] = omega * omega * face.centroid[1];
-        return (g + centrifugal) * face.area_vector - euler;
+        return (frame_gravity(motion.angle()) + centrifugal) * face.area_vector - euler;
       }
     const double         a    = two_point(face, space.centroid[l], space.centroid[r]);
     const Tensor<1, dim> kvec = face.area_vector - a * (space.centroid[r] - space.centroid[l]);
@@ -508,6 +509,7 @@ namespace gyre
         c[f]                      = 0;
         double                 volume = 0;
         const FaceCoefficients fc     = face_coefficients(l, r);
+        const double           body   = body_flux(face, l, r);
         for (unsigned int k = 0; k < 2; ++k)
           {
             const double   alpha_f = fc.alpha[k];
@@ -515,7 +517,7 @@ namespace gyre
             Tensor<1, dim> u;
             for (unsigned int d = 0; d < dim; ++d)
               u[d] = wl * eliminated[k][d][l] + (1 - wl) * eliminated[k][d][r];
-            double phi = u * face.area_vector + G_f * body_flux(face, l, r) -
+            double phi = u * face.area_vector + G_f * body -
                          c_f * (0.5 * (grad_p[l] + grad_p[r]) * kvec);
             // The particle pressure, the whole ΔΠ of t_n: explicit here;
             // its α_p part is made implicit in the α_p equation, its q2p
@@ -757,6 +759,7 @@ namespace gyre
   template void   TwoFluidProblem<DIM>::eliminate_drag();                                          \
   template void   TwoFluidProblem<DIM>::refresh_moved_fluxes();                                    \
   template Tensor<1, DIM> TwoFluidProblem<DIM>::cell_force(unsigned int, unsigned int) const;      \
+  template Tensor<1, DIM> TwoFluidProblem<DIM>::frame_gravity(double) const;                       \
   template void TwoFluidProblem<DIM>::update_body_forces(double, double, double);                  \
   template Tensor<1, DIM> TwoFluidProblem<DIM>::body_acceleration(unsigned int) const;             \
   template double TwoFluidProblem<DIM>::body_flux(const FvFace<DIM> &, unsigned int, unsigned int) \

@@ -161,21 +161,28 @@ namespace gyre
       return it != wall_omegas.end() ? it->second : motion.omega(t);
     }
 
-    /// Angular velocity of the wall a boundary face belongs to, in the
-    /// absolute frame.
+    /// Angular velocity, in the absolute frame, of the wall with boundary
+    /// id `id` on the rotor's side (`on_rotor`) or the stator's.
+    double
+    absolute_wall_omega(const types::boundary_id id, const bool on_rotor, const double t) const
+    {
+      switch (type(id))
+        {
+          case FlowBoundary::wall:
+            return on_rotor && (rotor_stator || rotating_frame) ? motion.omega(t) : 0.;
+          case FlowBoundary::moving_wall:
+            return moving_wall_omega(id, t);
+          default:
+            return 0.;
+        }
+    }
+
+    /// The same for the wall a boundary face belongs to.
     template <int dim>
     double
     absolute_wall_omega(const FvFace<dim> &face, const double t) const
     {
-      switch (type(face.boundary_id))
-        {
-          case FlowBoundary::wall:
-            return face.on_rotor && (rotor_stator || rotating_frame) ? motion.omega(t) : 0.;
-          case FlowBoundary::moving_wall:
-            return moving_wall_omega(face.boundary_id, t);
-          default:
-            return 0.;
-        }
+      return absolute_wall_omega(face.boundary_id, face.on_rotor, t);
     }
 
     /// Angular velocity of the wall a boundary face belongs to, relative

@@ -401,6 +401,9 @@ namespace gyre
     /// dω/dt at t.
     void
     update_body_forces(const double t_old, const double theta_old, const double t);
+    /// Gravity as the rotating frame sees it when it has turned by theta.
+    Tensor<1, dim>
+    frame_gravity(const double theta) const;
     /// The body acceleration of cell i: g, or in the rotating frame
     /// −∇Φ_i − (dω/dt) e_z × x_i (the centrifugal part through the
     /// pressure's gradient operator, so that p = −ρ Φ balances it exactly).
