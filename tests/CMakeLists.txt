@@ -29,6 +29,11 @@ add_test(NAME unit.agitation COMMAND unit_tests --gtest_filter=${FILTER_AGITATIO
 # Two-fluid: at rest, Haff through the whole step, settling.
 set(FILTER_TWO_FLUID "TwoFluid*")
 add_test(NAME unit.two_fluid COMMAND unit_tests --gtest_filter=${FILTER_TWO_FLUID})
+# The α_p equation's face values and time scheme: a blob carried by a
+# rigid rotation through the spinning rotor (its own entry: it takes about
+# a minute and runs beside the others).
+set(FILTER_VOLUME_FRACTION "VolumeFractionTransport*")
+add_test(NAME unit.volume_fraction COMMAND unit_tests --gtest_filter=${FILTER_VOLUME_FRACTION})
 # Transport through the spinning rotor: conservation, GCL, exactness, order.
 set(FILTER_TRANSPORT "PassiveScalar*:ScalarOperators*:FiniteVolumeSpace*:ReusedPreconditioner*:KrylovSolve*")
 add_test(NAME unit.transport COMMAND unit_tests --gtest_filter=${FILTER_TRANSPORT})
@@ -39,7 +44,7 @@ add_test(NAME unit.couette COMMAND unit_tests --gtest_filter=${FILTER_COUETTE})
 # whose suite matches none of their filters would silently never run.
 add_test(NAME unit.every_case_has_an_entry
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_every_case_runs.sh $<TARGET_FILE:unit_tests>
-  "${FILTER_GEOMETRY}:${FILTER_CLOSURES}:${FILTER_AGITATION}:${FILTER_TWO_FLUID}:${FILTER_TRANSPORT}:${FILTER_COUETTE}")
+  "${FILTER_GEOMETRY}:${FILTER_CLOSURES}:${FILTER_AGITATION}:${FILTER_TWO_FLUID}:${FILTER_VOLUME_FRACTION}:${FILTER_TRANSPORT}:${FILTER_COUETTE}")
 # The layers: every #include of a Gyre header follows the graph that
 # CMakeLists.txt links the libraries from (GYRE_USES_*). A static library
 # links even with a back-arrow, and the headers are templates, so only this
@@ -53,7 +58,7 @@ add_test(NAME mpi2.unit
   COMMAND ${MPIEXEC_EXECUTABLE} -np 2 $<TARGET_FILE:unit_tests>
   --gtest_filter=CompositeMesh*:ScalarOperators*:FiniteVolumeSpace*:PassiveScalar.mass*:PassiveScalar.uniform*:PassiveScalar.short*:Agitation*:KrylovSolve*)
 
-set_tests_properties(unit.geometry unit.transport unit.couette unit.agitation unit.two_fluid mpi2.unit PROPERTIES ENVIRONMENT "${MPI_ENV}")
+set_tests_properties(unit.geometry unit.transport unit.couette unit.agitation unit.two_fluid unit.volume_fraction mpi2.unit PROPERTIES ENVIRONMENT "${MPI_ENV}")
 
 # The gyre executable: the mass series of 2 ranks equals the serial one.
 add_test(NAME mpi2.rotating_scalar_matches_serial

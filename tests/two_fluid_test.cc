@@ -1030,3 +1030,146 @@ TEST(TwoFluid, initial_volume_fraction_expression_out_of_range_is_refused)
             std::string::npos)
     << in_2d;
 }
+
+namespace
+{
+  struct BlobResult
+  {
+    double error;      ///< L1 error of α_p, Σ V |e| / Σ V
+    double peak;       ///< largest α_p − 0.1 (the blob's 0.2 at the start)
+    double drift;      ///< mean radial particle velocity / (ω R)
+    double gas_error;  ///< mean |U_g − ω e_z × x| / (ω R)
+  };
+
+  /// The volume fraction of a blob carried by a rigid rotation: beads as
+  /// dense as the gas, both phases turning at ω = 1.21 rad/s from the
+  /// start (Initial rotation, the centrifugal pressure holding them), so
+  /// that U_p = ω e_z × x is the exact solution and α_p is carried
+  /// unchanged along the circles. The blob, α_p = 0.1 + 0.2 exp(−|x −
+  /// x0|²/σ²) with σ = 0.025 m and x0 at r = 0.085 m, straddles the
+  /// interface at 0.10 m. After a quarter turn every rotor cell lies on a
+  /// rotor cell of the start, and each cell's error is against the exact
+  /// average of the turned blob over it (Initial volume fraction as an
+  /// expression averages it). Level l has 2^l times the drum test mesh's
+  /// cells in each direction; Δt follows from CFL 0.5.
+  BlobResult
+  carried_blob(const unsigned int level, const std::string &method, const std::string &options)
+  {
+    const unsigned int n = 1u << level;
+    const double       omega = 1.21, R = 0.12, T = numbers::PI / 2 / omega;
+    auto               blob  = [](const double x0, const double y0) {
+      std::ostringstream e;
+      e << std::setprecision(17) << "0.1 + 0.2*exp(-((x - " << x0 << ")^2 + (y - " << y0
+        << ")^2)/0.025^2)";
+      return e.str();
+    };
+    std::ostringstream mesh;
+    mesh << "set Case = two-fluid\nsubsection Mesh\n  set Type = drum\n  set Outer radius = " << R
+         << "\n  set Interface radius = 0.10\n  set Core square cells = " << 12 * n
+         << "\n  set Core ring cells = " << 2 * n << "\n  set Rotor cells around = " << 64 * n
+         << "\n  set Rotor radial cells = " << 2 * n
+         << "\nend\nsubsection Rotor\n  set Angular velocity = " << omega
+         << "\nend\nsubsection Flow\n  set Rotation method = " << method
+         << "\n  set Boundary conditions = 0: "
+         << (method == "rotor-stator" ? "wall" : "moving-wall")
+         << "\nend\nsubsection Output\n  set Directory = output-two-fluid-test\nend\n"
+            "subsection Particles\n  set Density = 1.2\n  set Initial granular temperature = 1e-12\n";
+    std::map<std::pair<long, long>, double> exact;
+    auto key = [](const Point<2> &x) {
+      return std::make_pair(std::lround(x[0] * 1e8), std::lround(x[1] * 1e8));
+    };
+    run_case(mesh.str() + "  set Initial volume fraction = " + blob(0, 0.085) +
+               "\nend\nsubsection Time\n  set End time = 1e-12\nend\n",
+             "", [&](const TwoFluidProblem<2> &problem) {
+               const auto &space = problem.fv_space();
+               for (unsigned int i = 0; i < space.n_owned(); ++i)
+                 exact[key(space.centroid[i])] = problem.alpha().local_element(i);
+             });
+    std::ostringstream run;
+    run << mesh.str() << "  set Initial volume fraction = " << blob(0.085, 0)
+        << "\nend\nsubsection Two-fluid\n  set Initial rotation = " << omega << "\n"
+        << options << "end\nsubsection Time\n  set End time = " << std::setprecision(17) << T
+        << "\n  set CFL = 0.5\nend\n";
+    std::array<double, 5> sums{};
+    double                peak = 0;
+    run_case(run.str(), "", [&](const TwoFluidProblem<2> &problem) {
+      const auto &space = problem.fv_space();
+      for (unsigned int i = 0; i < space.n_owned(); ++i)
+        {
+          const Point<2> &x  = space.centroid[i];
+          const auto      it = exact.find(key(x));
+          EXPECT_TRUE(it != exact.end()) << "no cell of the start at " << x;
+          if (it == exact.end())
+            continue;
+          const double   V = space.volume[i], a = problem.alpha().local_element(i);
+          Tensor<1, 2>   up, ug, rigid;
+          rigid[0] = -omega * x[1];
+          rigid[1] = omega * x[0];
+          for (unsigned int d = 0; d < 2; ++d)
+            {
+              up[d] = problem.phase_velocity(1, d).local_element(i);
+              ug[d] = problem.phase_velocity(0, d).local_element(i);
+            }
+          sums[0] += V * std::abs(a - it->second);
+          sums[1] += V;
+          sums[2] += V * (up * x) / x.norm();
+          sums[3] += V * (ug - rigid).norm();
+          peak = std::max(peak, a - 0.1);
+        }
+    });
+    for (double &x : sums)
+      x = Utilities::MPI::sum(x, MPI_COMM_WORLD);
+    return {sums[0] / sums[1], Utilities::MPI::max(peak, MPI_COMM_WORLD),
+            sums[2] / sums[1] / (omega * R), sums[3] / sums[1] / (omega * R)};
+  }
+} // namespace
+
+// The α_p equation's SOLU face values and BDF2: the blob carried by a
+// rigid rotation a quarter turn, on the drum's test mesh and its two
+// refinements, by rotor/stator (the blob crosses the turning interface)
+// and the sliding wall. The default (limited SOLU, BDF2) keeps more of
+// the blob's peak and has a smaller error than first-order upwinding or
+// backward Euler on the two finer meshes; the test fails if either part
+// goes. It does not converge at second order, because the velocity is not
+// the rigid rotation: the particles drift outwards at a mean 1–2e-3 ωR
+// that grows as the mesh is refined, and the gas is off by a mean 1.7e-2
+// to 0.9e-2 ωR (most at the corners of the O-grid's square block). That,
+// not the α_p scheme, dominates the error on the finer meshes
+// (doc/verification/v4-two-fluid.md).
+TEST(VolumeFractionTransport, blob_carried_by_a_rigid_rotation_keeps_its_peak_with_solu_and_bdf2)
+{
+  const std::vector<std::pair<std::string, std::string>> schemes = {
+    {"solu-limited, bdf2 (default)", ""},
+    {"first-order, bdf2", "  set Volume fraction reconstruction = first-order\n"},
+    {"solu-limited, backward Euler", "  set Volume fraction time scheme = backward-euler\n"},
+    {"first-order, backward Euler", "  set Volume fraction reconstruction = first-order\n"
+                                    "  set Volume fraction time scheme = backward-euler\n"}};
+  for (const std::string method : {"rotor-stator", "sliding-wall"})
+    {
+      std::vector<std::vector<BlobResult>> results;
+      for (const auto &[name, options] : schemes)
+        {
+          results.emplace_back();
+          for (unsigned int level = 0; level < 3; ++level)
+            results.back().push_back(carried_blob(level, method, options));
+          if (root())
+            {
+              std::cout << method << ", " << name << ": L1 error, peak (0.2 at the start), "
+                        << "particles' radial drift / (omega R), gas |U - rigid| / (omega R):";
+              for (const BlobResult &b : results.back())
+                std::cout << "\n  " << b.error << "  " << b.peak << "  " << b.drift << "  "
+                          << b.gas_error;
+              std::cout << std::endl;
+            }
+        }
+      const auto &best = results[0];
+      for (const unsigned int other : {1u, 2u, 3u})
+        for (const unsigned int level : {1u, 2u})
+          {
+            EXPECT_LT(best[level].error, 0.9 * results[other][level].error)
+                << method << ", level " << level << ": against " << schemes[other].first;
+            EXPECT_GT(best[level].peak, results[other][level].peak + 0.01)
+                << method << ", level " << level << ": against " << schemes[other].first;
+          }
+    }
+}

@@ -59,7 +59,7 @@ namespace gyre
                       "Time discretisation of both phases' momentum along each cell's "
                       "path: bdf2 (second order, backward Euler on the first step; the "
                       "explicit terms extrapolated to the new time), or backward-euler. "
-                      "The volume fraction is always advanced by backward Euler.");
+                      "The volume fraction has its own: Volume fraction time scheme.");
     prm.declare_entry("Momentum ILU fill", "1", Patterns::Integer(0, 5),
                       "Fill level of the ILU that preconditions each phase's momentum "
                       "(GMRES). Drum, first 30 s, sliding wall: 0 takes 18.4 GMRES "
@@ -93,6 +93,26 @@ namespace gyre
                       "closed drum, and on the V4 box refined to 20 x 80 cells the surface "
                       "cells at the walls spike to 0.1-0.17 m/s; it is not the default "
                       "(doc/verification/v4-two-fluid.md).");
+    prm.declare_entry("Volume fraction reconstruction", "solu-limited",
+                      Patterns::Selection("first-order|solu|solu-limited"),
+                      "The face value of α_p that carries the particles' volume flux in "
+                      "the α_p equation: the upwind cell's α^n+1 plus, explicit, the "
+                      "SOLU extrapolation of α^n from that cell to the face, ∇α_p·(x_f − "
+                      "x_c) with the least-squares gradient (solu), limited by "
+                      "Barth–Jespersen to the neighbours' range (solu-limited), the part that would take more out "
+                      "of a cell than it holds scaled down so that α_p stays non-negative; "
+                      "faces next to a cell below α_p = 1e-3 stay upwind. first-order: "
+                      "the upwind cell's value alone, first order in space. A face whose "
+                      "flux is nil carries no mass either way.");
+    prm.declare_entry("Volume fraction time scheme", "bdf2",
+                      Patterns::Selection("backward-euler|bdf2"),
+                      "Time discretisation of the α_p equation along each cell's path: "
+                      "bdf2 (second order; a step where BDF2's negative weight of "
+                      "α^n−1 would leave a cell's right-hand side negative, a cell "
+                      "emptying by more than a factor 4 in one step, is taken with "
+                      "backward Euler everywhere, and counted in the run's summary), or "
+                      "backward-euler (first order: its numerical diffusion U² Δt/2 is "
+                      "as large as first-order upwinding's at CFL 1).");
     prm.declare_entry("Diverging speed factor", "50", Patterns::Double(0),
                       "A two-fluid run stops as diverging, saying which field, where "
                       "and when, as soon as a speed of either phase or √q2p exceeds this "
@@ -136,6 +156,8 @@ namespace gyre
                            "Particle pressure force = whole: with the α_p part alone the "
                            "faces carry a force that is not the cells' (the V4 box's α_p solve "
                            "failed at 0.2 s)"));
+    alpha_reconstruction    = prm.get("Volume fraction reconstruction");
+    alpha_bdf2              = prm.get("Volume fraction time scheme") == "bdf2";
     diverging_speed_factor  = prm.get_double("Diverging speed factor");
     prm.leave_subsection();
     for (const auto &[id, type] : gas.boundaries)

@@ -5,6 +5,7 @@
 #include <deal.II/lac/trilinos_precondition.h>
 #include <deal.II/lac/trilinos_solver.h>
 
+#include <gyre/fv/bdf.h>
 #include <gyre/fv/linear_solve.h>
 #include <gyre/solver/two_fluid.h>
 #include <gyre/solver/two_fluid_internal.h>
@@ -24,8 +25,27 @@ namespace gyre
     /// cell[1].
     template <int dim, typename Value>
     std::vector<double>
-    net_over_faces(const FiniteVolumeSpace<dim> &space, const Value &value)
+    net_over_faces(const FiniteVolumeSpace<dim> &space, const Value &value,
+                   const bool outgoing_only = false)
     {
+      if (outgoing_only)
+        {
+          // Only what leaves each cell: a face's positive value counts
+          // against cell[0], its negative one against cell[1].
+          std::vector<double> out(space.n_owned(), 0.);
+          for (unsigned int kind = 0; kind < 2; ++kind)
+            {
+              const auto &faces = kind == 0 ? space.interior_faces : space.mortar_faces;
+              for (unsigned int f = 0; f < faces.size(); ++f)
+                {
+                  const double       v = value(kind, f, faces[f].cell[0], faces[f].cell[1]);
+                  const unsigned int i = faces[f].cell[v > 0 ? 0 : 1];
+                  if (i < space.n_owned())
+                    out[i] += std::abs(v);
+                }
+            }
+          return out;
+        }
       FaceFluxes per_face;
       per_face.boundary.assign(space.boundary_faces.size(), 0.);
       for (unsigned int kind = 0; kind < 2; ++kind)
@@ -55,12 +75,13 @@ namespace gyre
     // which is then convected as if it were a flux: the V4 box diverged in
     // its second step.)
     const bool whole = parameters.whole_particle_pressure;
+    const bool high  = !system.high_l[0].empty();
     for (unsigned int kind = 0; kind < 2; ++kind)
       {
         const auto &faces = kind == 0 ? space.interior_faces : space.mortar_faces;
-        for (auto *v : {&system.F[kind], &system.D[kind], &system.upwind[kind]})
+        for (auto *v : {&system.F[kind], &system.D[kind], &system.upwind[kind],
+                        &system.delta[kind]})
           v->resize(faces.size());
-        system.coupling[kind].resize(faces.size());
         for (unsigned int f = 0; f < faces.size(); ++f)
           {
             const unsigned int l = faces[f].cell[0], r = faces[f].cell[1];
@@ -79,15 +100,60 @@ namespace gyre
             // then means zero φ_p, and a bed at rest has face velocities at
             // rest. (With the face mean α there, zero mass flux meant a
             // velocity that moves nothing, 6e-4 m/s in the top row of the V4
-            // bed.) The matrix is an M-matrix (columns diagonally dominant
-            // by V/Δt): α_p stays non-negative.
-            const double af          = F > 0   ? alpha_p.local_element(l)
-                                       : F < 0 ? alpha_p.local_element(r)
-                                               : 0.5 * (alpha_p.local_element(l) + alpha_p.local_element(r));
-            const double c           = af * d;
-            system.F[kind][f]        = F;
-            system.D[kind][f]        = d;
-            system.upwind[kind][f]   = af;
+            // bed.) With SOLU, α_F + δ, δ the explicit extrapolation of α^n
+            // from F's upwind cell to the face, in both parts: zero mass
+            // flux still means zero φ_p.
+            system.F[kind][f]      = F;
+            system.D[kind][f]      = d;
+            system.upwind[kind][f] = F > 0   ? alpha_p.local_element(l)
+                                     : F < 0 ? alpha_p.local_element(r)
+                                             : 0.5 * (alpha_p.local_element(l) + alpha_p.local_element(r));
+            system.delta[kind][f] = !high ? 0. :
+                                    F > 0 ? system.high_l[kind][f] :
+                                    F < 0 ? system.high_r[kind][f] : 0.;
+          }
+      }
+    if (high)
+      {
+        // The explicit part F δ may not take out of a cell more than the
+        // time term leaves it (system.allowance, V/Δt times α^n or BDF2's
+        // combination): then the right-hand side stays non-negative and,
+        // the matrix being an M-matrix, so does α^{n+1}. Each face's δ is
+        // scaled by the factor of the cell it takes from (the
+        // flux-corrected transport's positivity limit), which keeps the
+        // faces antisymmetric and Σ V α conserved. (Unlimited, an emptying
+        // cell of the drum's core went to α_p = −4e-6 at 50 s.)
+        const std::vector<double> taken = net_over_faces(
+            space, [&](const unsigned int kind, const unsigned int f, const unsigned int,
+                       const unsigned int) { return system.F[kind][f] * system.delta[kind][f]; },
+            true);
+        DistributedVector factor(space.get_partitioner());
+        for (unsigned int i = 0; i < space.n_owned(); ++i)
+          factor.local_element(i) =
+              taken[i] > system.allowance[i] ? system.allowance[i] / taken[i] : 1.;
+        factor.update_ghost_values();
+        for (unsigned int kind = 0; kind < 2; ++kind)
+          {
+            const auto &faces = kind == 0 ? space.interior_faces : space.mortar_faces;
+            for (unsigned int f = 0; f < faces.size(); ++f)
+              {
+                const double c = system.F[kind][f] * system.delta[kind][f];
+                if (c != 0)
+                  system.delta[kind][f] *= factor.local_element(faces[f].cell[c > 0 ? 0 : 1]);
+              }
+          }
+      }
+    for (unsigned int kind = 0; kind < 2; ++kind)
+      {
+        const auto &faces = kind == 0 ? space.interior_faces : space.mortar_faces;
+        system.coupling[kind].resize(faces.size());
+        for (unsigned int f = 0; f < faces.size(); ++f)
+          {
+            // The M-matrix: columns diagonally dominant by V/Δt, and the
+            // implicit part a symmetric diffusion with α_F + δ ≥ 0.
+            const double F = system.F[kind][f];
+            system.upwind[kind][f] += system.delta[kind][f];
+            const double c           = system.upwind[kind][f] * system.D[kind][f];
             system.coupling[kind][f] = {std::max(F, 0.) + c, std::min(F, 0.) - c,
                                         -std::max(F, 0.) - c, -std::min(F, 0.) + c};
           }
@@ -112,7 +178,7 @@ namespace gyre
         });
     double worst = 0;
     for (unsigned int i = 0; i < n_owned; ++i)
-      worst = std::max(worst, std::abs(error[i]) * dt / space.volume[i]);
+      worst = std::max(worst, std::abs(error[i]) * dt / (system.time_weight * space.volume[i]));
     return Utilities::MPI::max(worst, comm);
   }
 
@@ -132,11 +198,12 @@ namespace gyre
                    const unsigned int r) {
           const double al = a_new.local_element(l), ar = a_new.local_element(r);
           const double F  = system.F[kind][f];
-          return std::max(F, 0.) * al + std::min(F, 0.) * ar -
+          return std::max(F, 0.) * al + std::min(F, 0.) * ar + F * system.delta[kind][f] -
                  system.upwind[kind][f] * system.D[kind][f] * (ar - al);
         });
     for (unsigned int i = 0; i < space.n_owned(); ++i)
-      a_new.local_element(i) = alpha_p.local_element(i) - dt / space.volume[i] * net[i];
+      a_new.local_element(i) =
+          system.base[i] - dt / (system.time_weight * space.volume[i]) * net[i];
     a_new.update_ghost_values();
   }
 
@@ -163,25 +230,44 @@ namespace gyre
     const bool         whole   = parameters.whole_particle_pressure;
     FaceFluxes         rel;
     relative_fluxes(solid, t, rel);
+    // The time term a0 V/Δt (α^{n+1} − b), b = α^n with backward Euler,
+    // −(a1 α^n + a2 α^{n−1})/a0 with BDF2. BDF2's negative weight of
+    // α^{n−1} makes b negative where a cell empties by more than a factor
+    // (1 + r)²/r² in a step (4 at a constant step); then this step is
+    // taken with backward Euler, everywhere, so that Σ V α stays conserved.
+    BdfCoefficients bdf = bdf2_coefficients(0.);
+    std::vector<double> base(n_owned);
+    for (const bool second_order : {parameters.alpha_bdf2 && previous_dt > 0, false})
+      {
+        bdf            = bdf2_coefficients(second_order ? dt / previous_dt : 0.);
+        bool positive  = true;
+        for (unsigned int i = 0; i < n_owned; ++i)
+          {
+            base[i] = -(bdf.a1 * alpha_p.local_element(i) + bdf.a2 * alpha_p_old.local_element(i)) /
+                      bdf.a0;
+            positive = positive && base[i] >= 0;
+          }
+        if (!second_order || Utilities::MPI::min(positive ? 1 : 0, comm) == 1)
+          break;
+        ++alpha_first_order_steps;
+      }
     DistributedVector   rhs(space.get_partitioner());
     std::vector<double> diagonal(n_owned);
     for (unsigned int i = 0; i < n_owned; ++i)
       {
-        rhs.local_element(i) = space.volume[i] / dt * alpha_p.local_element(i);
-        diagonal[i]          = space.volume[i] / dt;
+        diagonal[i]          = bdf.a0 * space.volume[i] / dt;
+        rhs.local_element(i) = diagonal[i] * base[i];
       }
     // Per face: π_p,f a_f, and G_f = φ_p,rel + π_p,f a_f ΔΠ^n; per cell, Π
     // of the iterate (of α^n first).
-    AlphaSystem system{{},
-                       {},
-                       {},
-                       {},
-                       {},
-                       {},
-                       particle_pressure,
-                       particle_stiffness,
-                       kinetic_stiffness,
-                       friction_pressure};
+    AlphaSystem system;
+    system.pi        = particle_pressure;
+    system.stiffness = particle_stiffness;
+    system.kinetic   = kinetic_stiffness;
+    system.pc        = friction_pressure;
+    system.base      = base;
+    system.allowance = std::vector<double>(rhs.begin(), rhs.begin() + n_owned);
+    system.time_weight = bdf.a0;
     for (unsigned int kind = 0; kind < 2; ++kind)
       {
         const auto &faces = kind == 0 ? space.interior_faces : space.mortar_faces;
@@ -198,6 +284,35 @@ namespace gyre
                 (whole ? system.pa[kind][f] * (particle_pressure[r] - particle_pressure[l]) : 0.);
           }
       }
+    // The SOLU part of the faces' α_p (explicit, from α^n): what each
+    // side's extrapolation to the face adds to its cell value.
+    const Reconstruction alpha_reconstruction =
+        reconstruction_from_name(parameters.alpha_reconstruction);
+    // Faces next to a nearly empty cell stay upwind: with SOLU there and
+    // BDF2, the settling drum's emptied freeboard (α_p down to 1e-35) ran
+    // away to 38 m/s and q2p 1.6e3 m²/s² (upwind below 1e-6: 21 m/s; below
+    // 1e-3: at rest, as with first-order upwinding).
+    constexpr double upwind_below = 1e-3;
+    if (alpha_reconstruction != Reconstruction::first_order)
+      {
+        operators.compute_gradients(alpha_p,
+                                    alpha_reconstruction == Reconstruction::solu_limited);
+        const std::vector<Tensor<1, dim>> &grad = operators.gradients();
+        for (unsigned int kind = 0; kind < 2; ++kind)
+          {
+            const auto &faces = kind == 0 ? space.interior_faces : space.mortar_faces;
+            system.high_l[kind].resize(faces.size());
+            system.high_r[kind].resize(faces.size());
+            for (unsigned int f = 0; f < faces.size(); ++f)
+              {
+                const unsigned int l = faces[f].cell[0], r = faces[f].cell[1];
+                const bool dilute =
+                    std::min(alpha_p.local_element(l), alpha_p.local_element(r)) < upwind_below;
+                system.high_l[kind][f] = dilute ? 0. : grad[l] * (faces[f].centroid - space.centroid[l]);
+                system.high_r[kind][f] = dilute ? 0. : grad[r] * (faces[f].centroid - space.centroid[r]);
+              }
+          }
+      }
     const unsigned int max_iterations = whole ? 30 : 1;
     constexpr double   tolerance      = 1e-7; // of α_p
     // (A copy of a distributed vector has its ghost values zeroed: the
@@ -209,6 +324,17 @@ namespace gyre
       {
         linearise_alpha(iterate, system);
         operators.assemble_matrix(diagonal, system.coupling[0], system.coupling[1], matrix);
+        // The explicit SOLU part of the faces' mass fluxes, F δ, to the
+        // right-hand side.
+        DistributedVector rhs_m(rhs);
+        if (alpha_reconstruction != Reconstruction::first_order)
+          {
+            const std::vector<double> net = net_over_faces(
+                space, [&](const unsigned int kind, const unsigned int f, const unsigned int,
+                           const unsigned int) { return system.F[kind][f] * system.delta[kind][f]; });
+            for (unsigned int i = 0; i < n_owned; ++i)
+              rhs_m.local_element(i) -= net[i];
+          }
         // One ILU serves the step's iterations, and the steps after, as the
         // other systems' do: the matrix changes with α_p's stiffness, by
         // orders of magnitude where a cell packs, but a solve that takes
@@ -230,7 +356,7 @@ namespace gyre
                             2);
         scale = std::sqrt(Utilities::MPI::sum(scale, comm));
         alpha_ilu.record(krylov_solve<TrilinosWrappers::SolverGMRES>(
-            "volume fraction", t, matrix, rhs, a_new, ilu, parameters.gas.solver_tolerance,
+            "volume fraction", t, matrix, rhs_m, a_new, ilu, parameters.gas.solver_tolerance,
             parameters.gas.solver_max_iterations, scale, [&]() { alpha_ilu.rebuild(matrix); }));
         // A Newton step from below on the convex p_c overshoots its root:
         // no cell goes more than halfway to α_max in one iteration (one

@@ -225,6 +225,7 @@ namespace gyre
     archive.io("output_count", output_count);
     archive.io("pressure_iterations", pressure_iterations);
     archive.io("alpha_iterations", alpha_iterations);
+    archive.io("alpha_first_order_steps", alpha_first_order_steps);
     archive.io("momentum_iterations_0", momentum_iterations[0]);
     archive.io("momentum_iterations_1", momentum_iterations[1]);
   }

@@ -501,7 +501,10 @@ namespace gyre
           << (agitation_iterations ? double(loop.agitation_linear) / agitation_iterations : 0.)
           << std::setprecision(6) << " BiCGStab iterations per Newton iteration\n";
     pcout << "alpha_p: " << std::setprecision(3) << (step ? double(alpha_iterations) / step : 0.)
-          << std::setprecision(6) << " Newton iterations per step\n";
+          << std::setprecision(6) << " Newton iterations per step";
+    if (parameters.alpha_bdf2)
+      pcout << ", " << alpha_first_order_steps << " step(s) by backward Euler instead of BDF2";
+    pcout << "\n";
     pcout << "momentum: " << std::setprecision(3)
           << (step ? double(momentum_iterations[gas]) / (dim * step) : 0.) << " (gas), "
           << (step ? double(momentum_iterations[solid]) / (dim * step) : 0.) << std::setprecision(6)

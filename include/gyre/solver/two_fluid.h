@@ -28,8 +28,12 @@
  *     particle-pressure force (∂Π/∂α_p Δα_p) made implicit, the q2p part
  *     explicit: as α_p → α_max its stiffness grows
  *     without bound, and so does the implicit diffusion that holds the bed
- *     below α_max. Both parts are carried by the α_p of the rest's upwind
- *     cell, so that a steady mass flux is α_upwind φ_p. The particle mass
+ *     below α_max. Both parts are carried by one face value of α_p: the
+ *     rest's upwind cell's α^{n+1} plus, explicit, its limited SOLU
+ *     extrapolation of α^n to the face (positivity-limited; upwind next to
+ *     cells below 1e-3), so that a steady mass flux is α_f φ_p; BDF2 in
+ *     time (backward Euler in a step where BDF2 would lose positivity).
+ *     The particle mass
  *     fluxes are antisymmetric per face: particle mass is conserved to
  *     solver tolerance, and α_g = 1 − α_p conserves the gas in a closed
  *     domain.
@@ -94,6 +98,12 @@ namespace gyre
     /// the particles' forces in their momentum prediction (needs the whole
     /// particle-pressure force); force-free: none do.
     bool packed_prediction_forces = false;
+    /// Two-fluid/Volume fraction reconstruction: the face value of α_p that
+    /// carries the particles' volume flux ("first-order", "solu",
+    /// "solu-limited").
+    std::string alpha_reconstruction = "solu-limited";
+    /// Two-fluid/Volume fraction time scheme = bdf2 (else backward Euler).
+    bool alpha_bdf2 = true;
     /// Initial pressure = hydrostatic: p(t = 0) = ρ_g (g·x + ω₀² |x_⊥|²/2).
     bool hydrostatic_start = true;
     /// Initial rotation: ω₀ of the rigid rotation both phases start in, in
@@ -484,6 +494,14 @@ namespace gyre
       std::array<std::vector<double>, 2>                                      pa, G, F, D, upwind;
       std::array<std::vector<typename ScalarOperators<dim>::FaceCoupling>, 2> coupling;
       std::vector<double> pi, stiffness, kinetic, pc;
+      /// Per face, the SOLU face value of α^n minus the upwind cell's, from
+      /// the left (l) and from the right (r) cell, and the one that F's
+      /// upwind side picks (delta): the explicit part of the face's α.
+      std::array<std::vector<double>, 2> high_l, high_r, delta;
+      /// Per owned cell: b of the time term a0 V/Δt (α^{n+1} − b), and
+      /// what the explicit part of the faces may take out of it, a0 V/Δt b.
+      std::vector<double> base, allowance;
+      double              time_weight = 1; ///< a0
       double
       linear_flux(const unsigned int kind, const unsigned int f, const unsigned int l,
                   const unsigned int r, const DistributedVector &a) const
@@ -655,6 +673,8 @@ namespace gyre
     ReusedPreconditioner<TrilinosWrappers::PreconditionILU>                alpha_ilu;
     unsigned long  pressure_iterations = 0; ///< CG, whole run
     unsigned long  alpha_iterations    = 0; ///< Newton iterations of α_p, whole run
+    /// Steps of the α_p equation that BDF2 gave to backward Euler, whole run.
+    unsigned long alpha_first_order_steps = 0;
     Reconstruction reconstruction;
     unsigned int   output_count = 0;
     PvdWriter      pvd;
