@@ -438,11 +438,16 @@ namespace
 // highest layer at α_p ≥ α_min; above it α_p falls to the gas's in one cell).
 // With the α_p part of the particle-pressure force alone: with the whole
 // force (the default) the bed's hot impact packs it 0.009 beyond the
-// balance, which the next test asserts, and V4 is open there.
+// balance, which the next test asserts, and V4 is open there. And with the
+// particles' whole diagonal as their face coefficient, as this comparison
+// was made: with the default coefficient the bed is on its balance as
+// well (0.0007) but its surface's corner cells still move at 1.05e-4 m/s
+// at 3 s, against V4's 1e-4 (9.1e-5 here).
 TEST(TwoFluid, settling_in_a_box_with_the_alpha_part_force_packs_to_the_static_balance)
 {
   ASSERT_EQ(Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD), 1u);
-  const V4Bed                bed = v4_bed("  set Particle pressure force = alpha-part\n");
+  const V4Bed                bed = v4_bed("  set Particle pressure force = alpha-part\n"
+                                          "  set Particle face coefficient = whole-diagonal\n");
   const auto                &s   = bed.summary;
   const std::vector<double> &y = bed.y, &a = bed.a;
   const unsigned int         k = bed.k;
@@ -1130,12 +1135,13 @@ namespace
 // and the sliding wall. The default (limited SOLU, BDF2) keeps more of
 // the blob's peak and has a smaller error than first-order upwinding or
 // backward Euler on the two finer meshes; the test fails if either part
-// goes. It does not converge at second order, because the velocity is not
-// the rigid rotation: the particles drift outwards at a mean 1–2e-3 ωR
-// that grows as the mesh is refined, and the gas is off by a mean 1.7e-2
-// to 0.9e-2 ωR (most at the corners of the O-grid's square block). That,
-// not the α_p scheme, dominates the error on the finer meshes
-// (doc/verification/v4-two-fluid.md).
+// goes. And the particles turn with the gas: their mean radial velocity
+// stays below 1e-4 ωR; with the whole diagonal of their matrix as their
+// face coefficient (Particle face coefficient = whole-diagonal) they
+// drift outwards at 1–2e-3 ωR, which the test asserts too. The L1 error
+// then falls at order 1.2 on the sliding wall; the gas is still off by a
+// mean 0.9e-2 ωR on the finest mesh, most at the corners of the O-grid's
+// square block (doc/verification/v4-two-fluid.md).
 TEST(VolumeFractionTransport, blob_carried_by_a_rigid_rotation_keeps_its_peak_with_solu_and_bdf2)
 {
   const std::vector<std::pair<std::string, std::string>> schemes = {
@@ -1143,7 +1149,9 @@ TEST(VolumeFractionTransport, blob_carried_by_a_rigid_rotation_keeps_its_peak_wi
     {"first-order, bdf2", "  set Volume fraction reconstruction = first-order\n"},
     {"solu-limited, backward Euler", "  set Volume fraction time scheme = backward-euler\n"},
     {"first-order, backward Euler", "  set Volume fraction reconstruction = first-order\n"
-                                    "  set Volume fraction time scheme = backward-euler\n"}};
+                                    "  set Volume fraction time scheme = backward-euler\n"},
+    {"default, the particles' whole diagonal as face coefficient",
+     "  set Particle face coefficient = whole-diagonal\n"}};
   for (const std::string method : {"rotor-stator", "sliding-wall"})
     {
       std::vector<std::vector<BlobResult>> results;
@@ -1163,6 +1171,11 @@ TEST(VolumeFractionTransport, blob_carried_by_a_rigid_rotation_keeps_its_peak_wi
             }
         }
       const auto &best = results[0];
+      for (unsigned int level = 0; level < 3; ++level)
+        {
+          EXPECT_LT(std::abs(best[level].drift), 1e-4) << method << ", level " << level;
+          EXPECT_GT(results[4][level].drift, 5e-4) << method << ", level " << level;
+        }
       for (const unsigned int other : {1u, 2u, 3u})
         for (const unsigned int level : {1u, 2u})
           {

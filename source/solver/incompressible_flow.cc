@@ -1,5 +1,7 @@
 #include <gyre/solver/incompressible_flow.h>
 
+#include <string>
+#include <utility>
 #include <algorithm>
 #include <vector>
 
@@ -34,19 +36,26 @@ namespace gyre
     const std::vector<double> g =
       Utilities::string_to_double(Utilities::split_string_list(prm.get("Gravity")));
     const bool no_gravity = std::all_of(g.begin(), g.end(), [](double x) { return x == 0; });
-    const std::string force = prm.get("Particle pressure force");
-    const std::string packed = prm.get("Packed bed prediction");
+    // The particles' options, each at its default or refused.
+    const std::pair<const char *, const char *> particle_options[] = {
+      {"Particle pressure force", "whole"},
+      {"Packed bed prediction", "force-free"},
+      {"Volume fraction reconstruction", "solu-limited"},
+      {"Volume fraction time scheme", "bdf2"},
+      {"Particle face coefficient", "without-convection"}};
+    std::string not_applying;
+    for (const auto &[name, default_value] : particle_options)
+      if (not_applying.empty() && prm.get(name) != default_value)
+        not_applying = name;
     prm.leave_subsection();
     AssertThrow(no_gravity,
                 ExcMessage("Two-fluid/Gravity does not apply to Case = incompressible-flow: one "
                            "phase of constant density, on which gravity only adds a hydrostatic "
                            "pressure; set it to 0, 0, 0 or use Case = two-fluid"));
-    AssertThrow(force == "whole",
-                ExcMessage("Two-fluid/Particle pressure force does not apply to Case = "
-                           "incompressible-flow, which has no particles"));
-    AssertThrow(packed == "force-free",
-                ExcMessage("Two-fluid/Packed bed prediction does not apply to Case = "
-                           "incompressible-flow, which has no particles"));
+    AssertThrow(not_applying.empty(),
+                ExcMessage("Two-fluid/" + not_applying +
+                           " does not apply to Case = incompressible-flow, which has no "
+                           "particles"));
   }
 
   template <int dim>

@@ -113,6 +113,16 @@ namespace gyre
                       "backward Euler everywhere, and counted in the run's summary), or "
                       "backward-euler (first order: its numerical diffusion U² Δt/2 is "
                       "as large as first-order upwinding's at CFL 1).");
+    prm.declare_entry("Particle face coefficient", "without-convection",
+                      Patterns::Selection("without-convection|whole-diagonal"),
+                      "The particles' a_p, whose inverse carries the forces of the faces "
+                      "(gas pressure, gravity, particle pressure) into their fluxes. "
+                      "without-convection: the diagonal of their momentum matrix per "
+                      "volume (time, drag, viscosity) without the convection's part, "
+                      "which a smooth force does not meet. whole-diagonal (before): with "
+                      "it; in a rigid rotation of beads as dense as the gas the particles "
+                      "then drift outwards at 1-2e-3 of the wall speed, held only by the "
+                      "drag, more on finer meshes (doc/verification/v4-two-fluid.md).");
     prm.declare_entry("Diverging speed factor", "50", Patterns::Double(0),
                       "A two-fluid run stops as diverging, saying which field, where "
                       "and when, as soon as a speed of either phase or √q2p exceeds this "
@@ -158,6 +168,8 @@ namespace gyre
                            "failed at 0.2 s)"));
     alpha_reconstruction    = prm.get("Volume fraction reconstruction");
     alpha_bdf2              = prm.get("Volume fraction time scheme") == "bdf2";
+    particle_coefficient_whole_diagonal =
+        prm.get("Particle face coefficient") == "whole-diagonal";
     diverging_speed_factor  = prm.get_double("Diverging speed factor");
     prm.leave_subsection();
     for (const auto &[id, type] : gas.boundaries)

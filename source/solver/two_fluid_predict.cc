@@ -162,6 +162,38 @@ namespace gyre
             minus[face.cell[0]] -= 0.5 * mu[face.cell[0]] *
                                    two_point(face, space.centroid[face.cell[0]], face.centroid) /
                                    space.volume[face.cell[0]];
+        // Nor does a_p count the convection's part of the diagonal (its
+        // inflow couplings): the convective operator, in the form
+        // Σ_f M_f (u_f − u_c), has zero row sums, so a smooth force — the
+        // inertia of a rotation, turned into a push by the prediction —
+        // meets a_time + K + viscosity there, not the whole diagonal. With
+        // it, the gas pressure at the faces fell short of the particles'
+        // centripetal need: in a rigid rotation of beads as dense as the
+        // gas the particles drifted outwards at 1–2e-3 ωR, held only by
+        // the drag, and more so on finer meshes (6e-6 ωR without it). The
+        // viscous part stays: without it a packed bed at rest is unstable.
+        // (Except in nearly empty cells, α_p < 1e-3, whose a_p is then
+        // mostly convection: without it the settling drum's emptied
+        // freeboard heated to q2p 0.11 m²/s², against 0.014 with it.)
+        constexpr double nearly_empty = 1e-3;
+        if (!parameters.particle_coefficient_whole_diagonal)
+          {
+            const FaceFluxes &rel = system.rel;
+            for (unsigned int kind = 0; kind < 2; ++kind)
+              {
+                const auto &faces = kind == 0 ? space.interior_faces : space.mortar_faces;
+                const auto &phi   = kind == 0 ? rel.interior : rel.mortar;
+                for (unsigned int f = 0; f < faces.size(); ++f)
+                  {
+                    const unsigned int l = faces[f].cell[0], r = faces[f].cell[1];
+                    const double M = density[k] * phi[f] * (phi[f] >= 0 ? alpha[l] : alpha[r]);
+                    if (l < n_owned && alpha[l] >= nearly_empty)
+                      minus[l] += std::max(-M, 0.) / space.volume[l];
+                    if (r < n_owned && alpha[r] >= nearly_empty)
+                      minus[r] += std::max(M, 0.) / space.volume[r];
+                  }
+              }
+          }
         ghosted_per_volume(minus, diagonal_per_volume[k]);
         weigh_packed_prediction(system, dt);
       }

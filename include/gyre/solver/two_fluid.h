@@ -104,6 +104,10 @@ namespace gyre
     std::string alpha_reconstruction = "solu-limited";
     /// Two-fluid/Volume fraction time scheme = bdf2 (else backward Euler).
     bool alpha_bdf2 = true;
+    /// Two-fluid/Particle face coefficient = whole-diagonal: the particles'
+    /// a_p is their momentum matrix's whole diagonal per volume (else
+    /// without its convective part).
+    bool particle_coefficient_whole_diagonal = false;
     /// Initial pressure = hydrostatic: p(t = 0) = ρ_g (g·x + ω₀² |x_⊥|²/2).
     bool hydrostatic_start = true;
     /// Initial rotation: ω₀ of the rigid rotation both phases start in, in
