@@ -1056,7 +1056,8 @@ namespace
   /// rotor cell of the start, and each cell's error is against the exact
   /// average of the turned blob over it (Initial volume fraction as an
   /// expression averages it). Level l has 2^l times the drum test mesh's
-  /// cells in each direction; Δt follows from CFL 0.5.
+  /// cells in each direction; Δt follows from CFL 0.5. (Its own output
+  /// folder: ctest runs this suite beside the TwoFluid one.)
   BlobResult
   carried_blob(const unsigned int level, const std::string &method, const std::string &options)
   {
@@ -1077,7 +1078,7 @@ namespace
          << "\nend\nsubsection Flow\n  set Rotation method = " << method
          << "\n  set Boundary conditions = 0: "
          << (method == "rotor-stator" ? "wall" : "moving-wall")
-         << "\nend\nsubsection Output\n  set Directory = output-two-fluid-test\nend\n"
+         << "\nend\nsubsection Output\n  set Directory = output-volume-fraction-test\nend\n"
             "subsection Particles\n  set Density = 1.2\n  set Initial granular temperature = 1e-12\n";
     std::map<std::pair<long, long>, double> exact;
     auto key = [](const Point<2> &x) {
