@@ -25,27 +25,8 @@ namespace gyre
     /// cell[1].
     template <int dim, typename Value>
     std::vector<double>
-    net_over_faces(const FiniteVolumeSpace<dim> &space, const Value &value,
-                   const bool outgoing_only = false)
+    net_over_faces(const FiniteVolumeSpace<dim> &space, const Value &value)
     {
-      if (outgoing_only)
-        {
-          // Only what leaves each cell: a face's positive value counts
-          // against cell[0], its negative one against cell[1].
-          std::vector<double> out(space.n_owned(), 0.);
-          for (unsigned int kind = 0; kind < 2; ++kind)
-            {
-              const auto &faces = kind == 0 ? space.interior_faces : space.mortar_faces;
-              for (unsigned int f = 0; f < faces.size(); ++f)
-                {
-                  const double       v = value(kind, f, faces[f].cell[0], faces[f].cell[1]);
-                  const unsigned int i = faces[f].cell[v > 0 ? 0 : 1];
-                  if (i < space.n_owned())
-                    out[i] += std::abs(v);
-                }
-            }
-          return out;
-        }
       FaceFluxes per_face;
       per_face.boundary.assign(space.boundary_faces.size(), 0.);
       for (unsigned int kind = 0; kind < 2; ++kind)
@@ -59,6 +40,27 @@ namespace gyre
       std::vector<double> net;
       cell_flux_sums(space, per_face, &net);
       return net;
+    }
+
+    /// Per owned cell, what its faces' `value(kind, f)` take out of it: a
+    /// positive value counts against cell[0], a negative one against cell[1].
+    template <int dim, typename Value>
+    std::vector<double>
+    outgoing_over_faces(const FiniteVolumeSpace<dim> &space, const Value &value)
+    {
+      std::vector<double> out(space.n_owned(), 0.);
+      for (unsigned int kind = 0; kind < 2; ++kind)
+        {
+          const auto &faces = kind == 0 ? space.interior_faces : space.mortar_faces;
+          for (unsigned int f = 0; f < faces.size(); ++f)
+            {
+              const double       v = value(kind, f);
+              const unsigned int i = faces[f].cell[v > 0 ? 0 : 1];
+              if (i < space.n_owned())
+                out[i] += std::abs(v);
+            }
+        }
+      return out;
     }
   } // namespace
 
@@ -116,21 +118,23 @@ namespace gyre
     if (high)
       {
         // The explicit part F δ may not take out of a cell more than the
-        // time term leaves it (system.allowance, V/Δt times α^n or BDF2's
-        // combination): then the right-hand side stays non-negative and,
+        // time term leaves it (a0 V/Δt b, b = α^n or BDF2's combination): then the right-hand side stays non-negative and,
         // the matrix being an M-matrix, so does α^{n+1}. Each face's δ is
         // scaled by the factor of the cell it takes from (the
         // flux-corrected transport's positivity limit), which keeps the
         // faces antisymmetric and Σ V α conserved. (Unlimited, an emptying
         // cell of the drum's core went to α_p = −4e-6 at 50 s.)
-        const std::vector<double> taken = net_over_faces(
-            space, [&](const unsigned int kind, const unsigned int f, const unsigned int,
-                       const unsigned int) { return system.F[kind][f] * system.delta[kind][f]; },
-            true);
+        const std::vector<double> taken = outgoing_over_faces(
+            space, [&](const unsigned int kind, const unsigned int f) {
+              return system.F[kind][f] * system.delta[kind][f];
+            });
         DistributedVector factor(space.get_partitioner());
         for (unsigned int i = 0; i < space.n_owned(); ++i)
-          factor.local_element(i) =
-              taken[i] > system.allowance[i] ? system.allowance[i] / taken[i] : 1.;
+          {
+            const double allowance =
+                system.time_weight * space.volume[i] / system.dt * system.base[i];
+            factor.local_element(i) = taken[i] > allowance ? allowance / taken[i] : 1.;
+          }
         factor.update_ghost_values();
         for (unsigned int kind = 0; kind < 2; ++kind)
           {
@@ -266,8 +270,8 @@ namespace gyre
     system.kinetic   = kinetic_stiffness;
     system.pc        = friction_pressure;
     system.base      = base;
-    system.allowance = std::vector<double>(rhs.begin(), rhs.begin() + n_owned);
     system.time_weight = bdf.a0;
+    system.dt          = dt;
     for (unsigned int kind = 0; kind < 2; ++kind)
       {
         const auto &faces = kind == 0 ? space.interior_faces : space.mortar_faces;

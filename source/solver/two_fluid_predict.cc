@@ -67,8 +67,9 @@ namespace gyre
       }
     FaceFluxes &rel = system.rel;
     relative_fluxes(k, t, rel);
-    std::vector<double> &diagonal = system.diagonal;
+    std::vector<double> &diagonal = system.diagonal, &convection = system.convection;
     diagonal.assign(n_owned, 0.);
+    convection.assign(n_owned, 0.);
     std::array<std::vector<Coupling<dim>>, 2> coupling;
     for (unsigned int i = 0; i < n_owned; ++i)
       diagonal[i] =
@@ -86,9 +87,15 @@ namespace gyre
           const double in_l = std::max(-M, 0.) + D, in_r = std::max(M, 0.) + D;
           out[f] = {in_l, -in_l, -in_r, in_r};
           if (l < n_owned)
-            diagonal[l] += in_l;
+            {
+              diagonal[l] += in_l;
+              convection[l] += std::max(-M, 0.);
+            }
           if (r < n_owned)
-            diagonal[r] += in_r;
+            {
+              diagonal[r] += in_r;
+              convection[r] += std::max(M, 0.);
+            }
         }
     };
     inner(space.interior_faces, rel.interior, coupling[0]);
@@ -177,23 +184,9 @@ namespace gyre
         // freeboard heated to q2p 0.11 m²/s², against 0.014 with it.)
         constexpr double nearly_empty = 1e-3;
         if (!parameters.particle_coefficient_whole_diagonal)
-          {
-            const FaceFluxes &rel = system.rel;
-            for (unsigned int kind = 0; kind < 2; ++kind)
-              {
-                const auto &faces = kind == 0 ? space.interior_faces : space.mortar_faces;
-                const auto &phi   = kind == 0 ? rel.interior : rel.mortar;
-                for (unsigned int f = 0; f < faces.size(); ++f)
-                  {
-                    const unsigned int l = faces[f].cell[0], r = faces[f].cell[1];
-                    const double M = density[k] * phi[f] * (phi[f] >= 0 ? alpha[l] : alpha[r]);
-                    if (l < n_owned && alpha[l] >= nearly_empty)
-                      minus[l] += std::max(-M, 0.) / space.volume[l];
-                    if (r < n_owned && alpha[r] >= nearly_empty)
-                      minus[r] += std::max(M, 0.) / space.volume[r];
-                  }
-              }
-          }
+          for (unsigned int i = 0; i < n_owned; ++i)
+            if (alpha[i] >= nearly_empty)
+              minus[i] += system.convection[i] / space.volume[i];
         ghosted_per_volume(minus, diagonal_per_volume[k]);
         weigh_packed_prediction(system, dt);
       }

@@ -341,6 +341,8 @@ namespace gyre
       FaceFluxes rel;
       /// The matrix's diagonal (owned cells); a wall face's viscous coupling.
       std::vector<double> diagonal, wall;
+      /// The convection's part of `diagonal` (its inflow couplings).
+      std::vector<double> convection;
       /// The explicit terms: SOLU minus upwind per component (empty: none),
       /// the cells' ∇U^n, and the rest of the stress per owned cell.
       std::array<std::vector<double>, dim> convective_correction;
@@ -502,10 +504,10 @@ namespace gyre
       /// the left (l) and from the right (r) cell, and the one that F's
       /// upwind side picks (delta): the explicit part of the face's α.
       std::array<std::vector<double>, 2> high_l, high_r, delta;
-      /// Per owned cell: b of the time term a0 V/Δt (α^{n+1} − b), and
-      /// what the explicit part of the faces may take out of it, a0 V/Δt b.
-      std::vector<double> base, allowance;
+      /// Per owned cell: b of the time term a0 V/Δt (α^{n+1} − b).
+      std::vector<double> base;
       double              time_weight = 1; ///< a0
+      double              dt          = 0; ///< Δt of the step
       double
       linear_flux(const unsigned int kind, const unsigned int f, const unsigned int l,
                   const unsigned int r, const DistributedVector &a) const
