@@ -759,7 +759,8 @@ TEST(TwoFluid, granular_shear_core_matches_the_local_agitation_balance)
       const KineticTheoryOutputs         k = simonin_kinetic_theory(
         {alpha[j], rho_p, d_p, e_c, q[j], g0.evaluate(alpha[j]).g0, drag.evaluate(din).inverse_tau});
       // Simple shear: S_p:S_p = 2 γ̇².
-      const FrictionOutputs f = friction.evaluate({alpha[j], 2 * gamma * gamma, q[j], d_p});
+      const FrictionOutputs f =
+        friction.evaluate(FrictionInputs{alpha[j], 2 * gamma * gamma, q[j], d_p});
       const double          shear  = (k.viscosity + f.viscosity) * std::abs(gamma);
       const double          normal = k.pressure + f.pressure;
       std::cout << "  largest difference " << worst << "; mid-gap shear/normal stress "

@@ -24,23 +24,51 @@ namespace gyre
     return nullptr;
   }
 
-  RadialDistributionOutputs
-  LunSavageRadialDistribution::evaluate(const double alpha_p) const
+  template <typename Number>
+  BasicRadialDistributionOutputs<Number>
+  LunSavageRadialDistribution::evaluate_at(const Number &alpha_p) const
   {
+    using std::pow;
     AssertThrow(alpha_p < alpha_max,
                 dealii::ExcMessage("g0 (Lun-Savage) needs alpha_p < alpha_max"));
-    const double x = 1 - alpha_p / alpha_max;
-    const double g = std::pow(x, -2.5 * alpha_max);
+    const Number x = 1 - alpha_p / alpha_max;
+    const Number g = pow(x, -2.5 * alpha_max);
     // d/dα x^(−2.5 α_max) = −2.5 α_max x^(−2.5 α_max − 1) · (−1/α_max)
     return {g, 2.5 * g / x};
   }
 
   RadialDistributionOutputs
-  CarnahanStarlingRadialDistribution::evaluate(const double a) const
+  LunSavageRadialDistribution::evaluate(const double alpha_p) const
   {
-    const double one_minus = 1 - a;
-    const double g         = (2 - a) / (2 * std::pow(one_minus, 3));
+    return evaluate_at(alpha_p);
+  }
+
+  BasicRadialDistributionOutputs<ADNumber>
+  LunSavageRadialDistribution::evaluate(const ADNumber &alpha_p) const
+  {
+    return evaluate_at(alpha_p);
+  }
+
+  template <typename Number>
+  BasicRadialDistributionOutputs<Number>
+  CarnahanStarlingRadialDistribution::evaluate_at(const Number &a) const
+  {
+    using std::pow;
+    const Number one_minus = 1 - a;
+    const Number g         = (2 - a) / (2 * pow(one_minus, 3));
     // d/dα: [−(1−α)³ + 3 (2 − α)(1 − α)²] / (2 (1 − α)⁶) = (5 − 2α) / (2 (1 − α)⁴)
-    return {g, (5 - 2 * a) / (2 * std::pow(one_minus, 4))};
+    return {g, (5 - 2 * a) / (2 * pow(one_minus, 4))};
+  }
+
+  RadialDistributionOutputs
+  CarnahanStarlingRadialDistribution::evaluate(const double alpha_p) const
+  {
+    return evaluate_at(alpha_p);
+  }
+
+  BasicRadialDistributionOutputs<ADNumber>
+  CarnahanStarlingRadialDistribution::evaluate(const ADNumber &alpha_p) const
+  {
+    return evaluate_at(alpha_p);
   }
 } // namespace gyre

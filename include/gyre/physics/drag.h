@@ -9,28 +9,35 @@
 #ifndef gyre_physics_drag_h
 #define gyre_physics_drag_h
 
+#include <gyre/physics/dual_number.h>
+
 #include <memory>
 #include <string>
 #include <vector>
 
 namespace gyre
 {
-  /// Local state a drag law needs.
-  struct DragInputs
+  /// Local state a drag law needs, in any number type: double for the
+  /// solver, ADNumber for derivatives.
+  template <typename Number>
+  struct BasicDragInputs
   {
-    double alpha_p;        ///< particle volume fraction [-]
-    double rho_g, rho_p;   ///< densities [kg/m³]
-    double d_p;            ///< particle diameter [m]
-    double mu_g;           ///< gas viscosity [Pa s]
-    double relative_speed; ///< ⟨|v_r|⟩ [m/s]
+    Number alpha_p;        ///< particle volume fraction [-]
+    Number rho_g, rho_p;   ///< densities [kg/m³]
+    Number d_p;            ///< particle diameter [m]
+    Number mu_g;           ///< gas viscosity [Pa s]
+    Number relative_speed; ///< ⟨|v_r|⟩ [m/s]
   };
+  using DragInputs = BasicDragInputs<double>;
 
-  struct DragOutputs
+  template <typename Number>
+  struct BasicDragOutputs
   {
-    double reynolds;          ///< Re_p
-    double drag_coefficient;  ///< C_d
-    double inverse_tau;       ///< 1/τ^F_gp [1/s]
+    Number reynolds;          ///< Re_p
+    Number drag_coefficient;  ///< C_d
+    Number inverse_tau;       ///< 1/τ^F_gp [1/s]
   };
+  using DragOutputs = BasicDragOutputs<double>;
 
   /// A drag law, chosen by name.
   class DragLaw
@@ -40,9 +47,16 @@ namespace gyre
     /// C_d at the given state (Re_p computed by the caller).
     virtual double
     drag_coefficient(const double reynolds, const double alpha_p) const = 0;
+    /// The same with derivatives.
+    virtual ADNumber
+    drag_coefficient(const ADNumber &reynolds, const ADNumber &alpha_p) const = 0;
 
     DragOutputs
     evaluate(const DragInputs &in) const;
+    /// The same for Number double or ADNumber.
+    template <typename Number>
+    BasicDragOutputs<Number>
+    evaluate(const BasicDragInputs<Number> &in) const;
 
     /// "gobin|wen-yu|ergun|gidaspow" (for Patterns::Selection).
     static std::string
@@ -58,6 +72,8 @@ namespace gyre
   public:
     double
     drag_coefficient(const double reynolds, const double alpha_p) const override;
+    ADNumber
+    drag_coefficient(const ADNumber &reynolds, const ADNumber &alpha_p) const override;
   };
 
   /// Ergun (eq. A.10): 200 α_p / Re + 7/3.
@@ -66,6 +82,8 @@ namespace gyre
   public:
     double
     drag_coefficient(const double reynolds, const double alpha_p) const override;
+    ADNumber
+    drag_coefficient(const ADNumber &reynolds, const ADNumber &alpha_p) const override;
   };
 
   /// Gobin et al. (eq. A.8): min(Ergun, Wen–Yu) where α_p > 0.3, else Wen–Yu.
@@ -74,6 +92,8 @@ namespace gyre
   public:
     double
     drag_coefficient(const double reynolds, const double alpha_p) const override;
+    ADNumber
+    drag_coefficient(const ADNumber &reynolds, const ADNumber &alpha_p) const override;
   };
 
   /// Gidaspow: Ergun where α_g < 0.8, else Wen–Yu.
@@ -82,6 +102,8 @@ namespace gyre
   public:
     double
     drag_coefficient(const double reynolds, const double alpha_p) const override;
+    ADNumber
+    drag_coefficient(const ADNumber &reynolds, const ADNumber &alpha_p) const override;
   };
 } // namespace gyre
 

@@ -6,32 +6,46 @@
 #ifndef gyre_physics_friction_h
 #define gyre_physics_friction_h
 
+#include <gyre/physics/dual_number.h>
+
 #include <memory>
 #include <string>
 
 namespace gyre
 {
-  struct FrictionInputs
+  /// The inputs in any number type: double for the solver, ADNumber for
+  /// derivatives.
+  template <typename Number>
+  struct BasicFrictionInputs
   {
-    double alpha_p;     ///< particle volume fraction
-    double strain_norm; ///< S_p : S_p [1/s²]
-    double q2p;         ///< particle agitation [m²/s²]
-    double d_p;         ///< diameter [m]
+    Number alpha_p;     ///< particle volume fraction
+    Number strain_norm; ///< S_p : S_p [1/s²]
+    Number q2p;         ///< particle agitation [m²/s²]
+    Number d_p;         ///< diameter [m]
   };
+  using FrictionInputs = BasicFrictionInputs<double>;
 
-  struct FrictionOutputs
+  template <typename Number>
+  struct BasicFrictionOutputs
   {
-    double pressure;            ///< p_c [Pa]
-    double dpressure_dalpha;    ///< ∂p_c/∂α_p [Pa]
-    double viscosity;           ///< μ_f [Pa s], the coefficient of −S_p
+    Number pressure;            ///< p_c [Pa]
+    Number dpressure_dalpha;    ///< ∂p_c/∂α_p [Pa]
+    Number viscosity;           ///< μ_f [Pa s], the coefficient of −S_p
   };
+  using FrictionOutputs = BasicFrictionOutputs<double>;
 
+  /// Both evaluate()s take four numbers in a struct, so that a braced list
+  /// of doubles would match either: name the type, as in
+  /// evaluate(FrictionInputs{α_p, S_p:S_p, q2p, d_p}).
   class FrictionModel
   {
   public:
     virtual ~FrictionModel() = default;
     virtual FrictionOutputs
     evaluate(const FrictionInputs &in) const = 0;
+    /// The same with derivatives.
+    virtual BasicFrictionOutputs<ADNumber>
+    evaluate(const BasicFrictionInputs<ADNumber> &in) const = 0;
     /// "srivastava-sundaresan|schaeffer|none".
     static std::string
     names();
@@ -51,8 +65,14 @@ namespace gyre
                                  const double phi_degrees = 25);
     FrictionOutputs
     evaluate(const FrictionInputs &in) const override;
+    BasicFrictionOutputs<ADNumber>
+    evaluate(const BasicFrictionInputs<ADNumber> &in) const override;
 
   private:
+    template <typename Number>
+    BasicFrictionOutputs<Number>
+    evaluate_at(const BasicFrictionInputs<Number> &in) const;
+
     double F, r, s, alpha_min, alpha_max, sin_phi;
   };
 
@@ -69,8 +89,14 @@ namespace gyre
                       const double max_viscosity = 1e3);
     FrictionOutputs
     evaluate(const FrictionInputs &in) const override;
+    BasicFrictionOutputs<ADNumber>
+    evaluate(const BasicFrictionInputs<ADNumber> &in) const override;
 
   private:
+    template <typename Number>
+    BasicFrictionOutputs<Number>
+    evaluate_at(const BasicFrictionInputs<Number> &in) const;
+
     double A, n, alpha_min, sin_phi, max_viscosity;
   };
 
@@ -80,6 +106,11 @@ namespace gyre
   public:
     FrictionOutputs
     evaluate(const FrictionInputs &) const override
+    {
+      return {0., 0., 0.};
+    }
+    BasicFrictionOutputs<ADNumber>
+    evaluate(const BasicFrictionInputs<ADNumber> &) const override
     {
       return {0., 0., 0.};
     }

@@ -67,7 +67,18 @@ namespace gyre
     double
     closure_alpha(const double alpha_p) const
     {
-      return std::clamp(alpha_p, residual_alpha, alpha_max * (1 - 1e-10));
+      return closure_alpha<double>(alpha_p);
+    }
+
+    /// The same for Number double or ADNumber: std::clamp's choice,
+    /// written out so that it takes a dual number (whose derivatives are
+    /// zero where the bounds are chosen).
+    template <typename Number>
+    Number
+    closure_alpha(const Number &alpha_p) const
+    {
+      const double low = residual_alpha, high = alpha_max * (1 - 1e-10);
+      return alpha_p < low ? Number(low) : high < alpha_p ? Number(high) : alpha_p;
     }
 
     /// The kinetic theory's inputs of a cell: α_p as closure_alpha() gives
@@ -80,17 +91,30 @@ namespace gyre
                    const double              inverse_tau,
                    const double              shear_rate_squared) const
     {
-      const double a  = closure_alpha(alpha_p);
+      return kinetic_inputs<double>(alpha_p, q2p, g0, inverse_tau, shear_rate_squared);
+    }
+
+    /// The same for Number double or ADNumber.
+    template <typename Number>
+    BasicKineticTheoryInputs<Number>
+    kinetic_inputs(const Number             &alpha_p,
+                   const Number             &q2p,
+                   const RadialDistribution &g0,
+                   const Number             &inverse_tau,
+                   const Number             &shear_rate_squared) const
+    {
+      using std::max;
+      const Number a  = closure_alpha(alpha_p);
       const auto   rd = g0.evaluate(a);
-      KineticTheoryInputs in;
+      BasicKineticTheoryInputs<Number> in;
       in.alpha_p            = a;
       in.rho_p              = density;
       in.d_p                = diameter;
       in.e_c                = restitution;
-      in.q2p                = std::max(q2p, agitation_floor);
+      in.q2p                = max(q2p, agitation_floor);
       in.g0                 = rd.g0;
       in.inverse_tau        = inverse_tau;
-      in.shear_rate_squared = kinetic_anisotropy ? shear_rate_squared : 0.;
+      in.shear_rate_squared = kinetic_anisotropy ? shear_rate_squared : Number(0.);
       in.dg0_dalpha         = rd.dg0_dalpha;
       return in;
     }

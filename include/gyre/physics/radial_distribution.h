@@ -5,16 +5,20 @@
 #ifndef gyre_physics_radial_distribution_h
 #define gyre_physics_radial_distribution_h
 
+#include <gyre/physics/dual_number.h>
+
 #include <memory>
 #include <string>
 
 namespace gyre
 {
-  struct RadialDistributionOutputs
+  template <typename Number>
+  struct BasicRadialDistributionOutputs
   {
-    double g0;
-    double dg0_dalpha;
+    Number g0;
+    Number dg0_dalpha;
   };
+  using RadialDistributionOutputs = BasicRadialDistributionOutputs<double>;
 
   class RadialDistribution
   {
@@ -22,6 +26,9 @@ namespace gyre
     virtual ~RadialDistribution() = default;
     virtual RadialDistributionOutputs
     evaluate(const double alpha_p) const = 0;
+    /// The same with derivatives.
+    virtual BasicRadialDistributionOutputs<ADNumber>
+    evaluate(const ADNumber &alpha_p) const = 0;
 
     /// "lun-savage|carnahan-starling".
     static std::string
@@ -39,8 +46,14 @@ namespace gyre
     {}
     RadialDistributionOutputs
     evaluate(const double alpha_p) const override;
+    BasicRadialDistributionOutputs<ADNumber>
+    evaluate(const ADNumber &alpha_p) const override;
 
   private:
+    template <typename Number>
+    BasicRadialDistributionOutputs<Number>
+    evaluate_at(const Number &alpha_p) const;
+
     double alpha_max;
   };
 
@@ -50,6 +63,13 @@ namespace gyre
   public:
     RadialDistributionOutputs
     evaluate(const double alpha_p) const override;
+    BasicRadialDistributionOutputs<ADNumber>
+    evaluate(const ADNumber &alpha_p) const override;
+
+  private:
+    template <typename Number>
+    BasicRadialDistributionOutputs<Number>
+    evaluate_at(const Number &alpha_p) const;
   };
 } // namespace gyre
 
