@@ -10,7 +10,8 @@ add_executable(unit_tests
   couette_test.cc
   closures_test.cc
   agitation_test.cc
-  two_fluid_test.cc)
+  two_fluid_test.cc
+  manufactured_test.cc)
 target_link_libraries(unit_tests gyre_lib GTest::gtest)
 deal_ii_setup_target(unit_tests)
 target_compile_definitions(unit_tests PRIVATE GYRE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/prm" GYRE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
@@ -27,7 +28,7 @@ add_test(NAME unit.closures COMMAND unit_tests --gtest_filter=${FILTER_CLOSURES}
 set(FILTER_AGITATION "Agitation*")
 add_test(NAME unit.agitation COMMAND unit_tests --gtest_filter=${FILTER_AGITATION})
 # Two-fluid: at rest, Haff through the whole step, settling.
-set(FILTER_TWO_FLUID "TwoFluid*")
+set(FILTER_TWO_FLUID "TwoFluid*:ManufacturedSolution*")
 add_test(NAME unit.two_fluid COMMAND unit_tests --gtest_filter=${FILTER_TWO_FLUID})
 # The α_p equation's face values and time scheme: a blob carried by a
 # rigid rotation through the spinning rotor (its own entry: it takes about
@@ -150,6 +151,24 @@ add_test(NAME prm.rotating_scalar
 add_test(NAME prm.rotating_scalar_cylinder
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_short.sh $<TARGET_FILE:gyre>
   ${CMAKE_SOURCE_DIR}/prm/rotating-scalar-cylinder.prm)
+
+# The manufactured solution of the whole two-fluid system
+# (doc/verification/v5-mms.md): on the box's three coarsest levels every
+# field's L1 and L2 order between the last two (α_p and q2p lower: their
+# wall cells' error, open); on the drum's two coarsest with its rotor
+# turning the orders of the velocities and the pressure, and every error
+# within 20 % of the sliding wall's on the same mesh.
+add_test(NAME mms.box_orders
+  COMMAND ${PYTHON3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_mms_orders.py
+  $<TARGET_FILE:gyre> ${CMAKE_SOURCE_DIR}/prm/mms/box.prm 3
+  alpha_p:1.0,U_g:1.6,U_p:1.6,p:1.8,q2p:1.3
+  --set "Output/Directory=mms-box")
+add_test(NAME mms.drum_rotor_stator_against_sliding_wall
+  COMMAND ${PYTHON3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_mms_orders.py
+  $<TARGET_FILE:gyre> ${CMAKE_SOURCE_DIR}/prm/mms/drum-rotor-stator.prm 2
+  U_g:1.5,U_p:1.5,p:1.5
+  --against ${CMAKE_SOURCE_DIR}/prm/mms/drum-sliding-wall.prm 0.2
+  --set "Output/Directory=mms-drum")
 
 # The parameter reference is itself a valid parameter file with every key.
 # The parameter reference in doc/ is what the code declares.

@@ -110,7 +110,7 @@ new convergence-no-value;  expect "--convergence needs a value" -- "$gyre" "$SCA
 new convergence-beyond-limit
 expect "--convergence 3 from Mesh/Refinements = 5 would need 7 refinements; 6 is the most" -- \
   "$gyre" "${O[@]}" --set "Mesh/Refinements=5" --convergence 3 "$SCALAR"
-new convergence-two-fluid; expect "--convergence: the two-fluid case has no convergence study" -- "$gyre" "${O[@]}" --convergence 2 "$TF"
+new convergence-two-fluid; expect "--convergence on the two-fluid case needs Two-fluid/Manufactured solution" -- "$gyre" "${O[@]}" --convergence 2 "$TF"
 new unknown-option;        expect "unknown option '--frobnicate'" -- "$gyre" --frobnicate "$SCALAR"
 new no-file;               expect "no parameter file given" -- "$gyre" --set "Time/End time=1"
 new two-files;             expect "one parameter file only" -- "$gyre" "$SCALAR" "$TF"
@@ -125,6 +125,8 @@ new flow-gravity;          expect "Two-fluid/Gravity does not apply to Case = in
 new flow-particle-force;   expect "Two-fluid/Particle pressure force does not apply to Case = incompressible-flow" -- "$gyre" "${O[@]}" --set "Two-fluid/Particle pressure force=alpha-part" "$prm/mpi-couette.prm"
 new flow-packed-prediction; expect "Two-fluid/Packed bed prediction does not apply to Case = incompressible-flow" -- "$gyre" "${O[@]}" --set "Two-fluid/Packed bed prediction=with-forces" "$prm/mpi-couette.prm"
 new flow-face-coefficient; expect "Two-fluid/Particle face coefficient does not apply to Case = incompressible-flow" -- "$gyre" "${O[@]}" --set "Two-fluid/Particle face coefficient=whole-diagonal" "$prm/mpi-couette.prm"
+new flow-cell-velocity; expect "Two-fluid/Cell velocity does not apply to Case = incompressible-flow" -- "$gyre" "${O[@]}" --set "Two-fluid/Cell velocity=prediction-plus-fit" "$prm/mpi-couette.prm"
+new manufactured-on-a-drum-wall-turning; expect "the manufactured solution needs every wall at rest" -- "$gyre" "${O[@]}" --set "Two-fluid/Manufactured solution=steady" --set "Rotor/Angular velocity=1" "$TF"
 new frame-translating-wall; expect "a translating wall does not move steadily in the rotating frame" -- "$gyre" "${O[@]}" --set "Flow/Rotation method=rotating-frame" --set "Rotor/Angular velocity=1" --set "Flow/Wall velocities=3: 0.1 0" "$prm/bad-wall-velocity-normal.prm"
 new frame-box-wall;        expect "rotating-frame: boundary id [0-9]* is a wall that does not turn with the rotor and is not a surface of revolution" -- "$gyre" "${O[@]}" --set "Flow/Rotation method=rotating-frame" --set "Rotor/Angular velocity=1" --set "Flow/Wall velocities=" "$prm/bad-wall-velocity-normal.prm"
 new packed-prediction-alpha-part; expect "Packed bed prediction = with-forces needs Two-fluid/Particle pressure force = whole" -- "$gyre" "${O[@]}" --set "Two-fluid/Packed bed prediction=with-forces" --set "Two-fluid/Particle pressure force=alpha-part" "$prm/mpi-two-fluid.prm"

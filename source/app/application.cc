@@ -1,3 +1,4 @@
+#include <deal.II/base/convergence_table.h>
 #include <deal.II/base/mpi.h>
 
 #include <boost/property_tree/ptree.hpp>
@@ -142,12 +143,78 @@ namespace gyre
       return 0;
     }
 
+    /// A two-fluid manufactured solution: each field's L1 and L2 error at
+    /// the end, on successive refinements with Δt halved with h (the
+    /// maximum time step; the CFL limit must not bind), and their orders.
+    template <int dim>
+    int
+    run_two_fluid_convergence(ParameterHandler &prm, const unsigned int n_levels,
+                              const MPI_Comm comm)
+    {
+      MeshParameters     mp;
+      TwoFluidParameters tp;
+      mp.parse(prm);
+      tp.parse(prm);
+      AssertThrow(tp.manufactured != "none",
+                  ExcMessage("--convergence on the two-fluid case needs Two-fluid/Manufactured "
+                             "solution = steady or unsteady (the other cases have no exact "
+                             "solution)"));
+      AssertThrow(tp.gas.max_dt < 1e99,
+                  ExcMessage("--convergence on a manufactured solution refines Δt with h: "
+                             "set Time/Maximum time step, small enough that the CFL limit "
+                             "does not bind"));
+      using Errors = typename TwoFluidProblem<dim>::ManufacturedErrors;
+      const auto         names = Errors::names();
+      ConvergenceTable   table;
+      for (unsigned int k = 0; k < n_levels; ++k)
+        {
+          MeshParameters     m = mp;
+          TwoFluidParameters p = tp;
+          m.refinements += k;
+          p.gas.max_dt = tp.gas.max_dt / std::pow(2., k);
+          p.gas.output_directory =
+            tp.gas.output_directory + "/level-" + std::to_string(m.refinements);
+          TwoFluidProblem<dim> problem(m, p, comm);
+          problem.run(&prm);
+          const Errors e = problem.manufactured_errors();
+          table.add_value("level", m.refinements);
+          table.add_value("cells", e.n_cells);
+          table.add_value("steps", e.n_steps);
+          table.add_value("mean dt", e.mean_dt);
+          for (unsigned int f = 0; f < Errors::n_fields; ++f)
+            {
+              table.add_value("L1 " + names[f], e.l1[f]);
+              table.add_value("L2 " + names[f], e.l2[f]);
+            }
+        }
+      table.set_scientific("mean dt", true);
+      table.set_precision("mean dt", 3);
+      for (unsigned int f = 0; f < Errors::n_fields; ++f)
+        for (const std::string norm : {"L1 ", "L2 "})
+          {
+            table.set_scientific(norm + names[f], true);
+            table.set_precision(norm + names[f], 3);
+            table.evaluate_convergence_rates(norm + names[f], "cells",
+                                             ConvergenceTable::reduction_rate_log2, dim);
+          }
+      if (Utilities::MPI::this_mpi_process(comm) == 0)
+        {
+          std::cout << "\nManufactured solution (" << tp.manufactured
+                    << "): errors at t = end and their orders in h (Δt halved with h):\n";
+          table.write_text(std::cout, TableHandler::org_mode_table);
+          std::cout << std::flush;
+        }
+      return 0;
+    }
+
     template <int dim>
     int
     run_convergence(ParameterHandler &prm, const unsigned int n_levels, const MPI_Comm comm)
     {
       if (prm.get("Case") == "incompressible-flow")
         return run_flow_convergence<dim>(prm, n_levels, comm);
+      if (prm.get("Case") == "two-fluid")
+        return run_two_fluid_convergence<dim>(prm, n_levels, comm);
       MeshParameters          mp;
       PassiveScalarParameters p;
       mp.parse(prm);
@@ -633,10 +700,6 @@ namespace gyre
         const int dim = prm.get_integer("Dimension");
         if (levels > 0)
           {
-            AssertThrow(prm.get("Case") != "two-fluid",
-                        ExcMessage("--convergence: the two-fluid case has no convergence "
-                                   "study (the rotating-scalar and incompressible-flow cases "
-                                   "have)"));
             prm.enter_subsection("Mesh");
             const long refinements = prm.get_integer("Refinements");
             const std::string type = prm.get("Type");

@@ -122,6 +122,8 @@ namespace gyre
                                (a1 * q_n.local_element(i) + a2 * q_nm1.local_element(i));
         positive_rhs &= history >= 0;
         rhs.local_element(i) = history + V * (production + 0.5 * c_star * q);
+        if (state.source)
+          rhs.local_element(i) += V * (*state.source)[i];
         diagonal[i] = mass[i] * V * a0 / dt + V * sink;
       }
 

@@ -42,7 +42,9 @@ namespace gyre
       {"Packed bed prediction", "force-free"},
       {"Volume fraction reconstruction", "solu-limited"},
       {"Volume fraction time scheme", "bdf2"},
-      {"Particle face coefficient", "without-convection"}};
+      {"Particle face coefficient", "without-convection"},
+      {"Cell velocity", "face-fit"},
+      {"Manufactured solution", "none"}};
     std::string not_applying;
     for (const auto &[name, default_value] : particle_options)
       if (not_applying.empty() && prm.get(name) != default_value)

@@ -8,6 +8,7 @@
 //   two_fluid_output.cc      the monitor and checks after a step, flow measures,
 //                            profiles, VTU output
 //   two_fluid_checkpoint.cc  checkpoints and restarts
+//   two_fluid_manufactured.cc  a manufactured solution's start, sources, errors
 //
 // Instantiation: `template class TwoFluidProblem<dim>;` stands here alone,
 // once in the program for each dimension. An explicit instantiation of a
@@ -114,7 +115,7 @@ namespace gyre
                       "backward-euler (first order: its numerical diffusion U² Δt/2 is "
                       "as large as first-order upwinding's at CFL 1).");
     prm.declare_entry("Particle face coefficient", "without-convection",
-                      Patterns::Selection("without-convection|whole-diagonal"),
+                      Patterns::Selection("without-convection|whole-diagonal|time-and-drag"),
                       "The particles' a_p, whose inverse carries the forces of the faces "
                       "(gas pressure, gravity, particle pressure) into their fluxes. "
                       "without-convection: the diagonal of their momentum matrix per "
@@ -122,7 +123,27 @@ namespace gyre
                       "which a smooth force does not meet. whole-diagonal (before): with "
                       "it; in a rigid rotation of beads as dense as the gas the particles "
                       "then drift outwards at 1-2e-3 of the wall speed, held only by the "
-                      "drag, more on finer meshes (doc/verification/v4-two-fluid.md).");
+                      "drag, more on finer meshes (doc/verification/v4-two-fluid.md). "
+                      "time-and-drag: a0 ρ_p α_p/Δt + K, as the gas's, the response of the "
+                      "prediction to a smooth force: with the viscous part, a face force "
+                      "(gravity, p, Π) is applied (a_t + K)/a_p times as strongly as a "
+                      "cell force, a factor that falls as the mesh is refined, so that the "
+                      "manufactured solution's errors grow under refinement and a packed "
+                      "bed stays compacted beyond its balance; with time-and-drag both "
+                      "go (doc/verification/v5-mms.md), but beds at rest are held only to "
+                      "6e-8 m/s and the 17-degree box at rest runs away (0.4 m/s): not the "
+                      "default yet.");
+    prm.declare_entry("Cell velocity", "face-fit",
+                      Patterns::Selection("face-fit|prediction-plus-fit"),
+                      "The cell velocities after the pressure step, with particles. "
+                      "face-fit: each phase's U_k is the vector that best fits its face "
+                      "fluxes, so that faces at rest give cells at rest; the round trip "
+                      "cell-face-cell smooths U by O(h²) every step, so that the "
+                      "manufactured solution's error grows as Δt falls (∝ h²/Δt) "
+                      "(doc/verification/v5-mms.md). prediction-plus-fit: U_k = Ū_k plus "
+                      "the fit of φ_k − Ū_k,f·S, as the gas alone has it, which keeps "
+                      "what the faces do not see (a settled V4 bed then moves at 4e-3 "
+                      "m/s): not the default yet.");
     prm.declare_entry("Diverging speed factor", "50", Patterns::Double(0),
                       "A two-fluid run stops as diverging, saying which field, where "
                       "and when, as soon as a speed of either phase or √q2p exceeds this "
@@ -130,6 +151,19 @@ namespace gyre
                       "radius, L the size of the domain). The settling drum's beads fall "
                       "at up to 1.4 m/s against a scale of 1.5 m/s; a runaway of q2p in "
                       "nearly empty cells reached 137 m/s and more.");
+    prm.declare_entry("Manufactured solution", "none",
+                      Patterns::Selection("none|steady|unsteady"),
+                      "Verification only: the run starts from smooth fields of α_p (0.06 "
+                      "to 0.60), both velocities, p and q2p chosen in advance, and every "
+                      "equation carries the source that makes them its exact solution "
+                      "(computed from the continuous equations with the solver's own "
+                      "closures, by automatic differentiation); at the end the run "
+                      "reports each field's L1 and L2 error, and gyre --convergence N "
+                      "tabulates them with their orders. steady: the fields do not "
+                      "change; unsteady: they oscillate at 2 rad/s. The walls must be at "
+                      "rest (Mesh/Type = box, or drum with its outer wall a moving-wall "
+                      "of angular velocity 0 when the rotor turns); "
+                      "doc/verification/v5-mms.md.");
     prm.declare_entry("Preconditioner reuse", "10", Patterns::Integer(1),
                       "Steps over which one preconditioner of each system serves: the "
                       "algebraic multigrid of the pressure (CG), the ILUs of each "
@@ -168,9 +202,13 @@ namespace gyre
                            "failed at 0.2 s)"));
     alpha_reconstruction    = prm.get("Volume fraction reconstruction");
     alpha_bdf2              = prm.get("Volume fraction time scheme") == "bdf2";
+    cell_velocity_with_prediction = prm.get("Cell velocity") == "prediction-plus-fit";
+    particle_coefficient_time_and_drag =
+        prm.get("Particle face coefficient") == "time-and-drag";
     particle_coefficient_whole_diagonal =
         prm.get("Particle face coefficient") == "whole-diagonal";
     diverging_speed_factor  = prm.get_double("Diverging speed factor");
+    manufactured            = prm.get("Manufactured solution");
     prm.leave_subsection();
     for (const auto &[id, type] : gas.boundaries)
       AssertThrow(type != FlowBoundary::outlet,
@@ -196,6 +234,19 @@ namespace gyre
       gravity[d] = p.gravity[d];
     density        = {{p.gas.density, p.particles.density}};
     rotating_frame = p.gas.method == RotationMethod::rotating_frame;
+    if (p.manufactured != "none")
+      {
+        AssertThrow(p.with_particles && !rotating_frame,
+                    ExcMessage("Two-fluid/Manufactured solution needs the two-fluid case by "
+                               "rotor-stator or sliding-wall"));
+        ManufacturedModel model;
+        model.density       = density;
+        model.gas_viscosity = p.gas.viscosity;
+        model.gravity       = p.gravity;
+        model.particles     = p.particles;
+        model.kind          = p.manufactured;
+        manufactured = std::make_unique<ManufacturedSolution<dim>>(mp, model);
+      }
   }
 
   template <int dim>
@@ -479,6 +530,8 @@ namespace gyre
          {&drag_coefficient, &inverse_tau, &particle_viscosity, &particle_bulk_viscosity,
           &particle_pressure, &particle_stiffness, &kinetic_stiffness, &friction_pressure})
       v->assign(n_local, 0.);
+    if (manufactured)
+      initialize_manufactured();
   }
 
   template <int dim>

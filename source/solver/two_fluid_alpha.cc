@@ -255,6 +255,11 @@ namespace gyre
           break;
         ++alpha_first_order_steps;
       }
+    // A manufactured solution's source s_p, at t_n+1: a0 V/Δt (α − b) + Σ_f
+    // = V s_p is the same equation with b + Δt s_p/a0.
+    if (manufactured)
+      for (unsigned int i = 0; i < n_owned; ++i)
+        base[i] += dt / bdf.a0 * manufactured_sources[i].volume[solid];
     DistributedVector   rhs(space.get_partitioner());
     std::vector<double> diagonal(n_owned);
     for (unsigned int i = 0; i < n_owned; ++i)

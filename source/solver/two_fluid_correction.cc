@@ -101,7 +101,7 @@ namespace gyre
     velocity_old               = velocity; // U^n becomes U^{n−1} of the next step
     for (unsigned int k = 0; k < (parameters.with_particles ? 2u : 1u); ++k)
       {
-        const bool fluxes_alone = parameters.with_particles;
+        const bool fluxes_alone = parameters.with_particles && !parameters.cell_velocity_with_prediction;
         auto       base         = [&](const unsigned int d, const unsigned int i) {
           return fluxes_alone ? 0. : eliminated[k][d][i];
         };

@@ -188,6 +188,9 @@ namespace gyre
             if (alpha[i] >= nearly_empty)
               minus[i] += system.convection[i] / space.volume[i];
         ghosted_per_volume(minus, diagonal_per_volume[k]);
+        if (parameters.particle_coefficient_time_and_drag)
+          for (unsigned int i = 0; i < n_local; ++i)
+            diagonal_per_volume[k][i] = a0 * density[k] * alpha[i] / dt + drag_coefficient[i];
         weigh_packed_prediction(system, dt);
       }
   }
@@ -458,7 +461,8 @@ namespace gyre
                                  drag_coefficient[i] * velocity[other][d].local_element(i) +
                                  prediction_force(k, i)[d]) +
               transpose_force[i][d] -
-              (convective_correction[d].empty() ? 0. : convective_correction[d][i]);
+              (convective_correction[d].empty() ? 0. : convective_correction[d][i]) +
+              (manufactured ? space.volume[i] * manufactured_sources[i].momentum[k][d] : 0.);
         if (coriolis != 0 && d < 2)
           {
             // (−2ω e_z × U)_x = 2ω u_y, (−2ω e_z × U)_y = −2ω u_x.

@@ -202,6 +202,7 @@ namespace gyre
           const double theta_n = motion.angle();
           turn_rotor(t + dt);
           update_body_forces(t, theta_n, t + dt);
+          update_manufactured_sources(t + dt);
         }
         {
           TimerOutput::Scope scope(timer, "closures");
@@ -273,6 +274,17 @@ namespace gyre
                                                          : "end")
                 << progress.str() << std::endl;
         stop_if_interrupted(loop);
+      }
+    end_time  = loop.t;
+    end_steps = loop.step;
+    if (manufactured)
+      {
+        const ManufacturedErrors e     = manufactured_errors();
+        const auto               names = ManufacturedErrors::names();
+        pcout << "manufactured solution, errors at t = " << loop.t << " s:";
+        for (unsigned int f = 0; f < ManufacturedErrors::n_fields; ++f)
+          pcout << "  " << names[f] << " " << e.l1[f] << " (L1) " << e.l2[f] << " (L2)";
+        pcout << "\n";
       }
     return finish_run(loop);
   }
@@ -438,6 +450,13 @@ namespace gyre
     state.flux             = &rel;
     state.inverse_tau_drag = &inverse_tau;
     state.time             = t;
+    std::vector<double> source;
+    if (manufactured)
+      {
+        for (const auto &s : manufactured_sources)
+          source.push_back(s.agitation);
+        state.source = &source;
+      }
     const auto report =
         temperature.advance(state, dt, previous_dt, q2p, q2p_old, parameters.gas.solver_tolerance);
     loop.agitation_iterations += report.picard_iterations;

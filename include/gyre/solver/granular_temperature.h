@@ -51,6 +51,9 @@ namespace gyre
     const std::vector<double> *inverse_tau_drag = nullptr;
     /// t_{n+1} [s], for messages.
     double time = 0;
+    /// A source per volume of each owned cell [W/m³] (a manufactured
+    /// solution's; null: none).
+    const std::vector<double> *source = nullptr;
   };
 
   /// What one step of q2p did.

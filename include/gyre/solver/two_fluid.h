@@ -67,6 +67,7 @@
 #include <gyre/physics/particle_parameters.h>
 #include <gyre/solver/flow_parameters.h>
 #include <gyre/solver/granular_temperature.h>
+#include <gyre/solver/manufactured_solution.h>
 
 #include <array>
 #include <functional>
@@ -108,6 +109,12 @@ namespace gyre
     /// a_p is their momentum matrix's whole diagonal per volume (else
     /// without its convective part).
     bool particle_coefficient_whole_diagonal = false;
+    /// Two-fluid/Particle face coefficient = time-and-drag: the particles'
+    /// a_p is a0 ρ_p α_p/Δt + K, as the gas's.
+    bool particle_coefficient_time_and_drag = false;
+    /// Two-fluid/Cell velocity = prediction-plus-fit: with particles too,
+    /// U_k = Ū_k + the fit of φ_k − Ū_k,f·S (else the fit of φ_k alone).
+    bool cell_velocity_with_prediction = false;
     /// Initial pressure = hydrostatic: p(t = 0) = ρ_g (g·x + ω₀² |x_⊥|²/2).
     bool hydrostatic_start = true;
     /// Initial rotation: ω₀ of the rigid rotation both phases start in, in
@@ -116,6 +123,8 @@ namespace gyre
     /// A two-fluid run stops as diverging when a speed of either phase, or
     /// √q2p, exceeds this many times max(ω R, √(|g| L)), L the domain's size.
     double diverging_speed_factor = 50;
+    /// Two-fluid/Manufactured solution: none, steady or unsteady.
+    std::string manufactured = "none";
     /// false: the gas alone (volume fraction 1, no particle equations):
     /// the incompressible flow of Case = incompressible-flow, with its
     /// measures (FlowSummary) and outlets.
@@ -188,6 +197,23 @@ namespace gyre
       return velocity[k][d];
     }
 
+    /// With Two-fluid/Manufactured solution: each field's error against
+    /// the exact one at the run's end (volume-weighted over the domain:
+    /// L1 = Σ V |e| / Σ V, L2 = √(Σ V e² / Σ V); velocities by |U − U_exact|,
+    /// the pressure with both means taken off). Valid after run().
+    struct ManufacturedErrors
+    {
+      static constexpr unsigned int n_fields = 5;
+      /// "alpha_p", "U_g", "U_p", "p", "q2p".
+      static std::array<std::string, n_fields>
+      names();
+      std::array<double, n_fields> l1{}, l2{};
+      unsigned int                 n_cells = 0, n_steps = 0;
+      double                       mean_dt = 0;
+    };
+    ManufacturedErrors
+    manufactured_errors() const;
+
     /// One face's particle-pressure force (particle_pressure_forces()).
     struct FaceForce
     {
@@ -209,6 +235,13 @@ namespace gyre
 
   private:
     static constexpr unsigned int gas = 0, solid = 1;
+
+    /// With a manufactured solution: the fields and face fluxes of t = 0.
+    void
+    initialize_manufactured();
+    /// With a manufactured solution: the sources of every owned cell at t.
+    void
+    update_manufactured_sources(const double t);
 
     /// The time loop: its start, then one step after the other as named
     /// stages (the step's outline), then the run's totals.
@@ -532,6 +565,7 @@ namespace gyre
     transport_alpha(const double t, const double dt);
     void
     correct_velocities();
+
     void
     write_output(const double t);
     /// Without particles: torques, the Couette error, steadiness, the
@@ -625,6 +659,12 @@ namespace gyre
     double inverse_cell_size = 0;
     /// The diagonal of the cell centroids' bounding box (all ranks).
     double domain_size = 0;
+    /// Two-fluid/Manufactured solution (null without), its sources of the
+    /// step per owned cell, and the run's last time and step count.
+    std::unique_ptr<const ManufacturedSolution<dim>> manufactured;
+    std::vector<ManufacturedSources<dim>>            manufactured_sources;
+    double                                           end_time = 0;
+    unsigned int                                     end_steps = 0;
 
     DistributedVector                                 alpha_p, alpha_p_old, pressure, q2p, q2p_old;
     std::array<std::array<DistributedVector, dim>, 2> velocity;     ///< U_k
