@@ -213,6 +213,89 @@ namespace gyre
 
   template <int dim>
   void
+  TwoFluidProblem<dim>::alpha_solu_parts(const bool limited, const double upwind_below,
+                                         AlphaSystem &system)
+  {
+    // What each side's extrapolation of α^n to the face adds to its cell
+    // value (least-squares gradients, Barth–Jespersen limited if asked);
+    // none on a face next to a cell below upwind_below.
+    operators.compute_gradients(alpha_p, limited);
+    const std::vector<Tensor<1, dim>> &grad = operators.gradients();
+    for (unsigned int kind = 0; kind < 2; ++kind)
+      {
+        const auto &faces = kind == 0 ? space.interior_faces : space.mortar_faces;
+        system.high_l[kind].resize(faces.size());
+        system.high_r[kind].resize(faces.size());
+        for (unsigned int f = 0; f < faces.size(); ++f)
+          {
+            const unsigned int l = faces[f].cell[0], r = faces[f].cell[1];
+            const bool dilute =
+                std::min(alpha_p.local_element(l), alpha_p.local_element(r)) < upwind_below;
+            system.high_l[kind][f] = dilute ? 0. : grad[l] * (faces[f].centroid - space.centroid[l]);
+            system.high_r[kind][f] = dilute ? 0. : grad[r] * (faces[f].centroid - space.centroid[r]);
+          }
+      }
+  }
+
+  template <int dim>
+  void
+  TwoFluidProblem<dim>::solve_alpha_linear(const double t, const DistributedVector &rhs,
+                                           const DistributedVector &iterate, const bool whole,
+                                           DistributedVector &a_new)
+  {
+    const unsigned int n_owned = space.n_owned();
+    // One ILU serves the step's iterations, and the steps after, as the
+    // other systems' do: the matrix changes with α_p's stiffness, by
+    // orders of magnitude where a cell packs, but a solve that takes
+    // 1.5 times (+2) the iterations of the first one after a build, or
+    // fails, builds it anew. (Built anew at every iteration, the drum's
+    // α_p took 43 % of its first 10 s, 5.8 s; kept, 3.4 s, the profiles
+    // the same to 1e-13.)
+    const auto &ilu = alpha_ilu.get(matrix);
+    // With the whole Π the residual is made small against |diag(A) α|
+    // as well as |b|: where a cell packs, the implicit particle
+    // pressure's couplings outweigh V/Δt by orders of magnitude, and a
+    // target relative to |b| = |V α^n/Δt| alone lay below round-off.
+    // (With the α_p part alone, the target as before.)
+    double scale = 0;
+    for (unsigned int i = 0; whole && i < n_owned; ++i)
+      scale += std::pow(matrix.diag_element(space.get_partitioner()->local_to_global(i)) *
+                            iterate.local_element(i),
+                        2);
+    scale = std::sqrt(Utilities::MPI::sum(scale, comm));
+    alpha_ilu.record(krylov_solve<TrilinosWrappers::SolverGMRES>(
+        "volume fraction", t, matrix, rhs, a_new, ilu, parameters.gas.solver_tolerance,
+        parameters.gas.solver_max_iterations, scale, [&]() { alpha_ilu.rebuild(matrix); }));
+  }
+
+  template <int dim>
+  double
+  TwoFluidProblem<dim>::limit_newton_step(const DistributedVector &iterate, const double cap,
+                                          DistributedVector &a_new) const
+  {
+    const unsigned int n_owned = space.n_owned();
+    // A Newton step from below on the convex p_c overshoots its root:
+    // no cell goes more than halfway to α_max in one iteration (one
+    // factor for all cells: a combination of two conservative states is
+    // conservative).
+    double lambda = 1;
+    for (unsigned int i = 0; i < n_owned; ++i)
+      {
+        const double a0 = iterate.local_element(i), a1 = a_new.local_element(i);
+        const double limit = a0 + 0.5 * (cap - a0);
+        if (a1 > limit && a1 > a0)
+          lambda = std::min(lambda, (limit - a0) / (a1 - a0));
+      }
+    lambda = Utilities::MPI::min(lambda, comm);
+    if (lambda < 1)
+      for (unsigned int i = 0; i < n_owned; ++i)
+        a_new.local_element(i) = iterate.local_element(i) +
+                                 lambda * (a_new.local_element(i) - iterate.local_element(i));
+    return lambda;
+  }
+
+  template <int dim>
+  void
   TwoFluidProblem<dim>::transport_alpha(const double t, const double dt)
   {
     // V (α^{n+1} − α^n)/Δt + Σ_f α_upwind^{n+1} φ_p,rel(α^{n+1}) = 0, where
@@ -303,25 +386,7 @@ namespace gyre
     // 1e-3: at rest, as with first-order upwinding).
     constexpr double upwind_below = 1e-3;
     if (alpha_reconstruction != Reconstruction::first_order)
-      {
-        operators.compute_gradients(alpha_p,
-                                    alpha_reconstruction == Reconstruction::solu_limited);
-        const std::vector<Tensor<1, dim>> &grad = operators.gradients();
-        for (unsigned int kind = 0; kind < 2; ++kind)
-          {
-            const auto &faces = kind == 0 ? space.interior_faces : space.mortar_faces;
-            system.high_l[kind].resize(faces.size());
-            system.high_r[kind].resize(faces.size());
-            for (unsigned int f = 0; f < faces.size(); ++f)
-              {
-                const unsigned int l = faces[f].cell[0], r = faces[f].cell[1];
-                const bool dilute =
-                    std::min(alpha_p.local_element(l), alpha_p.local_element(r)) < upwind_below;
-                system.high_l[kind][f] = dilute ? 0. : grad[l] * (faces[f].centroid - space.centroid[l]);
-                system.high_r[kind][f] = dilute ? 0. : grad[r] * (faces[f].centroid - space.centroid[r]);
-              }
-          }
-      }
+      alpha_solu_parts(alpha_reconstruction == Reconstruction::solu_limited, upwind_below, system);
     const unsigned int max_iterations = whole ? 30 : 1;
     constexpr double   tolerance      = 1e-7; // of α_p
     // (A copy of a distributed vector has its ghost values zeroed: the
@@ -344,47 +409,9 @@ namespace gyre
             for (unsigned int i = 0; i < n_owned; ++i)
               rhs_m.local_element(i) -= net[i];
           }
-        // One ILU serves the step's iterations, and the steps after, as the
-        // other systems' do: the matrix changes with α_p's stiffness, by
-        // orders of magnitude where a cell packs, but a solve that takes
-        // 1.5 times (+2) the iterations of the first one after a build, or
-        // fails, builds it anew. (Built anew at every iteration, the drum's
-        // α_p took 43 % of its first 10 s, 5.8 s; kept, 3.4 s, the profiles
-        // the same to 1e-13.)
-        const auto &ilu = alpha_ilu.get(matrix);
-        a_new           = iterate;
-        // With the whole Π the residual is made small against |diag(A) α|
-        // as well as |b|: where a cell packs, the implicit particle
-        // pressure's couplings outweigh V/Δt by orders of magnitude, and a
-        // target relative to |b| = |V α^n/Δt| alone lay below round-off.
-        // (With the α_p part alone, the target as before.)
-        double scale = 0;
-        for (unsigned int i = 0; whole && i < n_owned; ++i)
-          scale += std::pow(matrix.diag_element(space.get_partitioner()->local_to_global(i)) *
-                                iterate.local_element(i),
-                            2);
-        scale = std::sqrt(Utilities::MPI::sum(scale, comm));
-        alpha_ilu.record(krylov_solve<TrilinosWrappers::SolverGMRES>(
-            "volume fraction", t, matrix, rhs_m, a_new, ilu, parameters.gas.solver_tolerance,
-            parameters.gas.solver_max_iterations, scale, [&]() { alpha_ilu.rebuild(matrix); }));
-        // A Newton step from below on the convex p_c overshoots its root:
-        // no cell goes more than halfway to α_max in one iteration (one
-        // factor for all cells: a combination of two conservative states is
-        // conservative).
-        double lambda = 1;
-        for (unsigned int i = 0; whole && i < n_owned; ++i)
-          {
-            const double a0 = iterate.local_element(i), a1 = a_new.local_element(i);
-            const double limit = a0 + 0.5 * (cap - a0);
-            if (a1 > limit && a1 > a0)
-              lambda = std::min(lambda, (limit - a0) / (a1 - a0));
-          }
-        if (whole)
-          lambda = Utilities::MPI::min(lambda, comm);
-        if (lambda < 1)
-          for (unsigned int i = 0; i < n_owned; ++i)
-            a_new.local_element(i) = iterate.local_element(i) +
-                                     lambda * (a_new.local_element(i) - iterate.local_element(i));
+        a_new = iterate;
+        solve_alpha_linear(t, rhs_m, iterate, whole, a_new);
+        const double lambda = whole ? limit_newton_step(iterate, cap, a_new) : 1.;
         a_new.update_ghost_values();
         if (m + 1 == max_iterations)
           break;
@@ -428,7 +455,13 @@ namespace gyre
                                                         DistributedVector &) const;                \
   template double TwoFluidProblem<DIM>::alpha_linearisation_error(                                 \
       const DistributedVector &, const AlphaSystem &, double) const;                               \
-  template void TwoFluidProblem<DIM>::transport_alpha(double, double);
+  template void TwoFluidProblem<DIM>::transport_alpha(double, double);                           \
+  template void TwoFluidProblem<DIM>::alpha_solu_parts(bool, double, AlphaSystem &);               \
+  template void TwoFluidProblem<DIM>::solve_alpha_linear(double, const DistributedVector &,        \
+                                                         const DistributedVector &, bool,          \
+                                                         DistributedVector &);                     \
+  template double TwoFluidProblem<DIM>::limit_newton_step(const DistributedVector &, double,       \
+                                                          DistributedVector &) const;
 
   GYRE_INSTANTIATE(2)
   GYRE_INSTANTIATE(3)

@@ -563,6 +563,19 @@ namespace gyre
     alpha_from_fluxes(const AlphaSystem &system, const double dt, DistributedVector &a_new) const;
     void
     transport_alpha(const double t, const double dt);
+    /// The explicit SOLU parts of the faces' α_p (system.high_l, high_r).
+    void
+    alpha_solu_parts(const bool limited, const double upwind_below, AlphaSystem &system);
+    /// One linearised α_p system solved for a_new (GMRES with the kept ILU).
+    void
+    solve_alpha_linear(const double t, const DistributedVector &rhs,
+                       const DistributedVector &iterate, const bool whole, DistributedVector &a_new);
+    /// A Newton step from below on the convex p_c overshoots its root: no
+    /// cell of a_new goes more than halfway from `iterate` to `cap`; returns
+    /// the factor applied (one for all cells).
+    double
+    limit_newton_step(const DistributedVector &iterate, const double cap,
+                      DistributedVector &a_new) const;
     void
     correct_velocities();
 
