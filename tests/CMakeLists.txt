@@ -157,12 +157,19 @@ add_test(NAME prm.rotating_scalar_cylinder
 # field's L1 and L2 order between the last two (α_p and q2p lower: their
 # wall cells' error, open); on the drum's two coarsest with its rotor
 # turning the orders of the velocities and the pressure, and every error
-# within 20 % of the sliding wall's on the same mesh.
+# within 20 % of the sliding wall's on the same mesh; the same in 3D on the
+# cylinder whose short rotor's interface is a cylinder and two discs.
 add_test(NAME mms.box_orders
   COMMAND ${PYTHON3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_mms_orders.py
   $<TARGET_FILE:gyre> ${CMAKE_SOURCE_DIR}/prm/mms/box.prm 3
   alpha_p:1.0,U_g:1.6,U_p:1.6,p:1.8,q2p:1.3
   --set "Output/Directory=mms-box")
+add_test(NAME mms.cylinder_rotor_stator_against_sliding_wall
+  COMMAND ${PYTHON3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_mms_orders.py
+  $<TARGET_FILE:gyre> ${CMAKE_SOURCE_DIR}/prm/mms/cylinder-rotor-stator.prm 2
+  U_g:1.5,U_p:1.5,p:1.5
+  --against ${CMAKE_SOURCE_DIR}/prm/mms/cylinder-sliding-wall.prm 0.2
+  --set "Output/Directory=mms-cylinder")
 add_test(NAME mms.drum_rotor_stator_against_sliding_wall
   COMMAND ${PYTHON3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_mms_orders.py
   $<TARGET_FILE:gyre> ${CMAKE_SOURCE_DIR}/prm/mms/drum-rotor-stator.prm 2

@@ -17,9 +17,13 @@ namespace gyre
     , g0(model.particles.make_radial_distribution())
     , friction(model.particles.make_friction())
   {
-    AssertThrow(dim == 2, ExcMessage("the manufactured solution is written for 2D cases"));
     AssertThrow(model.kind == "steady" || model.kind == "unsteady",
                 ExcMessage("manufactured solution '" + model.kind + "': steady or unsteady"));
+    AssertThrow(dim == 2 || mesh.type == "cylinder",
+                ExcMessage("the manufactured solution needs Mesh/Type = cylinder in 3D, not " +
+                           mesh.type));
+    AssertThrow(dim == 3 || mesh.type != "cylinder",
+                ExcMessage("Mesh/Type = cylinder is 3D only"));
     if (mesh.type == "box")
       {
         width  = mesh.box_width;
@@ -29,15 +33,21 @@ namespace gyre
         center[1] = 0.5 * height;
         length    = std::max(width, height);
       }
-    else if (mesh.type == "drum")
+    else if (mesh.type == "drum" || mesh.type == "cylinder")
       {
         disk   = true;
         radius = mesh.outer_radius;
         length = 2 * radius;
+        if (dim == 3)
+          {
+            height         = mesh.height;
+            center[dim - 1] = 0.5 * height;
+            length         = std::max(length, height);
+          }
       }
     else
-      AssertThrow(false, ExcMessage("the manufactured solution needs Mesh/Type = box or drum, "
-                                    "not " + mesh.type));
+      AssertThrow(false, ExcMessage("the manufactured solution needs Mesh/Type = box or drum "
+                                    "(2D) or cylinder (3D), not " + mesh.type));
   }
 
   template <int dim>
@@ -47,7 +57,11 @@ namespace gyre
   {
     using std::sin;
     if (disk)
-      return 1. - (x[0] * x[0] + x[1] * x[1]) / (radius * radius);
+      {
+        // The cylinder's walls: r = R, z = 0 and z = H.
+        const Number radial = 1. - (x[0] * x[0] + x[1] * x[1]) / (radius * radius);
+        return dim == 3 ? radial * sin(numbers::PI * x[dim - 1] / height) : radial;
+      }
     // The parallelogram's coordinates: ξ = (x − y tan θ)/W, η = y/H.
     const Number xi = (x[0] - x[1] * skew) / width, eta = x[1] / height;
     return sin(numbers::PI * xi) * sin(numbers::PI * eta);
@@ -64,6 +78,8 @@ namespace gyre
     // Coordinates about the domain's centre in units of its size, about
     // [−1/2, 1/2] each.
     const Number a = (x[0] - center[0]) / length, b = (x[1] - center[1]) / length;
+    // The axial coordinate in 3D (0 in 2D, where every field is as it was).
+    const Number c = dim == 3 ? (x[dim - 1] - center[dim - 1]) / length : Number(0.);
     const Number wt = model.kind == "unsteady" ? model.frequency * t : Number(0.);
     const Number w  = envelope(x);
     // Amplitudes: U₀ 0.05 m/s, q₀ 2e-3 m²/s², p₀ 10 Pa (above the gas's
@@ -75,15 +91,20 @@ namespace gyre
     for (auto &phase : f.velocity)
       for (auto &u : phase)
         u = Number(0.);
-    f.alpha = 0.31 + 0.25 * sin(2 * pi * a + 0.4 * sin(wt)) * cos(pi * b);
-    f.q2p   = q0 * (1. + 0.6 * w * w * sin(pi * (a - b) + wt));
-    f.pressure = p0 * cos(pi * a) * sin(pi * b + wt);
+    f.alpha = 0.31 + 0.25 * sin(2 * pi * a + 0.4 * sin(wt)) * cos(pi * b) * cos(0.5 * pi * c);
+    f.q2p   = q0 * (1. + 0.6 * w * w * sin(pi * (a - b + c) + wt));
+    f.pressure = p0 * cos(pi * a) * sin(pi * b + wt) * cos(0.5 * pi * c);
     for (unsigned int d = 0; d < dim; ++d)
       f.pressure = f.pressure + model.density[0] * model.gravity[d] * x[d];
-    f.velocity[0][0] = U0 * w * sin(pi * (a + b) + wt);
+    f.velocity[0][0] = U0 * w * sin(pi * (a + b + c) + wt);
     f.velocity[0][1] = U0 * w * cos(pi * (a - 2 * b) + wt);
     f.velocity[1][0] = U0 * w * cos(pi * (2 * a - b) - wt);
     f.velocity[1][1] = U0 * w * sin(pi * (a + b) + 0.5 + wt);
+    if (dim == 3)
+      {
+        f.velocity[0][dim - 1] = U0 * w * sin(pi * (b - a + 2 * c) + wt);
+        f.velocity[1][dim - 1] = U0 * w * cos(pi * (a + c) - 0.3 + wt);
+      }
     return f;
   }
 

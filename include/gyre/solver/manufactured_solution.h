@@ -28,7 +28,8 @@
  * The fields vanish (velocities) or have zero normal derivative (q2p) on
  * every wall: with w(x) a smooth envelope that is zero on the walls —
  * sin(π ξ) sin(π η) on the box (ξ, η its parallelogram coordinates), 1 −
- * r²/R² on the drum's disk — U_k = U₀ w V_k(x, t) and q2p = q₀ (1 + w² Q(x,
+ * r²/R² on the drum's disk, (1 − r²/R²) sin(π z/H) in the 3D cylinder
+ * (Mesh/Type = cylinder) — U_k = U₀ w V_k(x, t) and q2p = q₀ (1 + w² Q(x,
  * t)), so walls at rest and zero q2p flux hold exactly. α_p spans about
  * 0.06 to 0.60: dilute, kinetic and frictional (α_min 0.5) at once.
  */
@@ -78,7 +79,8 @@ namespace gyre
   class ManufacturedSolution
   {
   public:
-    /// The fields on the domain of `mesh` (Mesh/Type box or drum).
+    /// The fields on the domain of `mesh` (Mesh/Type box or drum in 2D,
+    /// cylinder in 3D).
     ManufacturedSolution(const MeshParameters &mesh, const ManufacturedModel &model);
 
     double
