@@ -109,13 +109,20 @@ namespace gyre
   }
 
   template <int dim>
-  double
-  ManufacturedSolution<dim>::alpha_p(const Point<dim> &x, const double t) const
+  typename ManufacturedSolution<dim>::template Fields<double>
+  ManufacturedSolution<dim>::at(const Point<dim> &x, const double t) const
   {
     std::array<double, dim> p;
     for (unsigned int d = 0; d < dim; ++d)
       p[d] = x[d];
-    return fields(p, t).alpha;
+    return fields(p, t);
+  }
+
+  template <int dim>
+  double
+  ManufacturedSolution<dim>::alpha_p(const Point<dim> &x, const double t) const
+  {
+    return at(x, t).alpha;
   }
 
   template <int dim>
@@ -123,10 +130,7 @@ namespace gyre
   ManufacturedSolution<dim>::velocity(const unsigned int k, const Point<dim> &x,
                                       const double t) const
   {
-    std::array<double, dim> p;
-    for (unsigned int d = 0; d < dim; ++d)
-      p[d] = x[d];
-    const auto     f = fields(p, t);
+    const auto     f = at(x, t);
     Tensor<1, dim> u;
     for (unsigned int d = 0; d < dim; ++d)
       u[d] = f.velocity[k][d];
@@ -137,20 +141,14 @@ namespace gyre
   double
   ManufacturedSolution<dim>::pressure(const Point<dim> &x, const double t) const
   {
-    std::array<double, dim> p;
-    for (unsigned int d = 0; d < dim; ++d)
-      p[d] = x[d];
-    return fields(p, t).pressure;
+    return at(x, t).pressure;
   }
 
   template <int dim>
   double
   ManufacturedSolution<dim>::q2p(const Point<dim> &x, const double t) const
   {
-    std::array<double, dim> p;
-    for (unsigned int d = 0; d < dim; ++d)
-      p[d] = x[d];
-    return fields(p, t).q2p;
+    return at(x, t).q2p;
   }
 
   template <int dim>

@@ -109,6 +109,9 @@ namespace gyre
     fields(const std::array<Number, dim> &x, const Number &t) const;
 
   private:
+    /// The fields at a point, in doubles.
+    Fields<double>
+    at(const Point<dim> &x, const double t) const;
     template <typename Number>
     Number
     envelope(const std::array<Number, dim> &x) const;
