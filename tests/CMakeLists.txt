@@ -81,6 +81,12 @@ add_test(NAME mpi2.two_fluid_whole_force_matches_serial
   $<TARGET_FILE:gyre> ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/prm/mpi-two-fluid.prm 1e-8 1e-12
   --set "Two-fluid/Particle pressure force=whole")
 set_tests_properties(mpi2.two_fluid_whole_force_matches_serial PROPERTIES ENVIRONMENT "${MPI_ENV}")
+# The manufactured solution's sources, pressure mean and errors on 2 ranks.
+add_test(NAME mpi2.mms_drum_rotor_stator_matches_serial
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compare_serial_parallel.sh
+  $<TARGET_FILE:gyre> ${MPIEXEC_EXECUTABLE} ${CMAKE_SOURCE_DIR}/prm/mms/drum-rotor-stator.prm 1e-8 1e-12
+  --set "Output/Directory=output" --set "Time/End time=0.02")
+set_tests_properties(mpi2.mms_drum_rotor_stator_matches_serial PROPERTIES ENVIRONMENT "${MPI_ENV}")
 add_test(NAME mpi2.two_fluid_packed_prediction_matches_serial
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compare_serial_parallel.sh
   $<TARGET_FILE:gyre> ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/prm/mpi-two-fluid.prm 1e-8 1e-12
