@@ -203,10 +203,10 @@ namespace gyre
     alpha_reconstruction    = prm.get("Volume fraction reconstruction");
     alpha_bdf2              = prm.get("Volume fraction time scheme") == "bdf2";
     cell_velocity_with_prediction = prm.get("Cell velocity") == "prediction-plus-fit";
-    particle_coefficient_time_and_drag =
-        prm.get("Particle face coefficient") == "time-and-drag";
-    particle_coefficient_whole_diagonal =
-        prm.get("Particle face coefficient") == "whole-diagonal";
+    const std::string coefficient = prm.get("Particle face coefficient");
+    particle_coefficient = coefficient == "time-and-drag"  ? ParticleCoefficient::time_and_drag :
+                           coefficient == "whole-diagonal" ? ParticleCoefficient::whole_diagonal :
+                                                             ParticleCoefficient::without_convection;
     diverging_speed_factor  = prm.get_double("Diverging speed factor");
     manufactured            = prm.get("Manufactured solution");
     prm.leave_subsection();

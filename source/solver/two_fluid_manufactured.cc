@@ -69,9 +69,26 @@ namespace gyre
       return;
     // At the cells' centroids of t (the rotor turned already): each
     // implicit equation of the step is an equation at t_n+1.
-    manufactured_sources.resize(space.n_owned());
-    for (unsigned int i = 0; i < space.n_owned(); ++i)
-      manufactured_sources[i] = manufactured->sources(space.centroid[i], t);
+    const unsigned int n_owned = space.n_owned();
+    manufactured_sources.resize(n_owned);
+    manufactured_volume_source.resize(n_owned);
+    manufactured_agitation_source.resize(n_owned);
+    double sum = 0, volume = 0;
+    for (unsigned int i = 0; i < n_owned; ++i)
+      {
+        const ManufacturedSources<dim> s = manufactured->sources(space.centroid[i], t);
+        manufactured_sources[i]          = s;
+        manufactured_volume_source[i]    = s.volume[0] + s.volume[1];
+        manufactured_agitation_source[i] = s.agitation;
+        sum += space.volume[i] * manufactured_volume_source[i];
+        volume += space.volume[i];
+      }
+    // The pressure equation's volume source s_g + s_p less its discrete
+    // mean: a closed domain's continuity has a solution only for a source
+    // of zero sum (the exact one integrates to zero).
+    const double mean = Utilities::MPI::sum(sum, comm) / Utilities::MPI::sum(volume, comm);
+    for (double &s : manufactured_volume_source)
+      s -= mean;
   }
 
   template <int dim>
@@ -87,7 +104,7 @@ namespace gyre
   {
     AssertThrow(manufactured, ExcMessage("no manufactured solution in this run"));
     const ManufacturedSolution<dim> &m       = *manufactured;
-    const double                     t       = end_time;
+    const double                     t       = motion.time();
     const unsigned int               n_owned = space.n_owned();
     // The pressure is fixed up to a constant: both means are taken off.
     double p_sum = 0, exact_sum = 0, volume = 0;
@@ -128,7 +145,7 @@ namespace gyre
       }
     e.n_cells = Utilities::MPI::sum(n_owned, comm);
     e.n_steps = end_steps;
-    e.mean_dt = end_steps > 0 ? end_time / end_steps : 0.;
+    e.mean_dt = end_steps > 0 ? t / end_steps : 0.;
     return e;
   }
 

@@ -146,13 +146,18 @@ namespace gyre
       for (unsigned int i = 0; i < n_local; ++i)
         out[i] = r.local_element(i);
     };
-    if (k == gas)
+    using Coefficient = TwoFluidParameters::ParticleCoefficient;
+    if (k == gas || parameters.particle_coefficient == Coefficient::time_and_drag)
       {
+        // The gas's, and the particles' with Particle face coefficient =
+        // time-and-drag (doc/verification/v5-mms.md).
         diagonal_per_volume[k].resize(n_local);
         for (unsigned int i = 0; i < n_local; ++i)
           diagonal_per_volume[k][i] = a0 * density[k] * alpha[i] / dt + drag_coefficient[i];
-        if (steady_interpolation()) // convection and viscosity alone
+        if (k == gas && steady_interpolation()) // convection and viscosity alone
           ghosted_per_volume(diagonal_per_volume[k], spatial_per_volume);
+        if (k == solid)
+          weigh_packed_prediction(system, dt);
       }
     else
       {
@@ -178,19 +183,18 @@ namespace gyre
         // centripetal need: in a rigid rotation of beads as dense as the
         // gas the particles drifted outwards at 1–2e-3 ωR, held only by
         // the drag, and more so on finer meshes (6e-6 ωR without it). The
-        // viscous part stays: without it a packed bed at rest is unstable.
+        // viscous part stays: without it (time-and-drag, above) the
+        // 17°-skewed box at rest runs away, through the explicit
+        // non-orthogonal part of the viscous flux.
         // (Except in nearly empty cells, α_p < 1e-3, whose a_p is then
         // mostly convection: without it the settling drum's emptied
         // freeboard heated to q2p 0.11 m²/s², against 0.014 with it.)
         constexpr double nearly_empty = 1e-3;
-        if (!parameters.particle_coefficient_whole_diagonal)
+        if (parameters.particle_coefficient != Coefficient::whole_diagonal)
           for (unsigned int i = 0; i < n_owned; ++i)
             if (alpha[i] >= nearly_empty)
               minus[i] += system.convection[i] / space.volume[i];
         ghosted_per_volume(minus, diagonal_per_volume[k]);
-        if (parameters.particle_coefficient_time_and_drag)
-          for (unsigned int i = 0; i < n_local; ++i)
-            diagonal_per_volume[k][i] = a0 * density[k] * alpha[i] / dt + drag_coefficient[i];
         weigh_packed_prediction(system, dt);
       }
   }

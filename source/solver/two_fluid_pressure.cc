@@ -661,25 +661,9 @@ namespace gyre
         rhs.local_element(i)   = -divergence[i];
         p_new.local_element(i) = pressure.local_element(i);
       }
-    if (manufactured)
-      {
-        // The volume source s_g + s_p of a manufactured solution, less its
-        // discrete mean: a closed domain's continuity has a solution only
-        // for a source of zero sum (the exact one integrates to zero).
-        double sum = 0, volume = 0;
-        for (unsigned int i = 0; i < n_owned; ++i)
-          {
-            const auto &s = manufactured_sources[i].volume;
-            sum += space.volume[i] * (s[0] + s[1]);
-            volume += space.volume[i];
-          }
-        const double mean = Utilities::MPI::sum(sum, comm) / Utilities::MPI::sum(volume, comm);
-        for (unsigned int i = 0; i < n_owned; ++i)
-          {
-            const auto &s = manufactured_sources[i].volume;
-            rhs.local_element(i) += space.volume[i] * (s[0] + s[1] - mean);
-          }
-      }
+    if (manufactured) // its volume source (update_manufactured_sources())
+      for (unsigned int i = 0; i < n_owned; ++i)
+        rhs.local_element(i) += space.volume[i] * manufactured_volume_source[i];
     TrilinosWrappers::PreconditionAMG::AdditionalData data;
     data.elliptic   = true;
     const auto &amg = pressure_amg.get(matrix, data);

@@ -275,7 +275,6 @@ namespace gyre
                 << progress.str() << std::endl;
         stop_if_interrupted(loop);
       }
-    end_time  = loop.t;
     end_steps = loop.step;
     if (manufactured)
       {
@@ -450,13 +449,8 @@ namespace gyre
     state.flux             = &rel;
     state.inverse_tau_drag = &inverse_tau;
     state.time             = t;
-    std::vector<double> source;
     if (manufactured)
-      {
-        for (const auto &s : manufactured_sources)
-          source.push_back(s.agitation);
-        state.source = &source;
-      }
+      state.source = &manufactured_agitation_source;
     const auto report =
         temperature.advance(state, dt, previous_dt, q2p, q2p_old, parameters.gas.solver_tolerance);
     loop.agitation_iterations += report.picard_iterations;

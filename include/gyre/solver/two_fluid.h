@@ -105,13 +105,17 @@ namespace gyre
     std::string alpha_reconstruction = "solu-limited";
     /// Two-fluid/Volume fraction time scheme = bdf2 (else backward Euler).
     bool alpha_bdf2 = true;
-    /// Two-fluid/Particle face coefficient = whole-diagonal: the particles'
-    /// a_p is their momentum matrix's whole diagonal per volume (else
-    /// without its convective part).
-    bool particle_coefficient_whole_diagonal = false;
-    /// Two-fluid/Particle face coefficient = time-and-drag: the particles'
-    /// a_p is a0 ρ_p α_p/Δt + K, as the gas's.
-    bool particle_coefficient_time_and_drag = false;
+    /// Two-fluid/Particle face coefficient, the particles' a_p:
+    /// without-convection (their momentum matrix's diagonal per volume
+    /// without its convective part), whole-diagonal, or time-and-drag
+    /// (a0 ρ_p α_p/Δt + K, as the gas's).
+    enum class ParticleCoefficient
+    {
+      without_convection,
+      whole_diagonal,
+      time_and_drag
+    };
+    ParticleCoefficient particle_coefficient = ParticleCoefficient::without_convection;
     /// Two-fluid/Cell velocity = prediction-plus-fit: with particles too,
     /// U_k = Ū_k + the fit of φ_k − Ū_k,f·S (else the fit of φ_k alone).
     bool cell_velocity_with_prediction = false;
@@ -673,11 +677,14 @@ namespace gyre
     /// The diagonal of the cell centroids' bounding box (all ranks).
     double domain_size = 0;
     /// Two-fluid/Manufactured solution (null without), its sources of the
-    /// step per owned cell, and the run's last time and step count.
+    /// step per owned cell, and the run's step count.
     std::unique_ptr<const ManufacturedSolution<dim>> manufactured;
     std::vector<ManufacturedSources<dim>>            manufactured_sources;
-    double                                           end_time = 0;
-    unsigned int                                     end_steps = 0;
+    /// The same step's pressure volume source s_g + s_p less its mean, and
+    /// the q2p source, per owned cell (what the pressure step and
+    /// GranularTemperature take).
+    std::vector<double> manufactured_volume_source, manufactured_agitation_source;
+    unsigned int end_steps = 0;
 
     DistributedVector                                 alpha_p, alpha_p_old, pressure, q2p, q2p_old;
     std::array<std::array<DistributedVector, dim>, 2> velocity;     ///< U_k
