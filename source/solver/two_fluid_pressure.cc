@@ -272,6 +272,9 @@ namespace gyre
     phi.update_ghost_values();
     operators.compute_gradients(phi, false);
     body_potential_gradient = operators.gradients();
+    body_potential_old.resize(space.n_local());
+    for (unsigned int i = 0; i < space.n_local(); ++i)
+      body_potential_old[i] = phi.local_element(i);
     for (unsigned int i = 0; i < space.n_owned(); ++i)
       phi.local_element(i) = potential(t, motion.angle(), space.centroid[i]);
     phi.update_ghost_values();
@@ -293,7 +296,7 @@ namespace gyre
   template <int dim>
   double
   TwoFluidProblem<dim>::body_flux(const FvFace<dim> &face, const unsigned int l,
-                                  const unsigned int r) const
+                                  const unsigned int r, const bool of_old_time) const
   {
     if (!rotating_frame)
       return gravity * face.area_vector;
@@ -310,7 +313,8 @@ namespace gyre
       }
     const double         a    = two_point(face, space.centroid[l], space.centroid[r]);
     const Tensor<1, dim> kvec = face.area_vector - a * (space.centroid[r] - space.centroid[l]);
-    return -(a * (body_potential[r] - body_potential[l]) +
+    const std::vector<double> &phi = of_old_time ? body_potential_old : body_potential;
+    return -(a * (phi[r] - phi[l]) +
              0.5 * (body_potential_gradient[l] + body_potential_gradient[r]) * kvec) -
            euler;
   }
@@ -375,7 +379,7 @@ namespace gyre
               face.area_vector - a * (space.centroid[r] - space.centroid[l]);
           const double alpha_f = 0.5 * (alpha_p.local_element(l) + alpha_p.local_element(r));
           const double F =
-              alpha_f * density[solid] * body_flux(face, l, r) -
+              alpha_f * density[solid] * body_flux(face, l, r, true) -
               alpha_f * (a * (pressure.local_element(r) - pressure.local_element(l)) +
                          0.5 * (pressure_gradient[l] + pressure_gradient[r]) * kvec) -
               particle_pressure_force(l, r, a, kvec, particle_pressure_gradient);
@@ -765,7 +769,7 @@ namespace gyre
   template Tensor<1, DIM> TwoFluidProblem<DIM>::frame_gravity(double) const;                       \
   template void TwoFluidProblem<DIM>::update_body_forces(double, double, double);                  \
   template Tensor<1, DIM> TwoFluidProblem<DIM>::body_acceleration(unsigned int) const;             \
-  template double TwoFluidProblem<DIM>::body_flux(const FvFace<DIM> &, unsigned int, unsigned int) \
+  template double TwoFluidProblem<DIM>::body_flux(const FvFace<DIM> &, unsigned int, unsigned int, bool) \
       const;                                                                                       \
   template Tensor<1, DIM> TwoFluidProblem<DIM>::absolute_velocity(unsigned int, unsigned int)     \
       const;                                                                                       \

@@ -466,8 +466,11 @@ namespace gyre
     /// the pressure's force through it is formed: g·S, or in the rotating
     /// frame −(a_f (Φ_r − Φ_l) + ∇Φ_f·k_f) − (dω/dt)(e_z × x_f)·S (a
     /// boundary face, l = r: the exact acceleration at its centroid).
+    /// With `of_old_time`, the two-point part takes the potential of t_n,
+    /// which the pressure of t_n balances.
     double
-    body_flux(const FvFace<dim> &face, const unsigned int l, const unsigned int r) const;
+    body_flux(const FvFace<dim> &face, const unsigned int l, const unsigned int r,
+              const bool of_old_time = false) const;
     /// Phase k's velocity in the absolute frame in cell i (the rotating
     /// frame adds ω e_z × x).
     Tensor<1, dim>
@@ -665,7 +668,7 @@ namespace gyre
     /// body acceleration, Φ = −g′·x − ω² |x_⊥|²/2 (g′ the gravity as the
     /// frame sees it, turned by −θ(t)), and its least-squares gradient, the
     /// same operator as the pressure's, that of t_n (update_body_forces()).
-    std::vector<double>         body_potential;
+    std::vector<double>         body_potential, body_potential_old;
     std::vector<Tensor<1, dim>> body_potential_gradient;
     /// dω/dt of the frame at the step's time (its Euler force −(dω/dt) e_z × x).
     double frame_angular_acceleration = 0;
