@@ -188,27 +188,42 @@ namespace gyre
 
   template <int dim>
   void
-  TwoFluidProblem<dim>::alpha_from_fluxes(const AlphaSystem &system, const double dt,
-                                          DistributedVector &a_new) const
+  TwoFluidProblem<dim>::conserve_alpha_mass(const AlphaSystem &system, DistributedVector &a_new) const
   {
-    // α^{n+1} from the faces' mass fluxes at the solution, so that Σ V α is
-    // conserved to round-off and not only to the solve's tolerance. Where a
-    // cell packs, the implicit particle pressure's couplings outweigh V/Δt
-    // by orders of magnitude and the residual target (relative to |diag(A) α|
-    // above) left a mass change of 2e-10 in the closed drum's settling with
-    // Packed bed prediction = with-forces.
-    const std::vector<double> net = net_over_faces(
-        space, [&](const unsigned int kind, const unsigned int f, const unsigned int l,
-                   const unsigned int r) {
-          const double al = a_new.local_element(l), ar = a_new.local_element(r);
-          const double F  = system.F[kind][f];
-          return std::max(F, 0.) * al + std::min(F, 0.) * ar + F * system.delta[kind][f] -
-                 system.upwind[kind][f] * system.D[kind][f] * (ar - al);
-        });
+    // The faces are antisymmetric and walls carry no particles, so the
+    // exact step keeps Σ V α = Σ V b; the solution of the last
+    // linearisation keeps it to the solve's tolerance, and is scaled by one
+    // factor to keep it to round-off. Scaling keeps every cell's sign and
+    // relative differences: a bed at rest stays uniform. (α from each
+    // cell's net face flux at the solution, as before, conserves too, but
+    // puts the round-off of the faces' α_r − α_l, times the implicit
+    // particle pressure's couplings, into α: with a0 V/Δt some 5000 times
+    // below them in a packed bed, 8e-13 in α_p, and a neutrally buoyant bed
+    // at rest moved at 2e-9 m/s through its particle pressure.)
+    double mass = 0, target = 0;
     for (unsigned int i = 0; i < space.n_owned(); ++i)
-      a_new.local_element(i) =
-          system.base[i] - dt / (system.time_weight * space.volume[i]) * net[i];
+      {
+        mass += space.volume[i] * a_new.local_element(i);
+        target += space.volume[i] * system.base[i];
+      }
+    mass   = Utilities::MPI::sum(mass, comm);
+    target = Utilities::MPI::sum(target, comm);
+    if (mass > 0)
+      a_new *= target / mass;
     a_new.update_ghost_values();
+  }
+
+  template <int dim>
+  std::vector<double>
+  TwoFluidProblem<dim>::alpha_net_flux(const AlphaSystem &system, const DistributedVector &a) const
+  {
+    return net_over_faces(space, [&](const unsigned int kind, const unsigned int f,
+                                     const unsigned int l, const unsigned int r) {
+      const double al = a.local_element(l), ar = a.local_element(r);
+      const double F  = system.F[kind][f];
+      return std::max(F, 0.) * al + std::min(F, 0.) * ar + F * system.delta[kind][f] -
+             system.upwind[kind][f] * system.D[kind][f] * (ar - al);
+    });
   }
 
   template <int dim>
@@ -239,9 +254,9 @@ namespace gyre
 
   template <int dim>
   void
-  TwoFluidProblem<dim>::solve_alpha_linear(const double t, const DistributedVector &rhs,
-                                           const DistributedVector &iterate, const bool whole,
-                                           DistributedVector &a_new)
+  TwoFluidProblem<dim>::solve_alpha_linear(const double t, const AlphaSystem &system,
+                                           const DistributedVector &iterate,
+                                           DistributedVector       &a_new)
   {
     const unsigned int n_owned = space.n_owned();
     // One ILU serves the step's iterations, and the steps after, as the
@@ -252,20 +267,32 @@ namespace gyre
     // α_p took 43 % of its first 10 s, 5.8 s; kept, 3.4 s, the profiles
     // the same to 1e-13.)
     const auto &ilu = alpha_ilu.get(matrix);
-    // With the whole Π the residual is made small against |diag(A) α|
-    // as well as |b|: where a cell packs, the implicit particle
-    // pressure's couplings outweigh V/Δt by orders of magnitude, and a
-    // target relative to |b| = |V α^n/Δt| alone lay below round-off.
-    // (With the α_p part alone, the target as before.)
-    double scale = 0;
-    for (unsigned int i = 0; whole && i < n_owned; ++i)
-      scale += std::pow(matrix.diag_element(space.get_partitioner()->local_to_global(i)) *
-                            iterate.local_element(i),
-                        2);
-    scale = std::sqrt(Utilities::MPI::sum(scale, comm));
+    // The solve is for the iteration's change δ, A δ = r, with the residual
+    // r = a0 V/Δt (b − α) − Σ_f of the iterate formed from the faces'
+    // differences α_r − α_l, and r made small against the larger of |r|
+    // and |a0 V b/Δt|: the error of α_p is then relative to α_p. Where a
+    // cell packs, the implicit particle pressure's couplings outweigh V/Δt
+    // by orders of magnitude. Solved for α itself, the residual's round-off
+    // (and a target above it, relative to |diag(A) α|) scales with those
+    // couplings, and the stiff face mobility of a packed bed turned it into
+    // speed: a neutrally buoyant bed at rest (α_p 0.55, the particles' face
+    // coefficient time-and-drag, no gravity) moved at 1.4e-8 m/s in its
+    // first step, and at 4.5e-7 m/s with the target relative to |diag(A) α|.
+    const std::vector<double> net = alpha_net_flux(system, iterate);
+    DistributedVector residual(space.get_partitioner()), delta(space.get_partitioner());
+    double            reference = 0;
+    for (unsigned int i = 0; i < n_owned; ++i)
+      {
+        const double w            = system.time_weight * space.volume[i] / system.dt;
+        residual.local_element(i) = w * (system.base[i] - iterate.local_element(i)) - net[i];
+        reference += std::pow(w * system.base[i], 2);
+      }
+    reference = std::sqrt(Utilities::MPI::sum(reference, comm));
     alpha_ilu.record(krylov_solve<TrilinosWrappers::SolverGMRES>(
-        "volume fraction", t, matrix, rhs, a_new, ilu, parameters.gas.solver_tolerance,
-        parameters.gas.solver_max_iterations, scale, [&]() { alpha_ilu.rebuild(matrix); }));
+        "volume fraction", t, matrix, residual, delta, ilu, parameters.gas.solver_tolerance,
+        parameters.gas.solver_max_iterations, reference, [&]() { alpha_ilu.rebuild(matrix); }));
+    for (unsigned int i = 0; i < n_owned; ++i)
+      a_new.local_element(i) = iterate.local_element(i) + delta.local_element(i);
   }
 
   template <int dim>
@@ -343,13 +370,9 @@ namespace gyre
     if (manufactured)
       for (unsigned int i = 0; i < n_owned; ++i)
         base[i] += dt / bdf.a0 * manufactured_sources[i].volume[solid];
-    DistributedVector   rhs(space.get_partitioner());
     std::vector<double> diagonal(n_owned);
     for (unsigned int i = 0; i < n_owned; ++i)
-      {
-        diagonal[i]          = bdf.a0 * space.volume[i] / dt;
-        rhs.local_element(i) = diagonal[i] * base[i];
-      }
+      diagonal[i] = bdf.a0 * space.volume[i] / dt;
     // Per face: π_p,f a_f, and G_f = φ_p,rel + π_p,f a_f ΔΠ^n; per cell, Π
     // of the iterate (of α^n first).
     AlphaSystem system;
@@ -398,19 +421,8 @@ namespace gyre
       {
         linearise_alpha(iterate, system);
         operators.assemble_matrix(diagonal, system.coupling[0], system.coupling[1], matrix);
-        // The explicit SOLU part of the faces' mass fluxes, F δ, to the
-        // right-hand side.
-        DistributedVector rhs_m(rhs);
-        if (alpha_reconstruction != Reconstruction::first_order)
-          {
-            const std::vector<double> net = net_over_faces(
-                space, [&](const unsigned int kind, const unsigned int f, const unsigned int,
-                           const unsigned int) { return system.F[kind][f] * system.delta[kind][f]; });
-            for (unsigned int i = 0; i < n_owned; ++i)
-              rhs_m.local_element(i) -= net[i];
-          }
         a_new = iterate;
-        solve_alpha_linear(t, rhs_m, iterate, whole, a_new);
+        solve_alpha_linear(t, system, iterate, a_new);
         const double lambda = whole ? limit_newton_step(iterate, cap, a_new) : 1.;
         a_new.update_ghost_values();
         if (m + 1 == max_iterations)
@@ -429,7 +441,7 @@ namespace gyre
         iterate = a_new;
       }
     alpha_iterations += m + 1;
-    alpha_from_fluxes(system, dt, a_new);
+    conserve_alpha_mass(system, a_new);
     // The particle flux (absolute) with its particle-pressure force at the
     // new α_p, as the last linearisation gives it.
     for (unsigned int kind = 0; kind < 2; ++kind)
@@ -451,14 +463,17 @@ namespace gyre
 #define GYRE_INSTANTIATE(DIM)                                                                      \
   template void TwoFluidProblem<DIM>::linearise_alpha(const DistributedVector &, AlphaSystem &)    \
       const;                                                                                       \
-  template void TwoFluidProblem<DIM>::alpha_from_fluxes(const AlphaSystem &, double,               \
-                                                        DistributedVector &) const;                \
+  template void TwoFluidProblem<DIM>::conserve_alpha_mass(const AlphaSystem &, DistributedVector &) \
+      const;                                                                                       \
   template double TwoFluidProblem<DIM>::alpha_linearisation_error(                                 \
       const DistributedVector &, const AlphaSystem &, double) const;                               \
   template void TwoFluidProblem<DIM>::transport_alpha(double, double);                           \
   template void TwoFluidProblem<DIM>::alpha_solu_parts(bool, double, AlphaSystem &);               \
-  template void TwoFluidProblem<DIM>::solve_alpha_linear(double, const DistributedVector &,        \
-                                                         const DistributedVector &, bool,          \
+  template std::vector<double> TwoFluidProblem<DIM>::alpha_net_flux(const AlphaSystem &,           \
+                                                                   const DistributedVector &)     \
+      const;                                                                                       \
+  template void TwoFluidProblem<DIM>::solve_alpha_linear(double, const AlphaSystem &,              \
+                                                         const DistributedVector &,                \
                                                          DistributedVector &);                     \
   template double TwoFluidProblem<DIM>::limit_newton_step(const DistributedVector &, double,       \
                                                           DistributedVector &) const;

@@ -563,20 +563,26 @@ namespace gyre
     double
     alpha_linearisation_error(const DistributedVector &a, const AlphaSystem &system,
                               const double dt) const;
-    /// α^{n+1} from the faces' mass fluxes at the solution `a_new` of the
-    /// last linearisation (replacing it), so that Σ V α_p is conserved to
-    /// round-off and not only to the solve's tolerance.
+    /// The solution `a_new` of the last linearisation scaled by one factor
+    /// so that Σ V α_p is conserved to round-off, not only to the solve's
+    /// tolerance.
     void
-    alpha_from_fluxes(const AlphaSystem &system, const double dt, DistributedVector &a_new) const;
+    conserve_alpha_mass(const AlphaSystem &system, DistributedVector &a_new) const;
     void
     transport_alpha(const double t, const double dt);
     /// The explicit SOLU parts of the faces' α_p (system.high_l, high_r).
     void
     alpha_solu_parts(const bool limited, const double upwind_below, AlphaSystem &system);
-    /// One linearised α_p system solved for a_new (GMRES with the kept ILU).
+    /// Per owned cell, the net mass flux Σ_f of the last linearisation at
+    /// `a` (its explicit SOLU part included), from each face's difference
+    /// α_r − α_l: zero to round-off for a uniform `a` at rest.
+    std::vector<double>
+    alpha_net_flux(const AlphaSystem &system, const DistributedVector &a) const;
+    /// One linearised α_p system solved for a_new = iterate + δ (GMRES with
+    /// the kept ILU).
     void
-    solve_alpha_linear(const double t, const DistributedVector &rhs,
-                       const DistributedVector &iterate, const bool whole, DistributedVector &a_new);
+    solve_alpha_linear(const double t, const AlphaSystem &system, const DistributedVector &iterate,
+                       DistributedVector &a_new);
     /// A Newton step from below on the convex p_c overshoots its root: no
     /// cell of a_new goes more than halfway from `iterate` to `cap`; returns
     /// the factor applied (one for all cells).
