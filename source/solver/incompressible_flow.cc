@@ -36,18 +36,19 @@ namespace gyre
     const std::vector<double> g =
       Utilities::string_to_double(Utilities::split_string_list(prm.get("Gravity")));
     const bool no_gravity = std::all_of(g.begin(), g.end(), [](double x) { return x == 0; });
-    // The particles' options, each at its default or refused.
-    const std::pair<const char *, const char *> particle_options[] = {
-      {"Particle pressure force", "whole"},
-      {"Packed bed prediction", "force-free"},
-      {"Volume fraction reconstruction", "solu-limited"},
-      {"Volume fraction time scheme", "bdf2"},
-      {"Particle face coefficient", "without-convection"},
-      {"Cell velocity", "face-fit"},
-      {"Manufactured solution", "none"}};
+    // The particles' options, each at its default (as TwoFluidParameters
+    // declares it) or refused.
+    ParameterHandler defaults;
+    TwoFluidParameters::declare(defaults);
+    defaults.enter_subsection("Two-fluid");
+    const char *particle_options[] = {"Particle pressure force",    "Packed bed prediction",
+                                      "Volume fraction reconstruction",
+                                      "Volume fraction time scheme", "Particle face coefficient",
+                                      "Particle prediction sweeps", "Cell velocity",
+                                      "Manufactured solution"};
     std::string not_applying;
-    for (const auto &[name, default_value] : particle_options)
-      if (not_applying.empty() && prm.get(name) != default_value)
+    for (const char *name : particle_options)
+      if (not_applying.empty() && prm.get(name) != defaults.get(name))
         not_applying = name;
     prm.leave_subsection();
     AssertThrow(no_gravity,
