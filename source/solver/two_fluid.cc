@@ -33,6 +33,57 @@ namespace gyre
 {
   using two_fluid_internal::two_point;
 
+  namespace
+  {
+    /// The particles' pressure–velocity coupling (entries of subsection
+    /// Two-fluid).
+    void
+    declare_particle_scheme(ParameterHandler &prm)
+    {
+      prm.declare_entry("Particle face coefficient", "time-and-drag",
+                        Patterns::Selection("without-convection|whole-diagonal|time-and-drag"),
+                        "The particles' a_p, whose inverse carries the forces of the faces "
+                        "(gas pressure, gravity, particle pressure) into their fluxes. "
+                        "time-and-drag: a0 ρ_p α_p/Δt + K, as the gas's, the prediction's "
+                        "response to a smooth force (nearly empty cells, α_p < 1e-3, keep "
+                        "their whole diagonal, mostly convection). without-convection (before): "
+                        "the diagonal of their momentum matrix per volume without its "
+                        "convection; its viscous part makes a face force act (a_t + K)/a_p "
+                        "times as strongly as a cell force, a factor that falls as the mesh "
+                        "is refined, so that the manufactured solution's errors grow under "
+                        "refinement and, force-free, the drum's packed ring stays compacted "
+                        "beyond its balance (doc/verification/v5-mms.md). whole-diagonal "
+                        "(older): with the convection too; in a rigid rotation of beads as "
+                        "dense as the gas the particles then drift outwards at 1-2e-3 of the "
+                        "wall speed (doc/verification/v4-two-fluid.md).");
+      prm.declare_entry("Particle prediction sweeps", "2", Patterns::Integer(1, 5),
+                        "How many times each step solves the particles' momentum "
+                        "prediction. The first sweep takes the explicit parts of the "
+                        "particles' stress (transpose, bulk and non-orthogonal parts) and the "
+                        "SOLU correction from U^n extrapolated to the new time; each further "
+                        "sweep takes them from the sweep before. With the time-and-drag "
+                        "coefficient one sweep is unstable where a packed bed meets a skewed "
+                        "mesh: the 17-degree box at rest ran away to 0.44 m/s (two: 7e-16 "
+                        "m/s), and the settling drum's freeboard heated to q2p 21 m²/s² "
+                        "(two: 0.004). Two cost the drum about 10 % of its time.");
+      prm.declare_entry("Cell velocity", "face-fit",
+                        Patterns::Selection("face-fit|prediction-plus-fit"),
+                        "The cell velocities after the pressure step, with particles. "
+                        "face-fit: each phase's U_k is the vector that best fits its face "
+                        "fluxes, so that faces at rest give cells at rest; the round trip "
+                        "cell-face-cell smooths U by O(h²) every step, so that the "
+                        "manufactured solution's error grows as Δt falls (∝ h²/Δt) "
+                        "(doc/verification/v5-mms.md). prediction-plus-fit: U_k = Ū_k plus "
+                        "the fit of φ_k − Ū_k,f·S (with the packed cells' forces in the "
+                        "prediction, the particles' Ū_p with its response to them), as the "
+                        "gas alone has it: second order in the manufactured solution, but it "
+                        "keeps what the faces do not see, and settled beds keep moving (the "
+                        "V4 box's at 7e-3 m/s at 10 s, the closed drum's at 1.4e-2 m/s at 30 "
+                        "s, against 6e-4 and 4e-3 with face-fit): the manufactured solution's "
+                        "option, not the default.");
+    }
+  } // namespace
+
   void
   TwoFluidParameters::declare(ParameterHandler &prm)
   {
@@ -78,22 +129,19 @@ namespace gyre
                       "(doc/validation/drum.md); its V4 bed settles closer to its "
                       "balance (doc/verification/v4-two-fluid.md), but it is not the "
                       "model's equation.");
-    prm.declare_entry("Packed bed prediction", "force-free",
+    prm.declare_entry("Packed bed prediction", "with-forces",
                       Patterns::Selection("force-free|with-forces"),
                       "Whether packed cells carry the particles' forces (gravity, the gas "
-                      "pressure and Π, as their faces carry them, fitted to the cell) in the "
-                      "particles' momentum prediction, as the gas does. force-free: they "
-                      "reach the particles through the face fluxes alone, with 1/a_p of a "
-                      "diagonal that the frictional viscosity makes some 5e4 times its time "
-                      "part, and a packed bed relaxes far more slowly than its equations "
-                      "say (the drum's packed ring stays 0.03 denser than its static "
-                      "balance). with-forces (needs Particle pressure force = whole): the "
-                      "drum's ring comes to its static balance within 5e-4 at the wall and "
-                      "the V4 bed's bottom to 0.0004, but a bed next to a no-slip wall keeps "
-                      "circulating at about 1.5e-4 m/s in the V4 box and 4e-3 m/s in the "
-                      "closed drum, and on the V4 box refined to 20 x 80 cells the surface "
-                      "cells at the walls spike to 0.1-0.17 m/s; it is not the default "
-                      "(doc/verification/v4-two-fluid.md).");
+                      "pressure and Π, as their interior faces carry them, fitted to the "
+                      "cell) in the particles' momentum prediction, as the gas does; the "
+                      "faces then carry only the forces' change in the step, and a steady "
+                      "state no longer depends on the face coefficient. with-forces (needs "
+                      "Particle pressure force = whole): the drum's packed ring comes to "
+                      "0.5410 at the wall at 100 s against its static balance's 0.5433, its "
+                      "surface at 0.422 R against 0.42 R (doc/validation/drum.md). "
+                      "force-free: the forces reach the particles through the face fluxes "
+                      "alone; with the without-convection coefficient the ring then stays "
+                      "at 0.580 at the wall.");
     prm.declare_entry("Volume fraction reconstruction", "solu-limited",
                       Patterns::Selection("first-order|solu|solu-limited"),
                       "The face value of α_p that carries the particles' volume flux in "
@@ -114,36 +162,7 @@ namespace gyre
                       "backward Euler everywhere, and counted in the run's summary), or "
                       "backward-euler (first order: its numerical diffusion U² Δt/2 is "
                       "as large as first-order upwinding's at CFL 1).");
-    prm.declare_entry("Particle face coefficient", "without-convection",
-                      Patterns::Selection("without-convection|whole-diagonal|time-and-drag"),
-                      "The particles' a_p, whose inverse carries the forces of the faces "
-                      "(gas pressure, gravity, particle pressure) into their fluxes. "
-                      "without-convection: the diagonal of their momentum matrix per "
-                      "volume (time, drag, viscosity) without the convection's part, "
-                      "which a smooth force does not meet. whole-diagonal (before): with "
-                      "it; in a rigid rotation of beads as dense as the gas the particles "
-                      "then drift outwards at 1-2e-3 of the wall speed, held only by the "
-                      "drag, more on finer meshes (doc/verification/v4-two-fluid.md). "
-                      "time-and-drag: a0 ρ_p α_p/Δt + K, as the gas's, the response of the "
-                      "prediction to a smooth force: with the viscous part, a face force "
-                      "(gravity, p, Π) is applied (a_t + K)/a_p times as strongly as a "
-                      "cell force, a factor that falls as the mesh is refined, so that the "
-                      "manufactured solution's errors grow under refinement and a packed "
-                      "bed stays compacted beyond its balance; with time-and-drag both "
-                      "go (doc/verification/v5-mms.md), but beds at rest are held only to "
-                      "6e-8 m/s and the 17-degree box at rest runs away (0.4 m/s): not the "
-                      "default yet.");
-    prm.declare_entry("Cell velocity", "face-fit",
-                      Patterns::Selection("face-fit|prediction-plus-fit"),
-                      "The cell velocities after the pressure step, with particles. "
-                      "face-fit: each phase's U_k is the vector that best fits its face "
-                      "fluxes, so that faces at rest give cells at rest; the round trip "
-                      "cell-face-cell smooths U by O(h²) every step, so that the "
-                      "manufactured solution's error grows as Δt falls (∝ h²/Δt) "
-                      "(doc/verification/v5-mms.md). prediction-plus-fit: U_k = Ū_k plus "
-                      "the fit of φ_k − Ū_k,f·S, as the gas alone has it, which keeps "
-                      "what the faces do not see (a settled V4 bed then moves at 4e-3 "
-                      "m/s): not the default yet.");
+    declare_particle_scheme(prm);
     prm.declare_entry("Diverging speed factor", "50", Patterns::Double(0),
                       "A two-fluid run stops as diverging, saying which field, where "
                       "and when, as soon as a speed of either phase or √q2p exceeds this "
@@ -207,6 +226,7 @@ namespace gyre
     particle_coefficient = coefficient == "time-and-drag"  ? ParticleCoefficient::time_and_drag :
                            coefficient == "whole-diagonal" ? ParticleCoefficient::whole_diagonal :
                                                              ParticleCoefficient::without_convection;
+    particle_prediction_sweeps = prm.get_integer("Particle prediction sweeps");
     diverging_speed_factor  = prm.get_double("Diverging speed factor");
     manufactured            = prm.get("Manufactured solution");
     prm.leave_subsection();

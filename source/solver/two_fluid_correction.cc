@@ -102,8 +102,17 @@ namespace gyre
     for (unsigned int k = 0; k < (parameters.with_particles ? 2u : 1u); ++k)
       {
         const bool fluxes_alone = parameters.with_particles && !parameters.cell_velocity_with_prediction;
-        auto       base         = [&](const unsigned int d, const unsigned int i) {
-          return fluxes_alone ? 0. : eliminated[k][d][i];
+        // With the packed cells' forces in the prediction, the particles'
+        // base is their prediction as solved, Ū_p plus its response to those
+        // forces: the faces then carry the forces' change and their own
+        // smoothing, which the fit puts back. Ū_p itself holds −F/a_p
+        // cell by cell, whose cell-to-cell part the faces do not see and the
+        // fit cannot take off: the V4 box diverged at 0.12 s when its beads
+        // packed at the bottom.
+        const bool with_response = k == solid && !prediction_response[0].empty();
+        auto       base          = [&](const unsigned int d, const unsigned int i) {
+          return fluxes_alone ? 0. :
+                                eliminated[k][d][i] + (with_response ? prediction_response[d][i] : 0.);
         };
         FluxFit<dim>                          fit(n_owned);
         std::vector<SymmetricTensor<2, dim>> &M   = fit.M;

@@ -16,6 +16,7 @@
 namespace gyre
 {
   using two_fluid_internal::Coupling;
+  using two_fluid_internal::FluxFit;
   using two_fluid_internal::two_point;
 
   template <int dim>
@@ -41,6 +42,22 @@ namespace gyre
     explicit_convection(carried, system);
     explicit_stress(system);
     solve_momentum(system, carried, ilu, t, dt);
+    // Further sweeps of the particles' prediction take the explicit terms
+    // (the stress's transpose, bulk and non-orthogonal parts, the SOLU
+    // correction) from the sweep before instead of from U^n extrapolated.
+    const unsigned int sweeps = k == solid ? parameters.particle_prediction_sweeps : 1;
+    for (unsigned int s = 1; s < sweeps; ++s)
+      {
+        std::array<DistributedVector, dim> latest;
+        for (unsigned int e = 0; e < dim; ++e)
+          {
+            latest[e] = predicted[k][e];
+            latest[e].update_ghost_values();
+          }
+        explicit_convection(latest, system);
+        explicit_stress(system);
+        solve_momentum(system, latest, ilu, t, dt);
+      }
   }
 
   template <int dim>
@@ -147,20 +164,20 @@ namespace gyre
         out[i] = r.local_element(i);
     };
     using Coefficient = TwoFluidParameters::ParticleCoefficient;
-    if (k == gas || parameters.particle_coefficient == Coefficient::time_and_drag)
+    // Nearly empty cells (α_p below this) keep the particles' whole
+    // diagonal, convection included, whatever the coefficient (below).
+    constexpr double nearly_empty = 1e-3;
+    if (k == gas)
       {
-        // The gas's, and the particles' with Particle face coefficient =
-        // time-and-drag (doc/verification/v5-mms.md).
         diagonal_per_volume[k].resize(n_local);
         for (unsigned int i = 0; i < n_local; ++i)
           diagonal_per_volume[k][i] = a0 * density[k] * alpha[i] / dt + drag_coefficient[i];
-        if (k == gas && steady_interpolation()) // convection and viscosity alone
+        if (steady_interpolation()) // convection and viscosity alone
           ghosted_per_volume(diagonal_per_volume[k], spatial_per_volume);
-        if (k == solid)
-          weigh_packed_prediction(system, dt);
       }
     else
       {
+        // The particles' a_p: the matrix's diagonal per volume less `minus`.
         // A symmetry plane is a mirror: the particles' a_p counts the
         // coupling to the cell's mirror image, μ |S|/(2 d), as an interior
         // face of the same shape would. Without it the cells along the plane
@@ -182,18 +199,27 @@ namespace gyre
         // it, the gas pressure at the faces fell short of the particles'
         // centripetal need: in a rigid rotation of beads as dense as the
         // gas the particles drifted outwards at 1–2e-3 ωR, held only by
-        // the drag, and more so on finer meshes (6e-6 ωR without it). The
-        // viscous part stays: without it (time-and-drag, above) the
-        // 17°-skewed box at rest runs away, through the explicit
-        // non-orthogonal part of the viscous flux.
-        // (Except in nearly empty cells, α_p < 1e-3, whose a_p is then
-        // mostly convection: without it the settling drum's emptied
-        // freeboard heated to q2p 0.11 m²/s², against 0.014 with it.)
-        constexpr double nearly_empty = 1e-3;
-        if (parameters.particle_coefficient != Coefficient::whole_diagonal)
-          for (unsigned int i = 0; i < n_owned; ++i)
-            if (alpha[i] >= nearly_empty)
-              minus[i] += system.convection[i] / space.volume[i];
+        // the drag, and more so on finer meshes (6e-6 ωR without it).
+        // With time-and-drag a_p is a0 ρ_p α_p/Δt + K, as the gas's
+        // (doc/verification/v5-mms.md). Nearly empty cells (α_p < 1e-3)
+        // keep their whole diagonal with either, their a_p then mostly
+        // convection: without it the settling drum's emptied freeboard
+        // heated to q2p 0.11 m²/s² (against 0.014 with it), and with time
+        // and drag alone there it ran away (|U_p| 166 m/s at 2.2 s).
+        for (unsigned int i = 0; i < n_owned; ++i)
+          if (alpha[i] >= nearly_empty)
+            switch (parameters.particle_coefficient)
+              {
+                case Coefficient::time_and_drag:
+                  minus[i] = diagonal[i] / space.volume[i] -
+                             (a0 * density[k] * alpha[i] / dt + drag_coefficient[i]);
+                  break;
+                case Coefficient::without_convection:
+                  minus[i] += system.convection[i] / space.volume[i];
+                  break;
+                case Coefficient::whole_diagonal:
+                  break;
+              }
         ghosted_per_volume(minus, diagonal_per_volume[k]);
         weigh_packed_prediction(system, dt);
       }
@@ -538,10 +564,86 @@ namespace gyre
     momentum_ilu[k].record(most);
   }
 
+  template <int dim>
+  void
+  TwoFluidProblem<dim>::compute_force_gradients()
+  {
+    // Least-squares cell gradients of p and Π at t_n.
+    operators.compute_gradients(pressure, false);
+    pressure_gradient = operators.gradients();
+    if (!parameters.with_particles)
+      {
+        particle_pressure_gradient.assign(space.n_local(), Tensor<1, dim>());
+        return;
+      }
+    particle_pressure_gradient = particle_pressure_gradient_now();
+    if (!parameters.packed_prediction_forces)
+      {
+        fitted_particle_force.clear();
+        return;
+      }
+    // The particles' force as the faces carry it, F_f = α_p,f ρ_p g·S −
+    // α_p,f (a Δp + ∇p_f·k) − (a ΔΠ + ∇Π_f·k), fitted per cell as the
+    // velocities are (v minimising Σ_f (v·S_f − F_f)²/|S_f|) over its
+    // interior and mortar faces. Where the faces balance (a bed at rest) the
+    // cell has no force either. The cells' least-squares gradients instead
+    // differ from the faces' differences at first order next to a curved
+    // wall, and through the small a_p of a packed cell that drove a
+    // circulation of 0.03 m/s in the closed drum's settled bed. A wall's
+    // force is whatever the wall's reaction makes it, so a boundary face is
+    // no row of the fit. (As a row without force, it gave the wall cells a
+    // force that the faces do not carry: the manufactured solution's U_g
+    // then stalled at L2 order 0.08 between the box's levels 1 and 2.) A
+    // direction that a cell's faces do not see (across a column one cell
+    // wide) gets no force.
+    const unsigned int n_owned = space.n_owned();
+    FluxFit<dim>       fit(n_owned);
+    for (const auto *faces : {&space.interior_faces, &space.mortar_faces})
+      for (const FvFace<dim> &face : *faces)
+        {
+          const unsigned int   l = face.cell[0], r = face.cell[1];
+          const double         a = two_point(face, space.centroid[l], space.centroid[r]);
+          const Tensor<1, dim> kvec =
+              face.area_vector - a * (space.centroid[r] - space.centroid[l]);
+          const double alpha_f = 0.5 * (alpha_p.local_element(l) + alpha_p.local_element(r));
+          const double F =
+              alpha_f * density[solid] * body_flux(face, l, r, true) -
+              alpha_f * (a * (pressure.local_element(r) - pressure.local_element(l)) +
+                         0.5 * (pressure_gradient[l] + pressure_gradient[r]) * kvec) -
+              particle_pressure_force(l, r, a, kvec, particle_pressure_gradient);
+          fit.add(l, face.area_vector, F);
+          fit.add(r, face.area_vector, F);
+        }
+    for (unsigned int i = 0; i < n_owned; ++i)
+      {
+        const double largest = trace(fit.M[i]);
+        for (const auto &[lambda, e] : eigenvectors(fit.M[i]))
+          if (lambda < 1e-6 * largest)
+            fit.M[i] += largest * symmetrize(outer_product(e, e));
+      }
+    std::array<DistributedVector, dim> fitted;
+    for (unsigned int d = 0; d < dim; ++d)
+      fitted[d].reinit(space.get_partitioner());
+    for (unsigned int i = 0; i < n_owned; ++i)
+      {
+        const Tensor<1, dim> v = fit.solve(i);
+        for (unsigned int d = 0; d < dim; ++d)
+          fitted[d].local_element(i) = v[d];
+      }
+    fitted_particle_force.resize(space.n_local());
+    for (unsigned int d = 0; d < dim; ++d)
+      {
+        fitted[d].update_ghost_values();
+        for (unsigned int i = 0; i < space.n_local(); ++i)
+          fitted_particle_force[i][d] = fitted[d].local_element(i);
+      }
+  }
+
   // The members defined here, for each dimension (two_fluid.cc instantiates
   // the class itself).
 #define GYRE_INSTANTIATE(DIM)                                                                      \
   template void TwoFluidProblem<DIM>::predict(unsigned int, double, double);                       \
+  template void TwoFluidProblem<DIM>::compute_force_gradients();                                   \
   template void TwoFluidProblem<DIM>::assemble_momentum(double, double, MomentumSystem &);         \
   template void TwoFluidProblem<DIM>::store_coupling_coefficients(const MomentumSystem &, double); \
   template void TwoFluidProblem<DIM>::weigh_packed_prediction(const MomentumSystem &, double);      \

@@ -113,7 +113,10 @@ namespace gyre
     // for the forces f_k = ρ_k α_k g − α_k ∇p (− ∇Π for the particles):
     //   U_k = Ū_k + G_k g − c_k ∇p − π_k ∇Π,
     // with Ū_k the solution for f = 0.
-    const unsigned int n_local = space.n_local();
+    const unsigned int n_local     = space.n_local();
+    const bool         with_forces = !prediction_force_weight.empty();
+    for (auto &v : prediction_response)
+      v.assign(with_forces ? n_local : 0, 0.);
     for (unsigned int i = 0; i < n_local; ++i)
       {
         const double ag = diagonal_per_volume[gas][i], ap = diagonal_per_volume[solid][i];
@@ -136,6 +139,8 @@ namespace gyre
           {
             eliminated[gas][d][i] -= (ap * f[d] + K * fp[d]) / det;
             eliminated[solid][d][i] -= (K * f[d] + ag * fp[d]) / det;
+            if (with_forces)
+              prediction_response[d][i] = (K * f[d] + ag * fp[d]) / det;
           }
       }
   }
@@ -340,70 +345,6 @@ namespace gyre
     if (prediction_force_weight.empty() || prediction_force_weight[i] == 0)
       return Tensor<1, dim>();
     return prediction_force_weight[i] * fitted_particle_force[i];
-  }
-
-  template <int dim>
-  void
-  TwoFluidProblem<dim>::compute_force_gradients()
-  {
-    // Least-squares cell gradients of p and Π at t_n.
-    operators.compute_gradients(pressure, false);
-    pressure_gradient = operators.gradients();
-    if (!parameters.with_particles)
-      {
-        particle_pressure_gradient.assign(space.n_local(), Tensor<1, dim>());
-        return;
-      }
-    particle_pressure_gradient = particle_pressure_gradient_now();
-    if (!parameters.packed_prediction_forces)
-      {
-        fitted_particle_force.clear();
-        return;
-      }
-    // The particles' force as the faces carry it, F_f = α_p,f ρ_p g·S −
-    // α_p,f (a Δp + ∇p_f·k) − (a ΔΠ + ∇Π_f·k), walls and symmetry planes
-    // carrying none, fitted per cell as the velocities are (v minimising
-    // Σ_f (v·S_f − F_f)²/|S_f|). Where the faces balance (a bed at rest)
-    // the cell has no force either. The cells' least-squares gradients
-    // instead differ from the faces' differences at first order next to a
-    // curved wall, and through the small a_p of a packed cell that drove a
-    // circulation of 0.03 m/s in the closed drum's settled bed.
-    const unsigned int n_owned = space.n_owned();
-    FluxFit<dim>       fit(n_owned);
-    for (const auto *faces : {&space.interior_faces, &space.mortar_faces})
-      for (const FvFace<dim> &face : *faces)
-        {
-          const unsigned int   l = face.cell[0], r = face.cell[1];
-          const double         a = two_point(face, space.centroid[l], space.centroid[r]);
-          const Tensor<1, dim> kvec =
-              face.area_vector - a * (space.centroid[r] - space.centroid[l]);
-          const double alpha_f = 0.5 * (alpha_p.local_element(l) + alpha_p.local_element(r));
-          const double F =
-              alpha_f * density[solid] * body_flux(face, l, r, true) -
-              alpha_f * (a * (pressure.local_element(r) - pressure.local_element(l)) +
-                         0.5 * (pressure_gradient[l] + pressure_gradient[r]) * kvec) -
-              particle_pressure_force(l, r, a, kvec, particle_pressure_gradient);
-          fit.add(l, face.area_vector, F);
-          fit.add(r, face.area_vector, F);
-        }
-    for (const FvFace<dim> &face : space.boundary_faces)
-      fit.add(face.cell[0], face.area_vector, 0.);
-    std::array<DistributedVector, dim> fitted;
-    for (unsigned int d = 0; d < dim; ++d)
-      fitted[d].reinit(space.get_partitioner());
-    for (unsigned int i = 0; i < n_owned; ++i)
-      {
-        const Tensor<1, dim> v = fit.solve(i);
-        for (unsigned int d = 0; d < dim; ++d)
-          fitted[d].local_element(i) = v[d];
-      }
-    fitted_particle_force.resize(space.n_local());
-    for (unsigned int d = 0; d < dim; ++d)
-      {
-        fitted[d].update_ghost_values();
-        for (unsigned int i = 0; i < space.n_local(); ++i)
-          fitted_particle_force[i][d] = fitted[d].local_element(i);
-      }
   }
 
   template <int dim>
@@ -774,7 +715,6 @@ namespace gyre
   template Tensor<1, DIM> TwoFluidProblem<DIM>::absolute_velocity(unsigned int, unsigned int)     \
       const;                                                                                       \
   template Tensor<1, DIM> TwoFluidProblem<DIM>::prediction_force(unsigned int, unsigned int) const;\
-  template void           TwoFluidProblem<DIM>::compute_force_gradients();                         \
   template std::vector<Tensor<1, DIM>> TwoFluidProblem<DIM>::particle_pressure_gradient_now();     \
   template void                        TwoFluidProblem<DIM>::solve_pressure(double, double);       \
   template void   TwoFluidProblem<DIM>::prepare_pressure_system(PressureSystem &);                 \

@@ -116,6 +116,8 @@ namespace gyre
       time_and_drag
     };
     ParticleCoefficient particle_coefficient = ParticleCoefficient::without_convection;
+    /// How many times the particles' prediction is solved per step (Particle prediction sweeps).
+    unsigned int particle_prediction_sweeps = 1;
     /// Two-fluid/Cell velocity = prediction-plus-fit: with particles too,
     /// U_k = Ū_k + the fit of φ_k − Ū_k,f·S (else the fit of φ_k alone).
     bool cell_velocity_with_prediction = false;
@@ -733,6 +735,10 @@ namespace gyre
     /// cell.
     std::vector<Tensor<1, dim>> fitted_particle_force;
     std::array<std::array<std::vector<double>, dim>, 2> eliminated;
+    /// Per local cell, with Packed bed prediction = with-forces: the part of
+    /// the particles' Ū_p that eliminate_drag() took off as the response to
+    /// the prediction's forces of t_n (empty when force-free).
+    std::array<std::vector<double>, dim> prediction_response;
     std::vector<double> drag_coefficient, inverse_tau, particle_viscosity, particle_bulk_viscosity,
         particle_pressure, particle_stiffness, kinetic_stiffness, friction_pressure;
     TrilinosWrappers::SparseMatrix matrix;
