@@ -508,8 +508,8 @@ TEST(TwoFluid, settling_in_a_box_with_the_alpha_part_force_packs_to_the_static_b
 // hundreds of times more slowly than its equations say: its bottom layer is
 // still 0.0074 above the balance at 3 s. With the packed cells' forces in
 // their prediction (Packed bed prediction = with-forces, the default) it
-// relaxes: 0.0013 at the bottom, 0.0031 at most below the top layer; V4 asks
-// 0.005 of both. (Its bed still moves at 6e-4 m/s, where V4 asks 1e-4; the
+// relaxes: 0.0018 at the bottom, 0.0042 at most below the top layer; V4 asks
+// 0.005 of both. (Its bed still moves at 4e-4 m/s, where V4 asks 1e-4; the
 // speed is printed, not checked: doc/verification/v4-two-fluid.md.)
 TEST(TwoFluid, packed_bed_prediction_with_forces_relaxes_the_v4_bed_to_its_balance)
 {

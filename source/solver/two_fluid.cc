@@ -40,32 +40,37 @@ namespace gyre
     void
     declare_particle_scheme(ParameterHandler &prm)
     {
-      prm.declare_entry("Particle face coefficient", "time-and-drag",
+      prm.declare_entry("Particle face coefficient", "without-convection",
                         Patterns::Selection("without-convection|whole-diagonal|time-and-drag"),
                         "The particles' a_p, whose inverse carries the forces of the faces "
-                        "(gas pressure, gravity, particle pressure) into their fluxes. "
-                        "time-and-drag: a0 ρ_p α_p/Δt + K, as the gas's, the prediction's "
-                        "response to a smooth force (nearly empty cells, α_p < 1e-3, keep "
-                        "their whole diagonal, mostly convection). without-convection (before): "
-                        "the diagonal of their momentum matrix per volume without its "
-                        "convection; its viscous part makes a face force act (a_t + K)/a_p "
-                        "times as strongly as a cell force, a factor that falls as the mesh "
-                        "is refined, so that the manufactured solution's errors grow under "
-                        "refinement and, force-free, the drum's packed ring stays compacted "
-                        "beyond its balance (doc/verification/v5-mms.md). whole-diagonal "
-                        "(older): with the convection too; in a rigid rotation of beads as "
-                        "dense as the gas the particles then drift outwards at 1-2e-3 of the "
-                        "wall speed (doc/verification/v4-two-fluid.md).");
+                        "(gas pressure, gravity, particle pressure) into their fluxes; with "
+                        "Packed bed prediction = with-forces, packed cells take a0 ρ_p "
+                        "α_p/Δt + K whatever this says (its mobility blended by their "
+                        "weight). without-convection: the diagonal of "
+                        "their momentum matrix per volume without its convection; its "
+                        "viscous part makes a face force act (a_t + K)/a_p times as strongly "
+                        "as a cell force, a factor that falls as the mesh is refined, so that "
+                        "the manufactured solution's errors grow under refinement "
+                        "(doc/verification/v5-mms.md). time-and-drag: a0 ρ_p α_p/Δt + K "
+                        "everywhere, as the gas's (nearly empty cells, α_p < 1e-3, keep "
+                        "their whole diagonal): consistent, but a sharp bed surface at its "
+                        "start (the drum with gravity) ran away in 18 steps, its hot surface "
+                        "cells' explicit ∇q2p force meeting a large mobility; the manufactured "
+                        "solution's option. whole-diagonal (older): with the convection too; "
+                        "in a rigid rotation of beads as dense as the gas the particles then "
+                        "drift outwards at 1-2e-3 of the wall speed "
+                        "(doc/verification/v4-two-fluid.md).");
       prm.declare_entry("Particle prediction sweeps", "2", Patterns::Integer(1, 5),
                         "How many times each step solves the particles' momentum "
                         "prediction. The first sweep takes the explicit parts of the "
                         "particles' stress (transpose, bulk and non-orthogonal parts) and the "
                         "SOLU correction from U^n extrapolated to the new time; each further "
-                        "sweep takes them from the sweep before. With the time-and-drag "
-                        "coefficient one sweep is unstable where a packed bed meets a skewed "
-                        "mesh: the 17-degree box at rest ran away to 0.44 m/s (two: 7e-16 "
-                        "m/s), and the settling drum's freeboard heated to q2p 21 m²/s² "
-                        "(two: 0.004). Two cost the drum about 10 % of its time.");
+                        "sweep takes them from the sweep before. Where packed cells take "
+                        "time and drag alone as their face coefficient (Packed bed prediction "
+                        "= with-forces), one sweep is unstable on a skewed mesh: the "
+                        "17-degree box at rest ran away to 0.43 m/s (two: 8e-16 m/s), and the "
+                        "settling drum's freeboard heated to q2p 0.094 m²/s² (two: 0.050). "
+                        "Two cost the drum 10-15 % of its time.");
       prm.declare_entry("Cell velocity", "face-fit",
                         Patterns::Selection("face-fit|prediction-plus-fit"),
                         "The cell velocities after the pressure step, with particles. "
@@ -77,10 +82,11 @@ namespace gyre
                         "the fit of φ_k − Ū_k,f·S (with the packed cells' forces in the "
                         "prediction, the particles' Ū_p with its response to them), as the "
                         "gas alone has it: second order in the manufactured solution, but it "
-                        "keeps what the faces do not see, and settled beds keep moving (the "
-                        "V4 box's at 7e-3 m/s at 10 s, the closed drum's at 1.4e-2 m/s at 30 "
-                        "s, against 6e-4 and 4e-3 with face-fit): the manufactured solution's "
-                        "option, not the default.");
+                        "keeps what the faces do not see, and settled beds keep moving (with "
+                        "the time-and-drag coefficient the V4 box's bed at 7e-3 m/s at 10 s "
+                        "and the closed drum's at 1.4e-2 m/s at 30 s, against 6e-4 and 4e-3 "
+                        "with face-fit): the manufactured solution's option, not the "
+                        "default.");
     }
   } // namespace
 
@@ -134,14 +140,17 @@ namespace gyre
                       "Whether packed cells carry the particles' forces (gravity, the gas "
                       "pressure and Π, as their interior faces carry them, fitted to the "
                       "cell) in the particles' momentum prediction, as the gas does; the "
-                      "faces then carry only the forces' change in the step, and a steady "
-                      "state no longer depends on the face coefficient. with-forces (needs "
-                      "Particle pressure force = whole): the drum's packed ring comes to "
-                      "0.5410 at the wall at 100 s against its static balance's 0.5433, its "
-                      "surface at 0.422 R against 0.42 R (doc/validation/drum.md). "
-                      "force-free: the forces reach the particles through the face fluxes "
-                      "alone; with the without-convection coefficient the ring then stays "
-                      "at 0.580 at the wall.");
+                      "faces then carry only the forces' change in the step, and a packed "
+                      "cell's face coefficient is its time and drag parts, a0 ρ_p α_p/Δt + "
+                      "K (the prediction's response to a smooth force). A cell takes the "
+                      "least of its own and its neighbours' weight, which rises from 0 at "
+                      "α_p = 0 to 1 at α_min + 0.05; the face coefficient's mobility 1/a_p "
+                      "is blended with it. with-forces (needs Particle pressure force = "
+                      "whole): the drum's packed ring comes to 0.5411 at the wall at 100 s "
+                      "against its static balance's 0.5433, its surface at 0.422 R against "
+                      "0.42 R (doc/validation/drum.md). force-free: the forces reach the "
+                      "particles through the face fluxes alone, and with the "
+                      "without-convection coefficient the ring stays at 0.580.");
     prm.declare_entry("Volume fraction reconstruction", "solu-limited",
                       Patterns::Selection("first-order|solu|solu-limited"),
                       "The face value of α_p that carries the particles' volume flux in "

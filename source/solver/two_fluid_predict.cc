@@ -280,9 +280,15 @@ namespace gyre
       {
         const double w             = least.local_element(i);
         prediction_force_weight[i] = w;
+        // The mobility 1/a_p is blended, not a_p: the viscous part makes the
+        // coefficient's own a_p some 5e4 times its time and drag parts in a
+        // packed bed, so that a linear blend of a_p is that viscous a_p even
+        // at w = 0.95, and the drum's packed ring (α_p 0.52-0.54, where w is
+        // 0.94-0.98) stayed at 0.549 at the wall against its balance's
+        // 0.5433 (0.5411 with the mobility blended).
+        const double time_and_drag = a0 * density[solid] * alpha[i] / dt + drag_coefficient[i];
         diagonal_per_volume[solid][i] =
-            w * (a0 * density[solid] * alpha[i] / dt + drag_coefficient[i]) +
-            (1 - w) * diagonal_per_volume[solid][i];
+            1. / (w / time_and_drag + (1 - w) / diagonal_per_volume[solid][i]);
       }
   }
 
