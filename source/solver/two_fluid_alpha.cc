@@ -200,14 +200,26 @@ namespace gyre
     // particle pressure's couplings, into α: with a0 V/Δt some 5000 times
     // below them in a packed bed, 8e-13 in α_p, and a neutrally buoyant bed
     // at rest moved at 2e-9 m/s through its particle pressure.)
-    double mass = 0, target = 0;
-    for (unsigned int i = 0; i < space.n_owned(); ++i)
-      {
-        mass += space.volume[i] * a_new.local_element(i);
-        target += space.volume[i] * system.base[i];
-      }
-    mass   = Utilities::MPI::sum(mass, comm);
-    target = Utilities::MPI::sum(target, comm);
+    // Both sums compensated (Neumaier): a plain sum over a few thousand
+    // cells is good to about 1e-14 only, and the scaled mass drifted by
+    // 5e-15 per step (1.2e-12 in the granular shear's 243 steps).
+    auto compensated_sum = [&](const auto &value) {
+      double sum = 0, carry = 0;
+      for (unsigned int i = 0; i < space.n_owned(); ++i)
+        {
+          const double x = value(i), t = sum + x;
+          carry += std::abs(sum) >= std::abs(x) ? (sum - t) + x : (x - t) + sum;
+          sum = t;
+        }
+      const double parts[2] = {sum, carry};
+      double       total[2];
+      Utilities::MPI::sum(ArrayView<const double>(parts, 2), comm, ArrayView<double>(total, 2));
+      return total[0] + total[1];
+    };
+    const double mass =
+        compensated_sum([&](const unsigned int i) { return space.volume[i] * a_new.local_element(i); });
+    const double target =
+        compensated_sum([&](const unsigned int i) { return space.volume[i] * system.base[i]; });
     if (mass > 0)
       a_new *= target / mass;
     a_new.update_ghost_values();
