@@ -69,8 +69,9 @@ namespace gyre
                         "time and drag alone as their face coefficient (Packed bed prediction "
                         "= with-forces), one sweep is unstable on a skewed mesh: the "
                         "17-degree box at rest ran away to 0.43 m/s (two: 8e-16 m/s), and the "
-                        "settling drum's freeboard heated to q2p 0.094 m²/s² (two: 0.050). "
-                        "Two cost the drum 10-15 % of its time.");
+                        "settling drum's freeboard heated to q2p 0.094 m²/s² (two: 0.047). "
+                        "Two cost the drum a fifth more time: 214 / 181 s to 100 s against 176 / "
+                        "145 s (rotor/stator / sliding wall, side by side).");
       prm.declare_entry("Cell velocity", "face-fit",
                         Patterns::Selection("face-fit|prediction-plus-fit"),
                         "The cell velocities after the pressure step, with particles. "

@@ -349,8 +349,8 @@ namespace gyre
     // pushed its cold, dense neighbour past α_max in one step (a bed
     // settling in the closed drum, 12 steps in). The flux of each face is
     // antisymmetric at every iterate, so Σ α V is conserved to the solver
-    // tolerance. With the α_p part of Π alone the force is linear in α_p:
-    // one iteration.
+    // tolerance, and to round-off by conserve_alpha_mass(). With the α_p
+    // part of Π alone the force is linear in α_p: one iteration.
     const unsigned int n_owned = space.n_owned();
     const double       cap     = parameters.particles.alpha_max * (1 - 1e-10);
     const bool         whole   = parameters.whole_particle_pressure;
@@ -433,7 +433,6 @@ namespace gyre
       {
         linearise_alpha(iterate, system);
         operators.assemble_matrix(diagonal, system.coupling[0], system.coupling[1], matrix);
-        a_new = iterate;
         solve_alpha_linear(t, system, iterate, a_new);
         const double lambda = whole ? limit_newton_step(iterate, cap, a_new) : 1.;
         a_new.update_ghost_values();

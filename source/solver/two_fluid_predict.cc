@@ -164,9 +164,6 @@ namespace gyre
         out[i] = r.local_element(i);
     };
     using Coefficient = TwoFluidParameters::ParticleCoefficient;
-    // Nearly empty cells (α_p below this) keep the particles' whole
-    // diagonal, convection included, whatever the coefficient (below).
-    constexpr double nearly_empty = 1e-3;
     if (k == gas)
       {
         diagonal_per_volume[k].resize(n_local);
@@ -206,6 +203,7 @@ namespace gyre
         // convection: without it the settling drum's emptied freeboard
         // heated to q2p 0.11 m²/s² (against 0.014 with it), and with time
         // and drag alone there it ran away (|U_p| 166 m/s at 2.2 s).
+        constexpr double nearly_empty = 1e-3;
         for (unsigned int i = 0; i < n_owned; ++i)
           if (alpha[i] >= nearly_empty)
             switch (parameters.particle_coefficient)

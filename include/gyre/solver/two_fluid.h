@@ -395,8 +395,8 @@ namespace gyre
     void
     store_coupling_coefficients(const MomentumSystem &system, const double dt);
     /// With Packed bed prediction = with-forces: prediction_force_weight,
-    /// and the particles' a_p blended with it towards its time and drag
-    /// parts; else the weights cleared.
+    /// and the particles' mobility 1/a_p blended with it towards that of
+    /// their time and drag parts; else the weights cleared.
     void
     weigh_packed_prediction(const MomentumSystem &system, const double dt);
     /// U^n as explicit terms see it on the mesh of t_n+1: turned, extrapolated with BDF2.
@@ -703,9 +703,9 @@ namespace gyre
     std::array<std::array<DistributedVector, dim>, 2> predicted;    ///< Ũ_k
     std::array<FaceFluxes, 2>                         flux;         ///< absolute U_k·S
     /// Per local cell: a_k of the pressure–velocity coupling (the gas: time
-    /// and drag parts of its diagonal; the particles: the whole diagonal of
-    /// their matrix per volume, blended towards its time and drag parts by
-    /// prediction_force_weight);
+    /// and drag parts of its diagonal; the particles: as Particle face
+    /// coefficient says, its mobility blended towards that of the time and
+    /// drag parts by prediction_force_weight);
     /// the partially eliminated velocities Ū_k (see eliminate_drag());
     /// drag K, particle viscosity, Π, ∂Π/∂α_p.
     std::array<std::vector<double>, 2> diagonal_per_volume;
