@@ -191,6 +191,49 @@ end
   EXPECT_GE(zero.largest_speed, 1e-4);
 }
 
+// Glass beads in suspension (α_p = 0.44, no gravity) at rest in the
+// absolute frame, with the drum's wall at rest too, computed in the frame
+// that turns at 1.21 rad/s: there the mixture turns rigidly at −ω through
+// the fixed mesh, the Coriolis force against the centrifugal force and the
+// convection of the rotation. Nothing may move α_p. The O-grid's skewed
+// faces see the linear velocity off their centroids: interpolated by
+// distances alone the fluxes are wrong by O(ωh) and the divergence by
+// O(ω), which no refinement removes (the largest |α_p − 0.44| after 1 s is
+// 0.024 on the paper's 5120 cells, 0.027 on 20480); with the cells'
+// gradients (Face velocity = gradient-corrected) it converges, 0.0033 and
+// 0.0015. The paper's drum, 1 s at its CFL step.
+TEST(TwoFluid, suspension_at_rest_keeps_its_volume_fraction_in_the_rotating_frame)
+{
+  auto run = [](const std::string &face_velocity) {
+    return run_case(R"(
+subsection Flow
+  set Rotation method         = rotating-frame
+  set Wall angular velocities = 0: 0
+end
+subsection Two-fluid
+  set Face velocity = )" + face_velocity + R"(
+end
+subsection Time
+  set End time = 1
+end
+subsection Output
+  set Directory = output-two-fluid-test
+end
+)",
+                    std::string(GYRE_SOURCE_DIR) + "/prm/drum/sliding-wall.prm");
+  };
+  auto spread = [](const TwoFluidSummary &s) {
+    return std::max(s.max_alpha - 0.44, 0.44 - s.min_alpha);
+  };
+  const TwoFluidSummary corrected = run("gradient-corrected"), plain = run("distance-weighted");
+  if (root())
+    std::cout << "rigid rotation at -omega, 1 s: largest |alpha_p - 0.44| " << spread(corrected)
+              << " (gradient-corrected), " << spread(plain) << " (distance-weighted)" << std::endl;
+  EXPECT_LE(spread(corrected), 0.006);
+  EXPECT_GE(spread(plain), 0.015);
+  EXPECT_LE(corrected.particle_mass_change, 1e-12);
+}
+
 // A packed bed of glass beads at rest under gravity, held by its own p_c:
 // a closed box filled to its lid, 20 layers of 5 mm, each layer's α_p from
 // the one above it by the faces' balance

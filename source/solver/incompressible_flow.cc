@@ -44,7 +44,7 @@ namespace gyre
     const char *particle_options[] = {"Particle pressure force",    "Packed bed prediction",
                                       "Volume fraction reconstruction",
                                       "Volume fraction time scheme", "Particle face coefficient",
-                                      "Particle prediction sweeps", "Cell velocity",
+                                      "Particle prediction sweeps", "Cell velocity", "Face velocity",
                                       "Manufactured solution"};
     std::string not_applying;
     for (const char *name : particle_options)

@@ -88,6 +88,25 @@ namespace gyre
                         "and the closed drum's at 1.4e-2 m/s at 30 s, against 6e-4 and 4e-3 "
                         "with face-fit): the manufactured solution's option, not the "
                         "default.");
+      prm.declare_entry("Face velocity", "distance-weighted",
+                        Patterns::Selection("distance-weighted|gradient-corrected"),
+                        "How the pressure step carries both phases' force-free velocity Ū_k "
+                        "to a face, and how the cell velocities are fitted to the face "
+                        "fluxes, with particles. distance-weighted: the two cells' values "
+                        "weighted by distances, a constant fitted per cell. "
+                        "gradient-corrected: plus the cells' mean least-squares gradient "
+                        "times the face centroid's offset from the centroids' line, and the "
+                        "fit takes each face's flux less that gradient's part between cell "
+                        "and face centroids, both exact for a linear field on a skewed cell. "
+                        "Use it with Flow/Rotation method = rotating-frame on an O-grid: "
+                        "interpolated by distances, a rigid rotation through the mesh has "
+                        "fluxes wrong by O(ωh) and a divergence wrong by O(ω), which no "
+                        "refinement removes (a suspension at rest, computed in the drum's "
+                        "frame: the largest |α_p − 0.44| after 1 s is 0.024 on 5120 cells and "
+                        "0.027 on 20480, against 0.0033 and 0.0015). Not the default: on a "
+                        "coarse polar ring with strong shear its sagitta correction drives the "
+                        "flow (the granular shear annulus at 0.017 m/s; doc/validation/"
+                        "drum.md).");
     }
   } // namespace
 
@@ -232,6 +251,7 @@ namespace gyre
     alpha_reconstruction    = prm.get("Volume fraction reconstruction");
     alpha_bdf2              = prm.get("Volume fraction time scheme") == "bdf2";
     cell_velocity_with_prediction = prm.get("Cell velocity") == "prediction-plus-fit";
+    face_velocity_gradients       = prm.get("Face velocity") == "gradient-corrected";
     const std::string coefficient = prm.get("Particle face coefficient");
     particle_coefficient = coefficient == "time-and-drag"  ? ParticleCoefficient::time_and_drag :
                            coefficient == "whole-diagonal" ? ParticleCoefficient::whole_diagonal :

@@ -127,7 +127,23 @@ namespace gyre
           Tensor<1, dim> u;
           for (unsigned int d = 0; d < dim; ++d)
             u[d] = wl * base(d, l) + (1 - wl) * base(d, r);
+          if (!fluxes_alone)
+            u += skew_correction(k, face, wl);
           return u;
+        };
+        // With Face velocity = gradient-corrected, a cell fitted to the
+        // fluxes alone takes each face's flux less the linear part of Ū_k
+        // between its centroid and the face's, (∇Ū_k (x_f − x_c))·S: the
+        // fit is then exact for a linear field, where a constant fitted to
+        // a skewed cell's fluxes is off by O(h |∇U|).
+        const bool linear_part = fluxes_alone && !eliminated_gradient[k][0].empty();
+        auto       own_linear  = [&](const unsigned int c, const FvFace<dim> &face) {
+          if (!linear_part)
+            return 0.;
+          Tensor<1, dim> u;
+          for (unsigned int d = 0; d < dim; ++d)
+            u[d] = eliminated_gradient[k][d][c] * (face.centroid - space.centroid[c]);
+          return u * face.area_vector;
         };
         for (const auto &[faces, phi] : {std::make_pair(&space.interior_faces, &flux[k].interior),
                                          std::make_pair(&space.mortar_faces, &flux[k].mortar)})
@@ -139,8 +155,8 @@ namespace gyre
                   faces == &space.interior_faces ? memory_flux.interior : memory_flux.mortar;
               const double psi = (*phi)[f] - face_velocity(face) * face.area_vector -
                                  (k == gas && f < memory.size() ? memory[f] : 0.);
-              add(face.cell[0], face.area_vector, psi);
-              add(face.cell[1], face.area_vector, psi);
+              add(face.cell[0], face.area_vector, psi - own_linear(face.cell[0], face));
+              add(face.cell[1], face.area_vector, psi - own_linear(face.cell[1], face));
             }
         // The gas alone with the steady interpolation: a wall's or symmetry
         // plane's flux is a constraint on the cell velocity, not a row of
@@ -157,7 +173,7 @@ namespace gyre
             Tensor<1, dim>     u;
             for (unsigned int d = 0; d < dim; ++d)
               u[d] = base(d, i);
-            const double psi = flux[k].boundary[f] - u * face.area_vector;
+            const double psi = flux[k].boundary[f] - u * face.area_vector - own_linear(i, face);
             if (kinematic_walls && i < n_owned &&
                 boundary_type(face.boundary_id) != FlowBoundary::outlet)
               walls_of[i].emplace_back(face.area_vector, psi);

@@ -147,6 +147,64 @@ namespace gyre
 
   template <int dim>
   void
+  TwoFluidProblem<dim>::eliminated_velocity_gradients()
+  {
+    for (auto &phase : eliminated_gradient)
+      for (auto &g : phase)
+        g.clear();
+    if (!parameters.with_particles || !parameters.face_velocity_gradients)
+      return;
+    DistributedVector u(space.get_partitioner());
+    for (unsigned int k = 0; k < 2; ++k)
+      for (unsigned int d = 0; d < dim; ++d)
+        {
+          for (unsigned int i = 0; i < space.n_owned(); ++i)
+            u.local_element(i) = eliminated[k][d][i];
+          u.update_ghost_values();
+          operators.compute_gradients(u, false);
+          eliminated_gradient[k][d] = operators.gradients();
+        }
+  }
+
+  template <int dim>
+  Tensor<1, dim>
+  TwoFluidProblem<dim>::skew_correction(const unsigned int k, const FvFace<dim> &face,
+                                        const double wl) const
+  {
+    // The interpolation by distances, w Ū_l + (1 − w) Ū_r, stands for the
+    // value at x_w = w x_l + (1 − w) x_r, which on the drum's O-grid is off
+    // the face centroid x_f by a fixed fraction of the cell. For a rigid
+    // rotation Ū varies normal to that offset: the face's normal velocity
+    // is then wrong by O(ωh) and the cell's divergence by O(ω), at any
+    // resolution. The cells' mean least-squares gradient (exact for a
+    // linear field) carries the value to x_f: + Ḡ (x_f − x_w).
+    //
+    // Not the default, for what it does on a polar ring: its faces are off
+    // by their sagitta, r Δθ²/8, a second-order offset. Corrected alone it
+    // trades the interpolation's error of −u_θ Δθ²/8 (a damping) for one
+    // of −(u_θ − r ∂u_θ/∂r) Δθ²/8, and the cell velocities' fit to the
+    // fluxes takes that up again every step: it drove the sheared annulus
+    // of the granular shear test (cells 25 times as long as they are thick)
+    // azimuthally at 0.017 m/s. Carrying each cell's value to x_f by its
+    // own gradient instead, w (Ū_l + G_l (x_f − x_l)) + (1 − w)(Ū_r +
+    // G_r (x_f − x_r)), which adds w (1 − w)(G_l − G_r)·(x_r − x_l), left the
+    // annulus as it was, but at the bed surfaces' sharp bends that term
+    // heated the settling drum's freeboard to q2p 0.073 m²/s² (bound 0.05)
+    // and took the manufactured box's L2 order of q2p to 1.13; the rigid
+    // rotation above kept 0.0091 of its error against 0.0033.
+    Tensor<1, dim> u;
+    if (eliminated_gradient[k][0].empty())
+      return u;
+    const unsigned int   l = face.cell[0], r = face.cell[1];
+    const Tensor<1, dim> offset =
+        face.centroid - (wl * space.centroid[l] + (1 - wl) * space.centroid[r]);
+    for (unsigned int e = 0; e < dim; ++e)
+      u[e] = (wl * eliminated_gradient[k][e][l] + (1 - wl) * eliminated_gradient[k][e][r]) * offset;
+    return u;
+  }
+
+  template <int dim>
+  void
   TwoFluidProblem<dim>::refresh_moved_fluxes()
   {
     // The rotor turned by step_rotation. Its interior faces turned with
@@ -368,6 +426,7 @@ namespace gyre
     // φ_k = φ̂_k − r_k,f α_k,f a_f (p_r − p_l), Σ_k α_k,f φ_k = 0.
     PressureSystem system;
     prepare_pressure_system(system);
+    eliminated_velocity_gradients();
     predict_face_fluxes(space.interior_faces, 0, system);
     predict_face_fluxes(space.mortar_faces, 1, system);
     predict_boundary_fluxes(t, system);
@@ -462,6 +521,7 @@ namespace gyre
             Tensor<1, dim> u;
             for (unsigned int d = 0; d < dim; ++d)
               u[d] = wl * eliminated[k][d][l] + (1 - wl) * eliminated[k][d][r];
+            u += skew_correction(k, face, wl);
             double phi = u * face.area_vector + G_f * body -
                          c_f * (0.5 * (grad_p[l] + grad_p[r]) * kvec);
             // The particle pressure, the whole ΔΠ of t_n: explicit here;
@@ -705,6 +765,9 @@ namespace gyre
   template bool   TwoFluidProblem<DIM>::steady_interpolation() const;                              \
   template double TwoFluidProblem<DIM>::interpolation_memory(unsigned int, unsigned int) const;    \
   template void   TwoFluidProblem<DIM>::eliminate_drag();                                          \
+  template void   TwoFluidProblem<DIM>::eliminated_velocity_gradients();                           \
+  template Tensor<1, DIM> TwoFluidProblem<DIM>::skew_correction(unsigned int, const FvFace<DIM> &, \
+                                                                double) const;                     \
   template void   TwoFluidProblem<DIM>::refresh_moved_fluxes();                                    \
   template Tensor<1, DIM> TwoFluidProblem<DIM>::cell_force(unsigned int, unsigned int) const;      \
   template Tensor<1, DIM> TwoFluidProblem<DIM>::frame_gravity(double) const;                       \

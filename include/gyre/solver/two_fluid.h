@@ -121,6 +121,10 @@ namespace gyre
     /// Two-fluid/Cell velocity = prediction-plus-fit: with particles too,
     /// U_k = Ū_k + the fit of φ_k − Ū_k,f·S (else the fit of φ_k alone).
     bool cell_velocity_with_prediction = false;
+    /// Two-fluid/Face velocity = gradient-corrected: the interpolation of
+    /// Ū_k to a face, and the cell velocities' fit to the face fluxes, use
+    /// the cells' gradients of Ū_k (see skew_correction()).
+    bool face_velocity_gradients = false;
     /// Initial pressure = hydrostatic: p(t = 0) = ρ_g (g·x + ω₀² |x_⊥|²/2).
     bool hydrostatic_start = true;
     /// Initial rotation: ω₀ of the rigid rotation both phases start in, in
@@ -739,6 +743,18 @@ namespace gyre
     /// the particles' Ū_p that eliminate_drag() took off as the response to
     /// the prediction's forces of t_n (empty when force-free).
     std::array<std::vector<double>, dim> prediction_response;
+    /// Per phase and component, with Face velocity = gradient-corrected:
+    /// the least-squares cell gradients of Ū_k (local cells), which the
+    /// face interpolation and the cell velocities' fit take for its linear
+    /// part (see eliminated_velocity_gradients()). Empty otherwise.
+    std::array<std::array<std::vector<Tensor<1, dim>>, dim>, 2> eliminated_gradient;
+    /// Fills eliminated_gradient (or leaves it empty).
+    void
+    eliminated_velocity_gradients();
+    /// What the cells' gradients of Ū_k add to its interpolation by
+    /// distances at a face: 0 unless Face velocity = gradient-corrected.
+    Tensor<1, dim>
+    skew_correction(const unsigned int k, const FvFace<dim> &face, const double wl) const;
     std::vector<double> drag_coefficient, inverse_tau, particle_viscosity, particle_bulk_viscosity,
         particle_pressure, particle_stiffness, kinetic_stiffness, friction_pressure;
     TrilinosWrappers::SparseMatrix matrix;
