@@ -190,8 +190,9 @@ namespace gyre
     // G_r (x_f − x_r)), which adds w (1 − w)(G_l − G_r)·(x_r − x_l), left the
     // annulus as it was, but at the bed surfaces' sharp bends that term
     // heated the settling drum's freeboard to q2p 0.073 m²/s² (bound 0.05)
-    // and took the manufactured box's L2 order of q2p to 1.13; the rigid
-    // rotation above kept 0.0091 of its error against 0.0033.
+    // and took the manufactured box's L2 order of q2p to 1.13, and the
+    // suspension at rest of doc/validation/drum.md moved α_p by 0.0091
+    // in 1 s, against 0.0033 with the mean gradient.
     Tensor<1, dim> u;
     if (eliminated_gradient[k][0].empty())
       return u;
