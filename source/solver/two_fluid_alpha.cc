@@ -203,23 +203,22 @@ namespace gyre
     // Both sums compensated (Neumaier): a plain sum over a few thousand
     // cells is good to about 1e-14 only, and the scaled mass drifted by
     // 5e-15 per step (1.2e-12 in the granular shear's 243 steps).
-    auto compensated_sum = [&](const auto &value) {
-      double sum = 0, carry = 0;
-      for (unsigned int i = 0; i < space.n_owned(); ++i)
-        {
-          const double x = value(i), t = sum + x;
-          carry += std::abs(sum) >= std::abs(x) ? (sum - t) + x : (x - t) + sum;
-          sum = t;
-        }
-      const double parts[2] = {sum, carry};
-      double       total[2];
-      Utilities::MPI::sum(ArrayView<const double>(parts, 2), comm, ArrayView<double>(total, 2));
-      return total[0] + total[1];
+    // One pass and one reduction for both: [mass, its carry, target, its
+    // carry].
+    double     parts[4] = {0, 0, 0, 0};
+    const auto add      = [](double &sum, double &carry, const double x) {
+      const double t = sum + x;
+      carry += std::abs(sum) >= std::abs(x) ? (sum - t) + x : (x - t) + sum;
+      sum = t;
     };
-    const double mass =
-        compensated_sum([&](const unsigned int i) { return space.volume[i] * a_new.local_element(i); });
-    const double target =
-        compensated_sum([&](const unsigned int i) { return space.volume[i] * system.base[i]; });
+    for (unsigned int i = 0; i < space.n_owned(); ++i)
+      {
+        add(parts[0], parts[1], space.volume[i] * a_new.local_element(i));
+        add(parts[2], parts[3], space.volume[i] * system.base[i]);
+      }
+    double total[4];
+    Utilities::MPI::sum(ArrayView<const double>(parts, 4), comm, ArrayView<double>(total, 4));
+    const double mass = total[0] + total[1], target = total[2] + total[3];
     if (mass > 0)
       a_new *= target / mass;
     a_new.update_ghost_values();

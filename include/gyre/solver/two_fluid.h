@@ -117,7 +117,7 @@ namespace gyre
     };
     ParticleCoefficient particle_coefficient = ParticleCoefficient::without_convection;
     /// How many times the particles' prediction is solved per step (Particle prediction sweeps).
-    unsigned int particle_prediction_sweeps = 1;
+    unsigned int particle_prediction_sweeps = 2;
     /// Two-fluid/Cell velocity = prediction-plus-fit: with particles too,
     /// U_k = Ū_k + the fit of φ_k − Ū_k,f·S (else the fit of φ_k alone).
     bool cell_velocity_with_prediction = false;
