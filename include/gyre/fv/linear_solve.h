@@ -53,10 +53,14 @@ namespace gyre
       b(part.locally_owned_range(), part.get_mpi_communicator());
     // The start is the caller's solution, which stays untouched until the
     // end (so a retry can start from it again).
+    // The owned cells are one contiguous range (FiniteVolumeSpace numbers
+    // them so), in the same order in both vectors: a block copy. Element
+    // by element through the global index, the copies cost a twentieth of
+    // a rotor/stator drum step.
+    Assert(part.locally_owned_range().is_contiguous(), ExcInternalError());
+    const unsigned int n_owned = part.locally_owned_size();
     auto load = [&](TrilinosWrappers::MPI::Vector &v, const DistributedVector &from) {
-      for (unsigned int i = 0; i < part.locally_owned_size(); ++i)
-        v[part.local_to_global(i)] = from.local_element(i);
-      v.compress(VectorOperation::insert);
+      std::copy(from.begin(), from.begin() + n_owned, v.begin());
     };
     load(x, solution);
     load(b, rhs);
@@ -125,8 +129,7 @@ namespace gyre
                                " s: " + e.get_exc_name()));
         retry_with_gmres(e.get_exc_name());
       }
-    for (unsigned int i = 0; i < part.locally_owned_size(); ++i)
-      solution.local_element(i) = x[part.local_to_global(i)];
+    std::copy(x.begin(), x.begin() + n_owned, solution.begin());
     solution.update_ghost_values();
     return control.last_step();
   }
