@@ -474,6 +474,7 @@ namespace gyre
   FiniteVolumeSpace<dim>::set_rotor_angle(const double angle)
   {
     theta = angle;
+    ++geometry_counter;
     for (unsigned int i = 0; i < n_local(); ++i)
       if (on_rotor[i])
         centroid[i] = Point<dim>(RotorMotion::rotate<dim>(centroid_reference[i], theta));

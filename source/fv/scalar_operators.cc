@@ -46,6 +46,7 @@ namespace gyre
     u_min.assign(space.n_owned(), 0.);
     u_max.assign(space.n_owned(), 0.);
     limiter.assign(space.n_owned(), 1.);
+    fit_version = numbers::invalid_unsigned_int;
     for (auto &v : exchange)
       space.initialize_vector(v);
   }
@@ -63,42 +64,22 @@ namespace gyre
 
   template <int dim>
   void
-  ScalarOperators<dim>::compute_gradients(const DistributedVector &u, const bool limit)
+  ScalarOperators<dim>::update_fit_geometry()
   {
+    if (fit_version == space.geometry_version() && fit_mortar_always == mortar_always &&
+        fit_mirror_neighbours == mirror_neighbours)
+      return;
     const unsigned int n_owned = space.n_owned();
     for (unsigned int i = 0; i < n_owned; ++i)
-      {
-        normal_matrix[i] = SymmetricTensor<2, dim>();
-        rhs[i]           = Tensor<1, dim>();
-        u_min[i] = u_max[i] = u.local_element(i);
-      }
+      normal_matrix[i] = SymmetricTensor<2, dim>();
     auto add_face = [&](const FvFace<dim> &face, const bool fit_l, const bool fit_r) {
-      const unsigned int   l = face.cell[0], r = face.cell[1];
-      const Tensor<1, dim> d  = space.centroid[r] - space.centroid[l];
-      const double         w  = 1. / d.norm_square();
-      const double         du = u.local_element(r) - u.local_element(l);
+      const unsigned int            l  = face.cell[0], r = face.cell[1];
+      const Tensor<1, dim>          d  = space.centroid[r] - space.centroid[l];
+      const double                  w  = 1. / d.norm_square();
       const SymmetricTensor<2, dim> dd = w * symmetrize(outer_product(d, d));
       for (const unsigned int c : {l, r})
         if (c < n_owned && (c == l ? fit_l : fit_r))
-          {
-            normal_matrix[c] += dd;
-            rhs[c] += (w * du) * d;
-          }
-      if (l < n_owned)
-        {
-          u_min[l] = std::min(u_min[l], u.local_element(r));
-          u_max[l] = std::max(u_max[l], u.local_element(r));
-        }
-      if (r < n_owned)
-        {
-          u_min[r] = std::min(u_min[r], u.local_element(l));
-          u_max[r] = std::max(u_max[r], u.local_element(l));
-        }
-    };
-    // A cell's neighbours span the space when their normal matrix is
-    // regular relative to its size.
-    auto spans = [&](const unsigned int i) {
-      return std::abs(determinant(normal_matrix[i])) > 1e-12 * std::pow(trace(normal_matrix[i]), dim);
+          normal_matrix[c] += dd;
     };
     for (const auto &face : space.interior_faces)
       add_face(face, true, true);
@@ -109,35 +90,32 @@ namespace gyre
     for (unsigned int i = 0; i < n_owned; ++i)
       own_part_spans[i] = determinant(normal_matrix[i]) >
                           0.05 * std::pow(trace(normal_matrix[i]) / dim, dim);
-    for (const auto &face : space.mortar_faces)
+    mortar_fits.resize(space.mortar_faces.size());
+    for (unsigned int f = 0; f < space.mortar_faces.size(); ++f)
       {
+        const FvFace<dim> &face = space.mortar_faces[f];
         const unsigned int l = face.cell[0], r = face.cell[1];
-        add_face(face,
-                 mortar_always || (l < n_owned && !own_part_spans[l]),
-                 mortar_always || (r < n_owned && !own_part_spans[r]));
+        mortar_fits[f] = {{mortar_always || (l < n_owned && !own_part_spans[l]),
+                           mortar_always || (r < n_owned && !own_part_spans[r])}};
+        add_face(face, mortar_fits[f][0], mortar_fits[f][1]);
       }
+    // A cell's neighbours span the space when their normal matrix is
+    // regular relative to its size.
+    fit_regular.resize(n_owned);
+    fit_matrix.resize(n_owned);
     for (unsigned int i = 0; i < n_owned; ++i)
-      gradient[i] = spans(i) ? invert(normal_matrix[i]) * rhs[i] :
-                               spanned_fit(normal_matrix[i], rhs[i]);
+      {
+        fit_regular[i] = std::abs(determinant(normal_matrix[i])) >
+                         1e-12 * std::pow(trace(normal_matrix[i]), dim);
+        fit_matrix[i]  = fit_regular[i] ? invert(normal_matrix[i]) : normal_matrix[i];
+      }
 
+    mirrored.clear();
+    mirrored_inverse.clear();
     if (mirror_neighbours && !mortar_always && !space.mortar_faces.empty())
       {
-        // A cell next to the interface fitted to its own part alone has a
-        // one-sided stencil across it. Complete it with a virtual
-        // neighbour: its own centroid mirrored across each interface
-        // sub-face, x* = x_c + 2((x_f − x_c)·n) n, valued by the linear
-        // extrapolation of the other side's cell, u_m + g_m·(x* − x_m),
-        // and weighted by the sub-face's share of that face of the cell.
-        // The sub-faces of one cell face share its plane, hence x*: the
-        // virtual neighbour sits where a neighbour across a matching face
-        // would, in every cell of the ring, however the other side's
-        // cells lie.
-        // The other side's values come from the first fit's gradients,
-        // the same on every rank whichever cells it has refitted already.
-        exchange_gradients();
-        first_fit = gradient;
         // (cell, mortar face) for each owned cell whose own part spans the
-        // space, grouped by cell.
+        // space, grouped by cell; see compute_gradients().
         interface_sides.clear();
         for (unsigned int f = 0; f < space.mortar_faces.size(); ++f)
           for (unsigned int side = 0; side < 2; ++side)
@@ -171,14 +149,82 @@ namespace gyre
                   }
                 const Tensor<1, dim> d  = 2 * ((face.centroid - space.centroid[c]) * n) * n;
                 const Point<dim>     xs = space.centroid[c] + d;
-                const double us = u.local_element(m) + first_fit[m] * (xs - space.centroid[m]);
-                const double w  = area / group / d.norm_square();
+                const double         w  = area / group / d.norm_square();
                 normal_matrix[c] += w * symmetrize(outer_product(d, d));
-                rhs[c] += (w * (us - u.local_element(c))) * d;
+                mirrored.push_back({c, m, xs, d, w});
               }
-            gradient[c] = invert(normal_matrix[c]) * rhs[c];
-            begin       = end;
+            mirrored_inverse.emplace_back(c, invert(normal_matrix[c]));
+            begin = end;
           }
+      }
+    fit_version           = space.geometry_version();
+    fit_mortar_always     = mortar_always;
+    fit_mirror_neighbours = mirror_neighbours;
+  }
+
+  template <int dim>
+  void
+  ScalarOperators<dim>::compute_gradients(const DistributedVector &u, const bool limit)
+  {
+    // The normal matrices depend on the geometry alone: kept between calls
+    // (update_fit_geometry()), the same arithmetic as forming them anew.
+    update_fit_geometry();
+    const unsigned int n_owned = space.n_owned();
+    for (unsigned int i = 0; i < n_owned; ++i)
+      {
+        rhs[i]   = Tensor<1, dim>();
+        u_min[i] = u_max[i] = u.local_element(i);
+      }
+    auto add_face = [&](const FvFace<dim> &face, const bool fit_l, const bool fit_r) {
+      const unsigned int   l  = face.cell[0], r = face.cell[1];
+      const Tensor<1, dim> d  = space.centroid[r] - space.centroid[l];
+      const double         w  = 1. / d.norm_square();
+      const double         du = u.local_element(r) - u.local_element(l);
+      for (const unsigned int c : {l, r})
+        if (c < n_owned && (c == l ? fit_l : fit_r))
+          rhs[c] += (w * du) * d;
+      if (l < n_owned)
+        {
+          u_min[l] = std::min(u_min[l], u.local_element(r));
+          u_max[l] = std::max(u_max[l], u.local_element(r));
+        }
+      if (r < n_owned)
+        {
+          u_min[r] = std::min(u_min[r], u.local_element(l));
+          u_max[r] = std::max(u_max[r], u.local_element(l));
+        }
+    };
+    for (const auto &face : space.interior_faces)
+      add_face(face, true, true);
+    for (unsigned int f = 0; f < space.mortar_faces.size(); ++f)
+      add_face(space.mortar_faces[f], mortar_fits[f][0], mortar_fits[f][1]);
+    for (unsigned int i = 0; i < n_owned; ++i)
+      gradient[i] = fit_regular[i] ? fit_matrix[i] * rhs[i] : spanned_fit(fit_matrix[i], rhs[i]);
+
+    if (!mirrored.empty())
+      {
+        // A cell next to the interface fitted to its own part alone has a
+        // one-sided stencil across it. Complete it with a virtual
+        // neighbour: its own centroid mirrored across each interface
+        // sub-face, x* = x_c + 2((x_f − x_c)·n) n, valued by the linear
+        // extrapolation of the other side's cell, u_m + g_m·(x* − x_m),
+        // and weighted by the sub-face's share of that face of the cell.
+        // The sub-faces of one cell face share its plane, hence x*: the
+        // virtual neighbour sits where a neighbour across a matching face
+        // would, in every cell of the ring, however the other side's
+        // cells lie.
+        // The other side's values come from the first fit's gradients,
+        // the same on every rank whichever cells it has refitted already.
+        exchange_gradients();
+        first_fit = gradient;
+        for (const MirroredNeighbour &v : mirrored)
+          {
+            const double us =
+              u.local_element(v.other) + first_fit[v.other] * (v.position - space.centroid[v.other]);
+            rhs[v.cell] += (v.weight * (us - u.local_element(v.cell))) * v.offset;
+          }
+        for (const auto &[c, inverse] : mirrored_inverse)
+          gradient[c] = inverse * rhs[c];
       }
 
     if (limit)

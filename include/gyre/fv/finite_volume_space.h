@@ -111,6 +111,15 @@ namespace gyre
       return version;
     }
 
+    /// Changes whenever any cell's or face's geometry may have changed
+    /// (every set_rotor_angle(), setup() included): what is derived from
+    /// centroids and area vectors alone can be kept while it stays.
+    unsigned int
+    geometry_version() const
+    {
+      return geometry_counter;
+    }
+
     /// A vector over all cells (owned + ghost), to be used with
     /// update_ghost_values().
     void
@@ -284,7 +293,8 @@ namespace gyre
     install_interface(std::array<std::vector<InterfaceFace>, 2> &faces);
 
     double                    theta   = 0;
-    unsigned int              version = 0;
+    unsigned int              version          = 0;
+    unsigned int              geometry_counter = 0;
   };
 } // namespace gyre
 

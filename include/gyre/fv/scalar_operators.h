@@ -242,6 +242,12 @@ namespace gyre
     void
     exchange_gradients();
 
+    /// The least-squares fits' geometry (normal matrices and their
+    /// inverses, which mortar neighbours enter, the mirrored neighbours),
+    /// rebuilt only when the space's geometry or the fit's options changed.
+    void
+    update_fit_geometry();
+
     const FiniteVolumeSpace<dim>        &space;
     std::vector<Tensor<1, dim>>          gradient, first_fit;
     std::vector<SymmetricTensor<2, dim>> normal_matrix;
@@ -251,6 +257,26 @@ namespace gyre
     bool                                 mirror_neighbours = true;
     std::vector<char>                    own_part_spans;
     std::vector<std::pair<unsigned int, unsigned int>> interface_sides;
+    /// The fit's geometry (update_fit_geometry()): per owned cell, whether
+    /// its neighbours span the space, and then its normal matrix's inverse
+    /// (else the matrix itself, for spanned_fit); per mortar face, whether
+    /// it enters each side's fit; per mirrored neighbour (grouped by cell,
+    /// in interface_sides' order), its offset and weight, and per cell of
+    /// such a group the inverse of its completed normal matrix.
+    struct MirroredNeighbour
+    {
+      unsigned int   cell, other;
+      Point<dim>     position;
+      Tensor<1, dim> offset;
+      double         weight;
+    };
+    std::vector<char>                    fit_regular;
+    std::vector<SymmetricTensor<2, dim>> fit_matrix;
+    std::vector<std::array<char, 2>>     mortar_fits;
+    std::vector<MirroredNeighbour>       mirrored;
+    std::vector<std::pair<unsigned int, SymmetricTensor<2, dim>>> mirrored_inverse;
+    unsigned int fit_version = numbers::invalid_unsigned_int;
+    bool         fit_mortar_always = false, fit_mirror_neighbours = true;
     mutable std::array<DistributedVector, dim> exchange;
 
     /// The sparsity of the current connectivity, and the matrices that
