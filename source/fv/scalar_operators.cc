@@ -436,9 +436,16 @@ namespace gyre
     // its rows are in place, only values change. SumIntoGlobalValues would
     // search each column, an eighth of a sliding-wall step's instructions.
     auto &A = const_cast<Epetra_CrsMatrix &>(matrix.trilinos_matrix());
+    // A compressed matrix keeps its values in one array (Epetra's
+    // optimised storage): each entry's place in it is computed once per
+    // pattern, and a matrix is then written without a call per row.
+    int    *offsets = nullptr, *indices = nullptr;
+    double *all_values = nullptr;
+    const bool contiguous = A.ExtractCrsDataPointers(offsets, indices, all_values) == 0;
     if (!storage_known)
       {
         storage_position.assign(columns.size(), -1);
+        value_position.assign(columns.size(), -1);
         for (unsigned int i = 0; i < n_owned; ++i)
           {
             const int row = A.LRID(static_cast<int>(part.local_to_global(i)));
@@ -455,9 +462,17 @@ namespace gyre
                 const auto at     = std::lower_bound(begin, end, global);
                 AssertThrow(at != end && *at == global, ExcInternalError());
                 storage_position[at - columns.begin()] = k;
+                if (contiguous)
+                  value_position[at - columns.begin()] = offsets[row] + k;
               }
           }
         storage_known = true;
+      }
+    if (contiguous && (columns.empty() || value_position[0] >= 0))
+      {
+        for (unsigned int e = 0; e < columns.size(); ++e)
+          all_values[value_position[e]] = entries[e];
+        return;
       }
     for (unsigned int i = 0; i < n_owned; ++i)
       {

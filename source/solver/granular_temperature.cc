@@ -151,8 +151,8 @@ namespace gyre
     inner(space.mortar_faces, state.flux->mortar, coupling[1]);
     // Boundaries: zero diffusive flux; inflow would carry q2p from outside,
     // of which there is none yet (walls and symmetry carry no mass).
-    (shared_structure ? *shared_structure : structure)
-      .assemble_matrix(diagonal, coupling[0], coupling[1], matrix);
+    const ScalarOperators<dim> &assembler = shared_structure ? *shared_structure : structure;
+    assembler.assemble_matrix(diagonal, coupling[0], coupling[1], matrix);
 
     // The residual's scale: the larger of |b| and the size of the terms
     // that balance in each row, |diag(A) q| (q at least the agitation
@@ -162,7 +162,7 @@ namespace gyre
     // conduction between packed cells outweighed b (20 s).
     double scale = 0;
     for (unsigned int i = 0; i < space.n_owned(); ++i)
-      scale += std::pow(matrix.diag_element(space.get_partitioner()->local_to_global(i)) *
+      scale += std::pow(assembler.assembled_diagonal(i) *
                           std::max(std::abs(q_iterate.local_element(i)), particles.agitation_floor),
                         2);
     scale = std::sqrt(Utilities::MPI::sum(scale, space.get_communicator()));

@@ -224,6 +224,14 @@ namespace gyre
     void
     assemble_laplacian(const double coefficient, TrilinosWrappers::SparseMatrix &matrix) const;
 
+    /// The diagonal entry of owned row i as the last assembly wrote it
+    /// (the same number as the matrix's, without a look-up in it).
+    double
+    assembled_diagonal(const unsigned int i) const
+    {
+      return entries[diagonal_position[i]];
+    }
+
   private:
     /// Give `matrix` the sparsity of the current connectivity (its values
     /// are left for write_entries() to overwrite) and clear the CSR image.
@@ -295,6 +303,10 @@ namespace gyre
     /// with this pattern (every such matrix stores its rows alike), so that
     /// write_entries() copies values instead of looking columns up.
     mutable std::vector<int> storage_position;
+    /// Each CSR entry's place in Epetra's one array of values (a
+    /// matrix with optimised storage), -1 if the first matrix written
+    /// with this pattern had none.
+    mutable std::vector<int> value_position;
     mutable bool             storage_known = false;
   };
 } // namespace gyre
