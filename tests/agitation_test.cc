@@ -148,6 +148,7 @@ TEST(Agitation, haff_cooling_within_one_percent_on_a_spinning_rotor)
           state.flux     = &f.flux;
           const auto report = agitation.advance(state, dt, previous_dt, f.q, f.q_old);
           backward_euler_steps += report.backward_euler;
+          EXPECT_TRUE(report.converged) << "step " << step;
           previous_dt = dt;
           const double exact = theta0 / std::pow(1 + t / tau_h, 2);
           double       lo = 1e300, hi = -1e300;

@@ -214,6 +214,7 @@ namespace gyre
       bool              positive = true;
       report.picard_iterations = 0;
       report.linear_iterations = 0;
+      report.converged         = false;
       for (unsigned int k = 0; k < 50; ++k)
         {
           report.linear_iterations += solve_linearised(state, a0, a1, a2, dt, q2p, q2p_old, iterate,
@@ -235,7 +236,10 @@ namespace gyre
           iterate   = next;
           if (change <= std::max({particles.agitation_tolerance * increment, 1e-12 * size,
                                   particles.agitation_tolerance * particles.agitation_floor}))
-            break;
+            {
+              report.converged = true;
+              break;
+            }
         }
       double smallest = std::numeric_limits<double>::max();
       for (unsigned int i = 0; i < space.n_owned(); ++i)

@@ -455,6 +455,11 @@ namespace gyre
         temperature.advance(state, dt, previous_dt, q2p, q2p_old, parameters.gas.solver_tolerance);
     loop.agitation_iterations += report.picard_iterations;
     loop.agitation_linear += report.linear_iterations;
+    if (!report.converged && loop.agitation_capped++ == 0)
+      pcout << "warning: the q2p iterations stopped at their cap of 50 before the tolerance "
+               "(Particles/Agitation iteration tolerance) at t = "
+            << t << " s; the step goes on with the last iterate (such steps are counted at the "
+               "end)\n";
   }
 
   template <int dim>
@@ -512,7 +517,11 @@ namespace gyre
     pcout << "q2p: " << std::setprecision(3) << (step ? double(agitation_iterations) / step : 0.)
           << " Newton iterations per step, "
           << (agitation_iterations ? double(loop.agitation_linear) / agitation_iterations : 0.)
-          << std::setprecision(6) << " BiCGStab iterations per Newton iteration\n";
+          << std::setprecision(6) << " BiCGStab iterations per Newton iteration";
+    if (loop.agitation_capped > 0)
+      pcout << "; " << loop.agitation_capped
+            << " step(s) of this run stopped at the cap of 50 before the tolerance";
+    pcout << "\n";
     pcout << "alpha_p: " << std::setprecision(3) << (step ? double(alpha_iterations) / step : 0.)
           << std::setprecision(6) << " Newton iterations per step";
     if (parameters.alpha_bdf2)

@@ -62,6 +62,9 @@ namespace gyre
     unsigned int picard_iterations = 0;
     unsigned int linear_iterations = 0;
     bool         backward_euler    = false; ///< BDF2 would have lost positivity
+    /// False when the iterations stopped at their cap (50) before the
+    /// tolerance: the step then goes on with the last iterate.
+    bool converged = true;
   };
 
   template <int dim>

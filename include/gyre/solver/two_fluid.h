@@ -265,6 +265,9 @@ namespace gyre
       double          t = 0, mp0 = 0, mg0 = 0, max_rotation_ratio = 0, dt_sum = 0;
       unsigned int    step                 = 0;
       unsigned long   agitation_iterations = 0, agitation_linear = 0;
+      /// Steps of this run (since its start or restart) whose q2p
+      /// iterations stopped at their cap before the tolerance.
+      unsigned int agitation_capped = 0;
       /// The checkpoints' folder and this rank's file in it.
       std::string checkpoint_dir, checkpoint_file;
       /// The gas alone: the largest wall speed, which says a flow diverges.
