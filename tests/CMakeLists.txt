@@ -100,6 +100,13 @@ add_test(NAME mpi2.two_fluid_rotating_frame_matches_serial
   --set "Flow/Rotation method=rotating-frame" --set "Rotor/Angular velocity=2")
 set_tests_properties(mpi2.two_fluid_rotating_frame_matches_serial PROPERTIES ENVIRONMENT "${MPI_ENV}")
 
+# The particles' momentum preconditioned by the multigrid instead of the ILU.
+add_test(NAME mpi2.two_fluid_particle_amg_matches_serial
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compare_serial_parallel.sh
+  $<TARGET_FILE:gyre> ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/prm/mpi-two-fluid.prm 1e-8 1e-12
+  --set "Two-fluid/Particle momentum preconditioner=amg")
+set_tests_properties(mpi2.two_fluid_particle_amg_matches_serial PROPERTIES ENVIRONMENT "${MPI_ENV}")
+
 # Checkpoint and restart: stopped after N steps and restarted, a run gives
 # the monitor of the uninterrupted one. The two-fluid drum (its rotor
 # turning, preconditioners rebuilt every step) exactly, serial and on 2

@@ -143,6 +143,17 @@ namespace gyre
                       "(GMRES). Drum, first 30 s, sliding wall: 0 takes 18.4 GMRES "
                       "iterations per particle component and step and 24 s of momentum, "
                       "1 takes 12.6 and 19.5 s, 2 takes 10.3 and 18.6 s.");
+    prm.declare_entry("Particle momentum preconditioner", "ilu", Patterns::Selection("ilu|amg"),
+                      "What preconditions the particles' momentum solves (GMRES). ilu: "
+                      "the ILU of Momentum ILU fill, kept over steps (Preconditioner reuse). "
+                      "amg: an algebraic multigrid with an ILU smoother, built once per step "
+                      "for all of the step's particle solves. A packed bed's frictional "
+                      "viscosity makes those rows a diffusion, for which the ILU's "
+                      "iterations grow with the mesh: on the 3D stirred bed of "
+                      "prm/bench/cylinder-bed.prm, 223 GMRES iterations per component and "
+                      "step with ilu against 16.5 with amg on 220 160 cells (momentum 34.3 "
+                      "against 23.3 s over its first 4 steps), the same time on 27 264 cells; "
+                      "on the 2D drum, see doc/performance.md.");
     prm.declare_entry("Particle pressure force", "whole",
                       Patterns::Selection("alpha-part|whole"),
                       "What the particle-pressure force of each face carries. whole: "
@@ -241,6 +252,7 @@ namespace gyre
     initial_rotation        = prm.get_double("Initial rotation");
     preconditioner_reuse    = prm.get_integer("Preconditioner reuse");
     momentum_ilu_fill       = prm.get_integer("Momentum ILU fill");
+    particle_momentum_amg   = prm.get("Particle momentum preconditioner") == "amg";
     whole_particle_pressure = prm.get("Particle pressure force") == "whole";
     packed_prediction_forces = prm.get("Packed bed prediction") == "with-forces";
     AssertThrow(!packed_prediction_forces || whole_particle_pressure,

@@ -40,6 +40,7 @@ namespace gyre
     alpha_ilu.reset();
     for (auto &p : momentum_ilu)
       p.reset();
+    particle_momentum_amg.reset();
     temperature.reset_preconditioner();
   }
 

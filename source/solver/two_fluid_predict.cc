@@ -19,6 +19,21 @@ namespace gyre
   using two_fluid_internal::FluxFit;
   using two_fluid_internal::two_point;
 
+  namespace
+  {
+    /// The particles' momentum multigrid (Particle momentum
+    /// preconditioner = amg): smoothed aggregation on the matrix's
+    /// diffusion-like rows, an ILU smoother for its convection.
+    TrilinosWrappers::PreconditionAMG::AdditionalData
+    particle_amg_data()
+    {
+      TrilinosWrappers::PreconditionAMG::AdditionalData data;
+      data.elliptic      = true;
+      data.smoother_type = "ILU";
+      return data;
+    }
+  } // namespace
+
   template <int dim>
   void
   TwoFluidProblem<dim>::predict(const unsigned int k, const double t, const double dt)
@@ -36,12 +51,18 @@ namespace gyre
     system.k = k;
     assemble_momentum(t, dt, system);
     store_coupling_coefficients(system, dt);
-    const auto &ilu = momentum_ilu[k].get(
-        matrix, TrilinosWrappers::PreconditionILU::AdditionalData(parameters.momentum_ilu_fill));
+    // One preconditioner serves both components and every sweep of the
+    // step: their matrix is the same.
+    const TrilinosWrappers::PreconditionBase &preconditioner =
+        k == solid && parameters.particle_momentum_amg ?
+            static_cast<const TrilinosWrappers::PreconditionBase &>(
+                particle_momentum_amg.get(matrix, particle_amg_data())) :
+            momentum_ilu[k].get(matrix, TrilinosWrappers::PreconditionILU::AdditionalData(
+                                            parameters.momentum_ilu_fill));
     const std::array<DistributedVector, dim> carried = extrapolated_velocity(k, system.ratio);
     explicit_convection(carried, system);
     explicit_stress(system);
-    solve_momentum(system, carried, ilu, t, dt);
+    solve_momentum(system, carried, preconditioner, t, dt);
     // Further sweeps of the particles' prediction take the explicit terms
     // (the stress's transpose, bulk and non-orthogonal parts, the SOLU
     // correction) from the sweep before instead of from U^n extrapolated.
@@ -56,7 +77,7 @@ namespace gyre
           }
         explicit_convection(latest, system);
         explicit_stress(system);
-        solve_momentum(system, latest, ilu, t, dt);
+        solve_momentum(system, latest, preconditioner, t, dt);
       }
   }
 
@@ -450,7 +471,8 @@ namespace gyre
   void
   TwoFluidProblem<dim>::solve_momentum(const MomentumSystem                     &system,
                                        const std::array<DistributedVector, dim> &carried,
-                                       const TrilinosWrappers::PreconditionILU &ilu, const double t,
+                                       const TrilinosWrappers::PreconditionBase &preconditioner,
+                                       const double                              t,
                                        const double dt)
   {
     const unsigned int                          k     = system.k;
@@ -555,17 +577,24 @@ namespace gyre
             scale = std::sqrt(Utilities::MPI::sum(scale, comm));
           }
         const unsigned int it = krylov_solve<TrilinosWrappers::SolverGMRES>(
-            k == gas ? "gas momentum" : "particle momentum", t, matrix, rhs, predicted[k][d], ilu,
-            parameters.gas.solver_tolerance, parameters.gas.solver_max_iterations, scale, [&]() {
-              momentum_ilu[k].rebuild(matrix, TrilinosWrappers::PreconditionILU::AdditionalData(
-                                                  parameters.momentum_ilu_fill));
+            k == gas ? "gas momentum" : "particle momentum", t, matrix, rhs, predicted[k][d],
+            preconditioner, parameters.gas.solver_tolerance, parameters.gas.solver_max_iterations,
+            scale, [&]() {
+              if (k == solid && parameters.particle_momentum_amg)
+                particle_momentum_amg.rebuild(matrix, particle_amg_data());
+              else
+                momentum_ilu[k].rebuild(matrix, TrilinosWrappers::PreconditionILU::AdditionalData(
+                                                    parameters.momentum_ilu_fill));
             });
         add_symmetry_diagonal(-1.);
         solved[d] = true;
         momentum_iterations[k] += it;
         most = std::max(most, it);
       }
-    momentum_ilu[k].record(most);
+    if (k == solid && parameters.particle_momentum_amg)
+      particle_momentum_amg.record(most);
+    else
+      momentum_ilu[k].record(most);
   }
 
   template <int dim>
@@ -658,7 +687,7 @@ namespace gyre
   template void TwoFluidProblem<DIM>::explicit_stress(MomentumSystem &) const;                     \
   template void TwoFluidProblem<DIM>::solve_momentum(                                              \
       const MomentumSystem &, const std::array<DistributedVector, DIM> &,                          \
-      const TrilinosWrappers::PreconditionILU &, double, double);
+      const TrilinosWrappers::PreconditionBase &, double, double);
 
   GYRE_INSTANTIATE(2)
   GYRE_INSTANTIATE(3)

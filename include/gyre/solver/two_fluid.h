@@ -92,6 +92,10 @@ namespace gyre
     unsigned int preconditioner_reuse = 10;
     /// Fill level of the momentum ILUs (Two-fluid/Momentum ILU fill).
     unsigned int momentum_ilu_fill = 1;
+    /// Two-fluid/Particle momentum preconditioner = amg: an algebraic
+    /// multigrid (ILU smoother) built once per step serves the particles'
+    /// momentum solves of the step; ilu: the kept ILU of the gas's kind.
+    bool particle_momentum_amg = false;
     /// Two-fluid/Particle pressure force = whole: the faces carry the whole
     /// ΔΠ (its q2p part too); alpha-part: ∂Π/∂α_p Δα_p alone.
     bool whole_particle_pressure = true;
@@ -418,7 +422,8 @@ namespace gyre
     /// Ũ_k component by component (GMRES), with the symmetry planes' own part implicit.
     void
     solve_momentum(const MomentumSystem &system, const std::array<DistributedVector, dim> &carried,
-                   const TrilinosWrappers::PreconditionILU &ilu, const double t, const double dt);
+                   const TrilinosWrappers::PreconditionBase &preconditioner, const double t,
+                   const double dt);
     /// The coefficients of phase k's face flux after partial elimination:
     /// φ_k = Ū_k,f·S + gravity_k g·S − pressure_k ∇p·S − particle_pressure_k ∇Π·S.
     struct FaceCoefficients
@@ -770,6 +775,9 @@ namespace gyre
     /// step changes its pattern).
     ReusedPreconditioner<TrilinosWrappers::PreconditionAMG>                pressure_amg;
     std::array<ReusedPreconditioner<TrilinosWrappers::PreconditionILU>, 2> momentum_ilu;
+    /// The particles' momentum multigrid (Particle momentum preconditioner
+    /// = amg), built anew every step.
+    ReusedPreconditioner<TrilinosWrappers::PreconditionAMG> particle_momentum_amg{1};
     ReusedPreconditioner<TrilinosWrappers::PreconditionILU>                alpha_ilu;
     unsigned long  pressure_iterations = 0; ///< CG, whole run
     unsigned long  alpha_iterations    = 0; ///< Newton iterations of α_p, whole run
