@@ -20,8 +20,8 @@ import subprocess
 import sys
 import time
 
-ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), ".."))
-GYRE = os.path.join(ROOT, "build", "gyre")
+from gyre_runs import GYRE, ROOT, build, cell_count, timer_split
+
 PRM = os.path.join(ROOT, "prm", "bench", "cylinder-bed.prm")
 
 
@@ -46,8 +46,8 @@ def run(ranks, args):
     text = open(out + ".log").read()
     # The run's own report: the largest rank's peak and the sum over ranks.
     memory = re.search(r"peak memory: (\S+) MB on the largest rank, (\S+) MB over", text)
-    cells = int(re.search(r"(\d+) cells", text).group(1))
-    split = re.findall(r"^\| (\S[^|]*?)\s+\|\s+(\d+) \|\s+([\d.e+-]+)s \|\s+([\d.]+)% \|$", text, re.M)
+    cells = cell_count(text)
+    split = timer_split(text)
     steps = int(re.findall(r"^step\s+(\d+)", text, re.M)[-1])
     seconds = {name: float(s) for name, _, s, _ in split}
     stepping = sum(s for name, s in seconds.items() if name not in ("setup", "output"))
@@ -66,7 +66,7 @@ def main():
     parser.add_argument("--out", default="bench-3d")
     parser.add_argument("--set", action="append", help="passed to gyre --set")
     args = parser.parse_args()
-    subprocess.run(["bash", os.path.join(ROOT, "scripts", "build.sh")], check=True, stdout=subprocess.DEVNULL)
+    build()
     os.makedirs(args.out, exist_ok=True)
     results = [run(int(n), args) for n in args.ranks.split(",")]
 

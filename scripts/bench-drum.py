@@ -25,8 +25,8 @@ import subprocess
 import sys
 import time
 
-ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), ".."))
-GYRE = os.path.join(ROOT, "build", "gyre")
+from gyre_runs import GYRE, ROOT, build, cell_count, timer_split
+
 METHODS = ("rotor-stator", "sliding-wall")
 
 
@@ -59,8 +59,8 @@ def summarise(out, wall, peak_mb, steady_from):
     steps = len(rows)
     steady = [float(r["dt"]) for r in rows if float(r["time"]) >= steady_from and r["binding"] in ("1", "2")]
     text = open(out + ".log").read()
-    cells = int(re.search(r"(\d+) cells", text).group(1))
-    split = re.findall(r"^\| (\S[^|]*?)\s+\|\s+(\d+) \|\s+([\d.e+-]+)s \|\s+([\d.]+)% \|$", text, re.M)
+    cells = cell_count(text)
+    split = timer_split(text)
     mass = re.search(r"particle mass change (\S+), gas mass change (\S+)", text)
     return dict(steps=steps, wall=wall, peak=peak_mb, cells=cells,
                 dt=sum(steady) / len(steady) if steady else float("nan"),
@@ -94,7 +94,7 @@ def main():
     parser.add_argument("--peer", action="store_true")
     parser.add_argument("--set", action="append", help="passed to gyre --set")
     args = parser.parse_args()
-    subprocess.run(["bash", os.path.join(ROOT, "scripts", "build.sh")], check=True, stdout=subprocess.DEVNULL)
+    build()
     os.makedirs(args.out, exist_ok=True)
     results = {}
     if args.concurrent:
