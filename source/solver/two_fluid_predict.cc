@@ -54,7 +54,7 @@ namespace gyre
     // One preconditioner serves both components and every sweep of the
     // step: their matrix is the same.
     const TrilinosWrappers::PreconditionBase &preconditioner =
-        k == solid && parameters.particle_momentum_amg ?
+        multigrid_momentum(k) ?
             static_cast<const TrilinosWrappers::PreconditionBase &>(
                 particle_momentum_amg.get(matrix, particle_amg_data())) :
             momentum_ilu[k].get(matrix, TrilinosWrappers::PreconditionILU::AdditionalData(
@@ -580,7 +580,7 @@ namespace gyre
             k == gas ? "gas momentum" : "particle momentum", t, matrix, rhs, predicted[k][d],
             preconditioner, parameters.gas.solver_tolerance, parameters.gas.solver_max_iterations,
             scale, [&]() {
-              if (k == solid && parameters.particle_momentum_amg)
+              if (multigrid_momentum(k))
                 particle_momentum_amg.rebuild(matrix, particle_amg_data());
               else
                 momentum_ilu[k].rebuild(matrix, TrilinosWrappers::PreconditionILU::AdditionalData(
@@ -591,7 +591,7 @@ namespace gyre
         momentum_iterations[k] += it;
         most = std::max(most, it);
       }
-    if (k == solid && parameters.particle_momentum_amg)
+    if (multigrid_momentum(k))
       particle_momentum_amg.record(most);
     else
       momentum_ilu[k].record(most);

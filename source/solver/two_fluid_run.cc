@@ -534,13 +534,13 @@ namespace gyre
     pcout << "pressure: " << std::setprecision(3)
           << (step ? double(pressure_iterations) / step : 0.) << " CG iterations per step, "
           << pressure_amg.builds() << " AMG builds; ILU builds: " << momentum_ilu[gas].builds()
-          << " (gas momentum), "
-          << (parameters.particle_momentum_amg ? particle_momentum_amg.builds() :
-                                                 momentum_ilu[solid].builds())
-          << (parameters.particle_momentum_amg ? " (particle momentum, AMG), " :
-                                                 " (particle momentum), ")
-          << alpha_ilu.builds() << " (alpha_p), " << temperature.preconditioner_builds() << " (q2p)"
-          << std::setprecision(6) << '\n';
+          << " (gas momentum), ";
+    if (!parameters.particle_momentum_amg)
+      pcout << momentum_ilu[solid].builds() << " (particle momentum), ";
+    pcout << alpha_ilu.builds() << " (alpha_p), " << temperature.preconditioner_builds() << " (q2p)";
+    if (parameters.particle_momentum_amg)
+      pcout << "; particle momentum: " << particle_momentum_amg.builds() << " AMG builds";
+    pcout << std::setprecision(6) << '\n';
     pcout << "particle mass change " << summary.particle_mass_change << ", gas mass change "
           << summary.gas_mass_change << " (relative)\n";
     return summary;

@@ -419,6 +419,13 @@ namespace gyre
     /// The stress the matrix leaves out (∇μ·∇Uᵀ, bulk, non-orthogonal part), explicit.
     void
     explicit_stress(MomentumSystem &system) const;
+    /// Whether phase k's momentum is preconditioned by the particles'
+    /// multigrid (Particle momentum preconditioner = amg) instead of its ILU.
+    bool
+    multigrid_momentum(const unsigned int k) const
+    {
+      return k == solid && parameters.particle_momentum_amg;
+    }
     /// Ũ_k component by component (GMRES), with the symmetry planes' own part implicit.
     void
     solve_momentum(const MomentumSystem &system, const std::array<DistributedVector, dim> &carried,
