@@ -277,6 +277,65 @@ TEST(Agitation, dilute_shear_cannot_feed_agitation_that_the_drag_removes)
     }
 }
 
+// One backward-Euler step of a dilute, strongly sheared suspension whose
+// drag is slow (α_p = 1e-3, τ_F = 34 s, γ̇ = 5/s, Δt = 0.02 s), as in the
+// freeboard above a stirred bed: Simonin's isotropic ν_kin = q2p τ_F/3 makes
+// the shear feed q2p at about 280/s, so the step's production outgrows
+// Δt⁻¹ and a fixed-point iteration on the production can only climb to the
+// step's q2p a few-fold per iteration. The uniform state's step is the root
+// of α_p ρ_p (q − q₀)/Δt = μ_p(q) γ̇² − 2 α_p ρ_p q/τ_F − α_p ρ_p (1 − e²) q/(3 τ_c(q)),
+// found here by bisection on the closures: the step must converge to it,
+// within a few iterations.
+TEST(Agitation, a_step_whose_production_outgrows_its_sinks_converges_to_its_root)
+{
+  CompositeMesh<2> mesh(MPI_COMM_WORLD);
+  build_composite_mesh(small_drum(), mesh);
+  FiniteVolumeSpace<2> space(mesh, MPI_COMM_WORLD);
+  space.setup();
+  const double       gamma = 5, alpha = 1e-3, itf = 1. / 34, dt = 0.02, q0 = 1e-8;
+  ParticleParameters particles;
+  GranularTemperature<2> agitation(space, particles);
+  agitation.reinit();
+  Fields f;
+  initialise(space, f, alpha, q0);
+  impose_simple_shear(space, f, gamma);
+  const std::vector<double> inverse_tau(space.n_local(), itf);
+
+  const double rho = particles.density, e = particles.restitution;
+  auto residual = [&](const double q) {
+    const auto k = agitation.closures(alpha, q, itf, gamma * gamma);
+    return alpha * rho * (q - q0) / dt - k.viscosity * gamma * gamma +
+           2 * alpha * rho * itf * q + alpha * rho * (1 - e * e) / 3 * k.inverse_tau_c * q;
+  };
+  double lo = q0, hi = 1e3;
+  ASSERT_LT(residual(lo), 0);
+  ASSERT_GT(residual(hi), 0);
+  for (unsigned int k = 0; k < 200; ++k)
+    {
+      const double mid = std::sqrt(lo * hi);
+      (residual(mid) < 0 ? lo : hi) = mid;
+    }
+  const double q_root = std::sqrt(lo * hi);
+
+  ParticleState<2> state;
+  state.alpha            = &f.alpha;
+  state.velocity         = &f.u;
+  state.flux             = &f.flux;
+  state.inverse_tau_drag = &inverse_tau;
+  const auto report = agitation.advance(state, dt, 0., f.q, f.q_old);
+  double     worst  = 0;
+  for (unsigned int i = 0; i < space.n_owned(); ++i)
+    worst = std::max(worst, std::abs(f.q.local_element(i) / q_root - 1));
+  worst = Utilities::MPI::max(worst, MPI_COMM_WORLD);
+  if (root())
+    std::cout << "q2p(dt)/q2p(0) = " << q_root / q0 << " (root), largest cell deviation "
+              << worst << ", " << report.picard_iterations << " iterations"
+              << std::endl;
+  EXPECT_TRUE(report.converged);
+  EXPECT_LE(report.picard_iterations, 10u);
+  EXPECT_LE(worst, 1e-6);
+}
+
 namespace
 {
   std::string

@@ -61,7 +61,7 @@ namespace gyre
                                              DistributedVector        &q_new,
                                              const double              tolerance,
                                              bool                     &positive_rhs,
-                                             const bool                new_preconditioner)
+                                             const PreconditionerUse   use)
   {
     const unsigned int n_owned = space.n_owned();
     const unsigned int n_local = space.n_local();
@@ -125,6 +125,38 @@ namespace gyre
         if (state.source)
           rhs.local_element(i) += V * (*state.source)[i];
         diagonal[i] = mass[i] * V * a0 / dt + V * sink;
+
+        // The production's growth with q2p, by Newton as well:
+        // P(q) ≈ P(q*) + P'(q*) (q − q*), P' a difference at the step's
+        // α_p and strain. P(0) = 0 and P is concave in q2p (ν, λ and the
+        // collisional terms grow as q2p or slower), so P' ≤ P(q*)/q*; the
+        // bound keeps the right-hand side positive in any case. Without
+        // it, a cell whose production grows nearly as fast as its time and
+        // sink terms remove q2p (a dilute, sheared cell whose drag is
+        // slow: a freeboard) converges as slowly as that ratio approaches
+        // 1, and where the production outgrows them the iterations can
+        // only climb to the step's q2p a few-fold each. At most nine
+        // tenths of the diagonal's time and sink part is taken off it, so
+        // that the matrix stays an M-matrix; the rest stays a fixed point.
+        // Where P(q*)/q* is below a quarter of that part (the time term
+        // dominates: a dense or slowly sheared cell) the fixed point
+        // converges fast, and the derivative is not formed; in the drum,
+        // Newton in every cell took more iterations than without it (4.69
+        // against 4.31 per step). Below the agitation floor the closures see
+        // the floor: P does not change with q2p there (and an expansion
+        // about the floor instead of q* would change the equation, not only
+        // its iteration).
+        if (q_iterate.local_element(i) < particles.agitation_floor ||
+            production < 0.25 * q * diagonal[i] / V)
+          continue;
+        const double               q_plus = q * (1 + 1e-6);
+        const KineticTheoryOutputs kp     = closures(a, q_plus, itf, SS / 2);
+        const double production_plus = kp.bulk_viscosity * div * div + 0.5 * kp.viscosity * SS +
+                                       std::max(-kp.pressure * div, 0.);
+        const double slope  = (production_plus - production) / (q_plus - q);
+        const double newton = std::clamp(slope, 0., std::min(production / q, 0.9 * diagonal[i] / V));
+        diagonal[i] -= V * newton;
+        rhs.local_element(i) -= V * newton * q;
       }
 
     // Convection Σ_f m_f (q_f − q_c), upwind: only inflow faces count,
@@ -167,12 +199,14 @@ namespace gyre
                         2);
     scale = std::sqrt(Utilities::MPI::sum(scale, space.get_communicator()));
 
-    const auto &P = new_preconditioner ? ilu.get(matrix) : ilu.current();
+    if (use == PreconditionerUse::rebuilt)
+      ilu.rebuild(matrix);
+    const auto &P = use == PreconditionerUse::step_start ? ilu.get(matrix) : ilu.current();
     q_new = q_iterate;
     const unsigned int iterations = krylov_solve<TrilinosWrappers::SolverBicgstab>(
       "agitation (q2p)", state.time, matrix, rhs, q_new, P, tolerance, 1000, scale,
       [&]() { ilu.rebuild(matrix); });
-    if (new_preconditioner)
+    if (use == PreconditionerUse::step_start)
       ilu.record(iterations);
     return iterations;
   }
@@ -215,10 +249,21 @@ namespace gyre
       report.picard_iterations = 0;
       report.linear_iterations = 0;
       report.converged         = false;
+      // The ILU of the step's first matrix serves its later iterations
+      // until a solve takes clearly more iterations than the first after
+      // the ILU's build did: the Newton part of the production moves the
+      // diagonal between iterations where q2p changes most.
+      unsigned int fresh = 0, last = 0;
       for (unsigned int k = 0; k < 50; ++k)
         {
-          report.linear_iterations += solve_linearised(state, a0, a1, a2, dt, q2p, q2p_old, iterate,
-                                                       next, tolerance, positive, k == 0);
+          const PreconditionerUse use = k == 0                  ? PreconditionerUse::step_start :
+                                        last > 1.5 * fresh + 2 ? PreconditionerUse::rebuilt :
+                                                                  PreconditionerUse::kept;
+          last = solve_linearised(state, a0, a1, a2, dt, q2p, q2p_old, iterate, next, tolerance,
+                                  positive, use);
+          if (use != PreconditionerUse::kept)
+            fresh = last;
+          report.linear_iterations += last;
           ++report.picard_iterations;
           // Converged when the last change is below a fraction
           // (particles.agitation_tolerance) of what the step changed, or at

@@ -16,11 +16,15 @@
  * of the cells' α_p ρ_p K, zero flux through every boundary. Every term
  * that is not a positive source is implicit and proportional to q2p; the
  * dissipation c(q) q (c ∝ √q) is linearised by Newton about the latest
- * iterate q', as (3/2) c(q') q − c(q') q' / 2, iterated (the closures
- * of the other terms with it) until the last change is below 1e-4 of the
- * step's change of q2p: the matrix is an M-matrix, the sources are positive, and q2p
- * stays positive. BDF2's negative weight of q^{n−1} could break that;
- * where it would, the step is taken with backward Euler instead.
+ * iterate q', as (3/2) c(q') q − c(q') q' / 2, and, in cells where
+ * P(q')/q' is at least a quarter of the row's time and sink part, so is
+ * the production, P(q) ≈ P(q') + P'(q') (q − q'), with P' bounded so that
+ * the diagonal keeps a tenth of that part and the right-hand side stays
+ * positive; iterated (the closures of the other terms with it) until the
+ * last change is below 1e-4 of the step's change of q2p: the matrix is an
+ * M-matrix, the sources are positive, and q2p stays positive. BDF2's
+ * negative weight of q^{n−1} could break that; where it would, the step is
+ * taken with backward Euler instead.
  */
 #ifndef gyre_solver_granular_temperature_h
 #define gyre_solver_granular_temperature_h
@@ -119,7 +123,18 @@ namespace gyre
             const double              tolerance = 1e-13);
 
   private:
-    /// One linear solve of the step at fixed 1/τ_c from q_iterate.
+    /// Which ILU a linear solve of a step uses: the step's (kept over
+    /// steps or built now, see ReusedPreconditioner::get()), the same
+    /// again, or one rebuilt on this iteration's matrix.
+    enum class PreconditionerUse
+    {
+      step_start,
+      kept,
+      rebuilt
+    };
+
+    /// One linear solve of the step, its closures and linearisations
+    /// about q_iterate.
     unsigned int
     solve_linearised(const ParticleState<dim> &state,
                      const double              a0,
@@ -132,7 +147,7 @@ namespace gyre
                      DistributedVector        &q_new,
                      const double              tolerance,
                      bool                     &positive_rhs,
-                     const bool                new_preconditioner);
+                     const PreconditionerUse   use);
 
     const FiniteVolumeSpace<dim>       &space;
     ParticleParameters                  particles;
@@ -144,8 +159,8 @@ namespace gyre
     const ScalarOperators<dim>         *shared_structure; ///< or lends it (may be null)
     TrilinosWrappers::SparseMatrix      matrix;
     /// ILU of the first Newton iteration of a step, kept for the others
-    /// (the matrix changes only through the linearised dissipation) and
-    /// over steps (set_preconditioner_reuse()).
+    /// until one needs clearly more iterations (advance()) and over steps
+    /// (set_preconditioner_reuse()).
     ReusedPreconditioner<TrilinosWrappers::PreconditionILU> ilu;
   };
 } // namespace gyre
