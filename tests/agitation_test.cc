@@ -329,8 +329,7 @@ TEST(Agitation, a_step_whose_production_outgrows_its_sinks_converges_to_its_root
   worst = Utilities::MPI::max(worst, MPI_COMM_WORLD);
   if (root())
     std::cout << "q2p(dt)/q2p(0) = " << q_root / q0 << " (root), largest cell deviation "
-              << worst << ", " << report.picard_iterations << " iterations"
-              << std::endl;
+              << worst << ", " << report.picard_iterations << " iterations" << std::endl;
   EXPECT_TRUE(report.converged);
   EXPECT_LE(report.picard_iterations, 10u);
   EXPECT_LE(worst, 1e-6);

@@ -269,8 +269,7 @@ namespace gyre
       double          t = 0, mp0 = 0, mg0 = 0, max_rotation_ratio = 0, dt_sum = 0;
       unsigned int    step                 = 0;
       unsigned long   agitation_iterations = 0, agitation_linear = 0;
-      /// Steps of this run (since its start or restart) whose q2p
-      /// iterations stopped at their cap before the tolerance.
+      /// Steps of this run (since its start or restart) whose q2p iterations hit their cap.
       unsigned int agitation_capped = 0;
       /// The checkpoints' folder and this rank's file in it.
       std::string checkpoint_dir, checkpoint_file;
@@ -419,8 +418,7 @@ namespace gyre
     /// The stress the matrix leaves out (∇μ·∇Uᵀ, bulk, non-orthogonal part), explicit.
     void
     explicit_stress(MomentumSystem &system) const;
-    /// Whether phase k's momentum is preconditioned by the particles'
-    /// multigrid (Particle momentum preconditioner = amg) instead of its ILU.
+    /// Whether phase k's momentum takes the particles' multigrid (amg) instead of its ILU.
     bool
     multigrid_momentum(const unsigned int k) const
     {
