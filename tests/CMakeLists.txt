@@ -177,6 +177,14 @@ add_test(NAME mms.box_orders
   $<TARGET_FILE:gyre> ${CMAKE_SOURCE_DIR}/prm/mms/box.prm 3
   alpha_p:1.0,U_g:1.6,U_p:1.6,p:1.8,q2p:1.3
   --set "Output/Directory=mms-box")
+# The same with q2p's face conductivity the harmonic mean of α_p ρ_p times
+# the mean of K (Particles/Agitation conductivity at faces = mass-harmonic).
+add_test(NAME mms.box_orders_mass_harmonic_conductivity
+  COMMAND ${PYTHON3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_mms_orders.py
+  $<TARGET_FILE:gyre> ${CMAKE_SOURCE_DIR}/prm/mms/box.prm 3
+  alpha_p:1.0,U_g:1.6,U_p:1.6,p:1.8,q2p:1.3
+  --set "Output/Directory=mms-box-mass-harmonic"
+  --set "Particles/Agitation conductivity at faces=mass-harmonic")
 add_test(NAME mms.cylinder_rotor_stator_against_sliding_wall
   COMMAND ${PYTHON3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_mms_orders.py
   $<TARGET_FILE:gyre> ${CMAKE_SOURCE_DIR}/prm/mms/cylinder-rotor-stator.prm 2

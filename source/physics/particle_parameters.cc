@@ -89,6 +89,17 @@ namespace gyre
                       Patterns::Double(0),
                       "The Newton iterations of each q2p step stop when the last change "
                       "is below this fraction of the step's change of q2p (or at 50).");
+    prm.declare_entry("Agitation conductivity at faces",
+                      "harmonic",
+                      Patterns::Selection("harmonic|mass-harmonic"),
+                      "The conductivity of q2p between two cells. harmonic: the harmonic mean "
+                      "of the cells' α_p ρ_p K. mass-harmonic: the harmonic mean of their "
+                      "α_p ρ_p times the mean of their K. Both are small next to a nearly empty cell. The "
+                      "harmonic mean is set by the colder cell, where the dilute K ≈ 0.37 τ_F "
+                      "q2p is small: a hot front then enters cold cells about one per "
+                      "iteration, and on the 3D bed of prm/bench/ (220 160 cells) q2p stopped "
+                      "at its cap of 50 iterations in 6 of 10 steps (9.5 iterations per step "
+                      "with the mean of K; doc/performance.md).");
     prm.leave_subsection();
   }
 
@@ -111,6 +122,7 @@ namespace gyre
     initial_alpha_expression = prm.get("Initial volume fraction");
     initial_temperature = prm.get_double("Initial granular temperature");
     agitation_tolerance = prm.get_double("Agitation iteration tolerance");
+    conductivity_mass_harmonic = prm.get("Agitation conductivity at faces") == "mass-harmonic";
     kinetic_anisotropy  = prm.get_bool("Kinetic stress anisotropy");
     residual_alpha      = prm.get_double("Residual volume fraction");
     prm.leave_subsection();

@@ -73,7 +73,7 @@ namespace gyre
     // Cell coefficients on every local cell (ghosts too, for the faces).
     // (The closures floor q2p themselves; the owned cells keep theirs for
     // the sources below.)
-    std::vector<double>               diffusivity(n_local), mass(n_local);
+    std::vector<double>               diffusivity(n_local), mass(n_local), conductivity(n_local);
     std::vector<KineticTheoryOutputs> owned_closures(n_owned);
     auto inverse_tau = [&](const unsigned int i) {
       return state.inverse_tau_drag && !state.inverse_tau_drag->empty() ?
@@ -90,7 +90,8 @@ namespace gyre
         const KineticTheoryOutputs k = closures(a, q_iterate.local_element(i), inverse_tau(i),
                                                 i < n_owned ? strain[i] / 2 : 0.);
         mass[i]        = a * rho;
-        diffusivity[i] = a * rho * (k.K_kinetic + k.K_collisional);
+        conductivity[i] = k.K_kinetic + k.K_collisional;
+        diffusivity[i]  = a * rho * conductivity[i];
         if (i < n_owned)
           owned_closures[i] = k;
       }
@@ -126,26 +127,19 @@ namespace gyre
           rhs.local_element(i) += V * (*state.source)[i];
         diagonal[i] = mass[i] * V * a0 / dt + V * sink;
 
-        // The production's growth with q2p, by Newton as well:
-        // P(q) ≈ P(q*) + P'(q*) (q − q*), P' a difference at the step's
-        // α_p and strain. P(0) = 0 and P is concave in q2p (ν, λ and the
-        // collisional terms grow as q2p or slower), so P' ≤ P(q*)/q*; the
-        // bound keeps the right-hand side positive in any case. Without
-        // it, a cell whose production grows nearly as fast as its time and
-        // sink terms remove q2p (a dilute, sheared cell whose drag is
-        // slow: a freeboard) converges as slowly as that ratio approaches
-        // 1, and where the production outgrows them the iterations can
-        // only climb to the step's q2p a few-fold each. At most nine
-        // tenths of the diagonal's time and sink part is taken off it, so
-        // that the matrix stays an M-matrix; the rest stays a fixed point.
-        // Where P(q*)/q* is below a quarter of that part (the time term
-        // dominates: a dense or slowly sheared cell) the fixed point
-        // converges fast, and the derivative is not formed; in the drum,
-        // Newton in every cell took more iterations than without it (4.69
-        // against 4.31 per step). Below the agitation floor the closures see
-        // the floor: P does not change with q2p there (and an expansion
-        // about the floor instead of q* would change the equation, not only
-        // its iteration).
+        // The production by Newton as well, P(q*) + P'(q*) (q − q*), P' a
+        // difference at the step's α_p and strain. P is concave in q2p with
+        // P(0) = 0, so P' ≤ P(q*)/q*; that bound keeps the right-hand side
+        // positive in any case. Without it, a cell whose production rivals
+        // its time and sink terms (a dilute, sheared cell with slow drag)
+        // converges as slowly as their ratio nears 1, or climbs to its root
+        // a few-fold per iteration. At most 0.9 of the diagonal's time and
+        // sink part is taken off (an M-matrix still). Where P(q*)/q* is
+        // below a quarter of that part the fixed point converges fast: with
+        // Newton in every cell the drum took 4.69 iterations per step
+        // against 4.31. Below the agitation floor P does not change with
+        // q2p (the closures see the floor), and an expansion about the
+        // floor would change the equation, not only its iteration.
         if (q_iterate.local_element(i) < particles.agitation_floor ||
             production < 0.25 * q * diagonal[i] / V)
           continue;
@@ -160,7 +154,9 @@ namespace gyre
       }
 
     // Convection Σ_f m_f (q_f − q_c), upwind: only inflow faces count,
-    // m = α_p,upwind ρ_p φ; diffusion with the harmonic mean of α_p ρ_p K.
+    // m = α_p,upwind ρ_p φ; diffusion with the harmonic mean of α_p ρ_p K,
+    // or that of α_p ρ_p times the mean of K (Agitation conductivity at
+    // faces).
     auto inner = [&](const std::vector<FvFace<dim>> &faces, const std::vector<double> &phi,
                      std::vector<FaceCoupling<dim>> &out) {
       out.resize(faces.size());
@@ -173,7 +169,11 @@ namespace gyre
           const Tensor<1, dim> d = space.centroid[r] - space.centroid[l];
           const double alpha = two_point_coefficient(face.area_vector, d);
           const double kl = diffusivity[l], kr = diffusivity[r];
-          const double D  = (kl + kr > 0 ? 2 * kl * kr / (kl + kr) : 0.) * alpha;
+          const double ml = mass[l], mr = mass[r];
+          const double D =
+            alpha * (particles.conductivity_mass_harmonic ?
+                       2 * ml * mr / (ml + mr) * 0.5 * (conductivity[l] + conductivity[r]) :
+                       (kl + kr > 0 ? 2 * kl * kr / (kl + kr) : 0.));
           // Cell l: inflow when m < 0, from r. Cell r: inflow when m > 0.
           const double cl = std::max(-m, 0.) + D, cr = std::max(m, 0.) + D;
           out[f] = {cl, -cl, -cr, cr};

@@ -53,6 +53,9 @@ namespace gyre
     /// The q2p step's Newton iterations stop when the last change is below
     /// this fraction of the step's change of q2p.
     double agitation_tolerance = 1e-4;
+    /// The face conductivity of q2p: the harmonic mean of α_p ρ_p times
+    /// the mean of K (true), or the harmonic mean of α_p ρ_p K (false).
+    bool conductivity_mass_harmonic = false;
     /// Whether ν_kin carries the anisotropy factor β of the kinetic
     /// stress (KineticTheoryOutputs::anisotropy); false is Simonin's.
     bool kinetic_anisotropy = false;

@@ -13,9 +13,10 @@
  * first-order upwind convection in the non-conservative form
  * Σ_f m_f (q_f − q_c) (a uniform q2p is not changed by any flux field, a
  * spinning rotor's included), two-point diffusion with the harmonic mean
- * of the cells' α_p ρ_p K, zero flux through every boundary. Every term
- * that is not a positive source is implicit and proportional to q2p; the
- * dissipation c(q) q (c ∝ √q) is linearised by Newton about the latest
+ * of the cells' α_p ρ_p K (or of their α_p ρ_p times the mean of their K:
+ * ParticleParameters::conductivity_mass_harmonic), zero flux through every
+ * boundary. Every term that is not a positive source is implicit and
+ * proportional to q2p; the dissipation c(q) q (c ∝ √q) is linearised by Newton about the latest
  * iterate q', as (3/2) c(q') q − c(q') q' / 2, and, in cells where
  * P(q')/q' is at least a quarter of the row's time and sink part, so is
  * the production, P(q) ≈ P(q') + P'(q') (q − q'), with P' bounded so that
