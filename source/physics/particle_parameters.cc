@@ -94,12 +94,12 @@ namespace gyre
                       Patterns::Selection("harmonic|mass-harmonic"),
                       "The conductivity of q2p between two cells. harmonic: the harmonic mean "
                       "of the cells' α_p ρ_p K. mass-harmonic: the harmonic mean of their "
-                      "α_p ρ_p times the mean of their K. Both are small next to a nearly empty cell. The "
-                      "harmonic mean is set by the colder cell, where the dilute K ≈ 0.37 τ_F "
-                      "q2p is small: a hot front then enters cold cells about one per "
-                      "iteration, and on the 3D bed of prm/bench/ (220 160 cells) q2p stopped "
-                      "at its cap of 50 iterations in 6 of 10 steps (9.5 iterations per step "
-                      "with the mean of K; doc/performance.md).");
+                      "α_p ρ_p times the mean of their K. Both are small next to a nearly "
+                      "empty cell. The harmonic mean is set by the colder cell, where the "
+                      "dilute K ≈ 0.37 τ_F q2p is small, so a hot front probably enters cold "
+                      "cells about one per iteration: on the 3D bed of prm/bench/ (220 160 "
+                      "cells) q2p stopped at its cap of 50 iterations in 6 of 10 steps, and "
+                      "took 10.6 iterations per step with mass-harmonic (doc/performance.md).");
     prm.leave_subsection();
   }
 

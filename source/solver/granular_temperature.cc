@@ -73,7 +73,7 @@ namespace gyre
     // Cell coefficients on every local cell (ghosts too, for the faces).
     // (The closures floor q2p themselves; the owned cells keep theirs for
     // the sources below.)
-    std::vector<double>               diffusivity(n_local), mass(n_local), conductivity(n_local);
+    std::vector<double>               mass(n_local), conductivity(n_local);
     std::vector<KineticTheoryOutputs> owned_closures(n_owned);
     auto inverse_tau = [&](const unsigned int i) {
       return state.inverse_tau_drag && !state.inverse_tau_drag->empty() ?
@@ -91,7 +91,6 @@ namespace gyre
                                                 i < n_owned ? strain[i] / 2 : 0.);
         mass[i]        = a * rho;
         conductivity[i] = k.K_kinetic + k.K_collisional;
-        diffusivity[i]  = a * rho * conductivity[i];
         if (i < n_owned)
           owned_closures[i] = k;
       }
@@ -110,8 +109,12 @@ namespace gyre
 
         // Positive sources on the right; every sink proportional to q2p
         // on the diagonal (P_p is linear in q2p).
-        const double production = k.bulk_viscosity * div * div + 0.5 * k.viscosity * SS +
-                                  std::max(-k.pressure * div, 0.);
+        // λ (∇·U)² + μ S:S/2, and −P_p ∇·U where the flow compresses.
+        auto production_of = [&](const KineticTheoryOutputs &c) {
+          return c.bulk_viscosity * div * div + 0.5 * c.viscosity * SS +
+                 std::max(-c.pressure * div, 0.);
+        };
+        const double production = production_of(k);
         // The dissipation c(q) q, c ∝ √q, linearised by Newton about the
         // iterate q*: c* q* + (3/2) c* (q − q*) = (3/2) c* q − c* q*/2 —
         // the diagonal stays positive and the rest is a positive source.
@@ -143,11 +146,9 @@ namespace gyre
         if (q_iterate.local_element(i) < particles.agitation_floor ||
             production < 0.25 * q * diagonal[i] / V)
           continue;
-        const double               q_plus = q * (1 + 1e-6);
-        const KineticTheoryOutputs kp     = closures(a, q_plus, itf, SS / 2);
-        const double production_plus = kp.bulk_viscosity * div * div + 0.5 * kp.viscosity * SS +
-                                       std::max(-kp.pressure * div, 0.);
-        const double slope  = (production_plus - production) / (q_plus - q);
+        const double q_plus = q * (1 + 1e-6);
+        const double slope =
+          (production_of(closures(a, q_plus, itf, SS / 2)) - production) / (q_plus - q);
         const double newton = std::clamp(slope, 0., std::min(production / q, 0.9 * diagonal[i] / V));
         diagonal[i] -= V * newton;
         rhs.local_element(i) -= V * newton * q;
@@ -168,7 +169,7 @@ namespace gyre
           const double       m = F * (F >= 0 ? mass[l] : mass[r]);
           const Tensor<1, dim> d = space.centroid[r] - space.centroid[l];
           const double alpha = two_point_coefficient(face.area_vector, d);
-          const double kl = diffusivity[l], kr = diffusivity[r];
+          const double kl = mass[l] * conductivity[l], kr = mass[r] * conductivity[r];
           const double ml = mass[l], mr = mass[r];
           const double D =
             alpha * (particles.conductivity_mass_harmonic ?
@@ -257,7 +258,7 @@ namespace gyre
       for (unsigned int k = 0; k < 50; ++k)
         {
           const PreconditionerUse use = k == 0                  ? PreconditionerUse::step_start :
-                                        last > 1.5 * fresh + 2 ? PreconditionerUse::rebuilt :
+                                        ilu.slowed(last, fresh) ? PreconditionerUse::rebuilt :
                                                                   PreconditionerUse::kept;
           last = solve_linearised(state, a0, a1, a2, dt, q2p, q2p_old, iterate, next, tolerance,
                                   positive, use);

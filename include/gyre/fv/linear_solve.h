@@ -161,7 +161,7 @@ namespace gyre
     get(const TrilinosWrappers::SparseMatrix                  &matrix,
         const typename Preconditioner::AdditionalData         &data = {})
     {
-      if (!ready || age >= max_age || last > 1.5 * fresh + 2)
+      if (!ready || age >= max_age || slowed(last, fresh))
         {
           if (max_age > 1)
             {
@@ -175,6 +175,15 @@ namespace gyre
           ++n_builds;
         }
       return preconditioner;
+    }
+
+    /// Whether a solve of `last` iterations has clearly slowed against the
+    /// `fresh` ones of the first solve after the build: the criterion by
+    /// which get() rebuilds, for callers that keep their own count.
+    static bool
+    slowed(const unsigned int last, const unsigned int fresh)
+    {
+      return last > 1.5 * fresh + 2;
     }
 
     /// Rebuild at the next get() (at a checkpoint, so that a run restarted

@@ -16,8 +16,9 @@
  * of the cells' α_p ρ_p K (or of their α_p ρ_p times the mean of their K:
  * ParticleParameters::conductivity_mass_harmonic), zero flux through every
  * boundary. Every term that is not a positive source is implicit and
- * proportional to q2p; the dissipation c(q) q (c ∝ √q) is linearised by Newton about the latest
- * iterate q', as (3/2) c(q') q − c(q') q' / 2, and, in cells where
+ * proportional to q2p; the dissipation c(q) q (c ∝ √q) is linearised by
+ * Newton about the latest iterate q', as (3/2) c(q') q − c(q') q' / 2,
+ * and, in cells where
  * P(q')/q' is at least a quarter of the row's time and sink part, so is
  * the production, P(q) ≈ P(q') + P'(q') (q − q'), with P' bounded so that
  * the diagonal keeps a tenth of that part and the right-hand side stays
