@@ -100,6 +100,16 @@ namespace gyre
                       "cells about one per iteration: on the 3D bed of prm/bench/ (220 160 "
                       "cells) q2p stopped at its cap of 50 iterations in 6 of 10 steps, and "
                       "took 10.6 iterations per step with mass-harmonic (doc/performance.md).");
+    prm.declare_entry("Agitation reconstruction",
+                      "first-order",
+                      Patterns::Selection("first-order|solu|solu-limited"),
+                      "The face value of q2p in its convection. first-order: the upwind "
+                      "cell's value. solu: the upwind cell's value extrapolated to the face "
+                      "with its least-squares gradient (second order). solu-limited: the "
+                      "same, limited by Barth–Jespersen to the neighbours' range. The "
+                      "difference from upwind is taken from the latest Newton iterate, "
+                      "extra outflow as a sink proportional to q2p and extra inflow as a "
+                      "source, so that q2p stays positive.");
     prm.leave_subsection();
   }
 
@@ -123,6 +133,7 @@ namespace gyre
     initial_temperature = prm.get_double("Initial granular temperature");
     agitation_tolerance = prm.get_double("Agitation iteration tolerance");
     conductivity_mass_harmonic = prm.get("Agitation conductivity at faces") == "mass-harmonic";
+    agitation_reconstruction   = prm.get("Agitation reconstruction");
     kinetic_anisotropy  = prm.get_bool("Kinetic stress anisotropy");
     residual_alpha      = prm.get_double("Residual volume fraction");
     prm.leave_subsection();

@@ -19,6 +19,8 @@ namespace gyre
     : space(space)
     , particles(particles)
     , g0(particles.make_radial_distribution())
+    , agitation_operators(space)
+    , reconstruction(reconstruction_from_name(particles.agitation_reconstruction))
     , structure(space)
     , shared_structure(shared_structure)
   {
@@ -33,6 +35,8 @@ namespace gyre
   {
     for (auto &ops : velocity_operators)
       ops.reinit();
+    if (reconstruction != Reconstruction::first_order)
+      agitation_operators.reinit();
     if (!shared_structure)
       structure.reinit();
   }
@@ -46,6 +50,72 @@ namespace gyre
   {
     return simonin_kinetic_theory(
       particles.kinetic_inputs(alpha_p, q2p, *g0, inverse_tau_drag, shear_rate_squared));
+  }
+
+  template <int dim>
+  std::vector<double>
+  GranularTemperature<dim>::convection_correction(const ParticleState<dim>  &state,
+                                                  const std::vector<double> &mass,
+                                                  const DistributedVector   &q_iterate)
+  {
+    if (reconstruction == Reconstruction::first_order)
+      return {};
+    // The mass fluxes m = α_p,upwind ρ_p φ of the matrix's convection;
+    // walls and symmetry planes carry none.
+    FaceFluxes mass_flux;
+    auto       carried = [&](const std::vector<FvFace<dim>> &faces, const std::vector<double> &phi,
+                       std::vector<double> &out) {
+      out.resize(faces.size());
+      for (unsigned int f = 0; f < faces.size(); ++f)
+        out[f] = phi[f] * (phi[f] >= 0 ? mass[faces[f].cell[0]] : mass[faces[f].cell[1]]);
+    };
+    carried(space.interior_faces, state.flux->interior, mass_flux.interior);
+    carried(space.mortar_faces, state.flux->mortar, mass_flux.mortar);
+    mass_flux.boundary.assign(space.boundary_faces.size(), 0.);
+    agitation_operators.compute_gradients(q_iterate, reconstruction == Reconstruction::solu_limited);
+    auto inside = [](types::boundary_id, const Point<dim> &, const double q) { return q; };
+    // Σ_f m_f q_f differs between the conservative and the non-conservative
+    // form by q_c Σ_f m_f, which both reconstructions share.
+    std::vector<double> high(space.n_owned(), 0.), low(space.n_owned(), 0.);
+    agitation_operators.add_convective_outflow(q_iterate, mass_flux, reconstruction, inside, high);
+    agitation_operators.add_convective_outflow(q_iterate, mass_flux, Reconstruction::first_order,
+                                               inside, low);
+    for (unsigned int i = 0; i < space.n_owned(); ++i)
+      high[i] -= low[i];
+    return high;
+  }
+
+  template <int dim>
+  void
+  GranularTemperature<dim>::face_couplings(const std::vector<FvFace<dim>> &faces,
+                                           const std::vector<double>      &phi,
+                                           const std::vector<double>      &mass,
+                                           const std::vector<double>      &conductivity,
+                                           std::vector<FaceCoupling<dim>> &out) const
+  {
+    // Convection Σ_f m_f (q_f − q_c), upwind: only inflow faces count,
+    // m = α_p,upwind ρ_p φ; diffusion with the harmonic mean of α_p ρ_p K,
+    // or that of α_p ρ_p times the mean of K (Agitation conductivity at
+    // faces).
+    out.resize(faces.size());
+    for (unsigned int f = 0; f < faces.size(); ++f)
+      {
+        const FvFace<dim> &face = faces[f];
+        const unsigned int l = face.cell[0], r = face.cell[1];
+        const double       F = phi[f];
+        const double       m = F * (F >= 0 ? mass[l] : mass[r]);
+        const Tensor<1, dim> d = space.centroid[r] - space.centroid[l];
+        const double alpha = two_point_coefficient(face.area_vector, d);
+        const double kl = mass[l] * conductivity[l], kr = mass[r] * conductivity[r];
+        const double ml = mass[l], mr = mass[r];
+        const double D =
+          alpha * (particles.conductivity_mass_harmonic ?
+                     2 * ml * mr / (ml + mr) * 0.5 * (conductivity[l] + conductivity[r]) :
+                     (kl + kr > 0 ? 2 * kl * kr / (kl + kr) : 0.));
+        // Cell l: inflow when m < 0, from r. Cell r: inflow when m > 0.
+        const double cl = std::max(-m, 0.) + D, cr = std::max(m, 0.) + D;
+        out[f] = {cl, -cl, -cr, cr};
+      }
   }
 
   template <int dim>
@@ -95,6 +165,11 @@ namespace gyre
           owned_closures[i] = k;
       }
 
+    // SOLU's extra outflow enters as a sink proportional to q2p, its extra
+    // inflow as a source: equal to the correction once the iterate
+    // converges, and the matrix and the right-hand side keep their signs.
+    const std::vector<double> correction = convection_correction(state, mass, q_iterate);
+
     DistributedVector rhs(space.get_partitioner());
     positive_rhs = true;
     for (unsigned int i = 0; i < n_owned; ++i)
@@ -129,6 +204,11 @@ namespace gyre
         if (state.source)
           rhs.local_element(i) += V * (*state.source)[i];
         diagonal[i] = mass[i] * V * a0 / dt + V * sink;
+        if (!correction.empty())
+          {
+            diagonal[i] += std::max(correction[i], 0.) / q;
+            rhs.local_element(i) += std::max(-correction[i], 0.);
+          }
 
         // The production by Newton as well, P(q*) + P'(q*) (q − q*), P' a
         // difference at the step's α_p and strain. P is concave in q2p with
@@ -154,34 +234,8 @@ namespace gyre
         rhs.local_element(i) -= V * newton * q;
       }
 
-    // Convection Σ_f m_f (q_f − q_c), upwind: only inflow faces count,
-    // m = α_p,upwind ρ_p φ; diffusion with the harmonic mean of α_p ρ_p K,
-    // or that of α_p ρ_p times the mean of K (Agitation conductivity at
-    // faces).
-    auto inner = [&](const std::vector<FvFace<dim>> &faces, const std::vector<double> &phi,
-                     std::vector<FaceCoupling<dim>> &out) {
-      out.resize(faces.size());
-      for (unsigned int f = 0; f < faces.size(); ++f)
-        {
-          const FvFace<dim> &face = faces[f];
-          const unsigned int l = face.cell[0], r = face.cell[1];
-          const double       F = phi[f];
-          const double       m = F * (F >= 0 ? mass[l] : mass[r]);
-          const Tensor<1, dim> d = space.centroid[r] - space.centroid[l];
-          const double alpha = two_point_coefficient(face.area_vector, d);
-          const double kl = mass[l] * conductivity[l], kr = mass[r] * conductivity[r];
-          const double ml = mass[l], mr = mass[r];
-          const double D =
-            alpha * (particles.conductivity_mass_harmonic ?
-                       2 * ml * mr / (ml + mr) * 0.5 * (conductivity[l] + conductivity[r]) :
-                       (kl + kr > 0 ? 2 * kl * kr / (kl + kr) : 0.));
-          // Cell l: inflow when m < 0, from r. Cell r: inflow when m > 0.
-          const double cl = std::max(-m, 0.) + D, cr = std::max(m, 0.) + D;
-          out[f] = {cl, -cl, -cr, cr};
-        }
-    };
-    inner(space.interior_faces, state.flux->interior, coupling[0]);
-    inner(space.mortar_faces, state.flux->mortar, coupling[1]);
+    face_couplings(space.interior_faces, state.flux->interior, mass, conductivity, coupling[0]);
+    face_couplings(space.mortar_faces, state.flux->mortar, mass, conductivity, coupling[1]);
     // Boundaries: zero diffusive flux; inflow would carry q2p from outside,
     // of which there is none yet (walls and symmetry carry no mass).
     const ScalarOperators<dim> &assembler = shared_structure ? *shared_structure : structure;

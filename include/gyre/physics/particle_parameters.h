@@ -56,6 +56,9 @@ namespace gyre
     /// The face conductivity of q2p: the harmonic mean of α_p ρ_p times
     /// the mean of K (true), or the harmonic mean of α_p ρ_p K (false).
     bool conductivity_mass_harmonic = false;
+    /// The face value of q2p in its convection: "first-order" (upwind),
+    /// "solu" or "solu-limited" (Particles/Agitation reconstruction).
+    std::string agitation_reconstruction = "first-order";
     /// Whether ν_kin carries the anisotropy factor β of the kinetic
     /// stress (KineticTheoryOutputs::anisotropy); false is Simonin's.
     bool kinetic_anisotropy = false;

@@ -10,9 +10,11 @@
  * −Σ_p:∇U_p = −P_p ∇·U_p + λ_p (∇·U_p)² + μ_p S_p:S_p / 2.
  *
  * Discretisation: BDF2 in time (backward Euler on the first step),
- * first-order upwind convection in the non-conservative form
- * Σ_f m_f (q_f − q_c) (a uniform q2p is not changed by any flux field, a
- * spinning rotor's included), two-point diffusion with the harmonic mean
+ * convection in the non-conservative form Σ_f m_f (q_f − q_c) (a uniform
+ * q2p is not changed by any flux field, a spinning rotor's included),
+ * upwind in the matrix and, with ParticleParameters::agitation_reconstruction
+ * solu or solu-limited, SOLU's difference from upwind taken from the
+ * latest iterate (convection_correction()), two-point diffusion with the harmonic mean
  * of the cells' α_p ρ_p K (or of their α_p ρ_p times the mean of their K:
  * ParticleParameters::conductivity_mass_harmonic), zero flux through every
  * boundary. Every term that is not a positive source is implicit and
@@ -151,10 +153,33 @@ namespace gyre
                      bool                     &positive_rhs,
                      const PreconditionerUse   use);
 
+    /**
+     * Per owned cell, Σ_f m_f (q_f,SOLU − q_f,upwind) over its faces (m_f
+     * the outward mass flux, q_f,SOLU from the least-squares gradients of
+     * q_iterate, limited if asked): what SOLU convects out of the cell
+     * beyond upwind. Empty with first-order reconstruction.
+     */
+    std::vector<double>
+    convection_correction(const ParticleState<dim>  &state,
+                          const std::vector<double> &mass,
+                          const DistributedVector   &q_iterate);
+
+    /// The four matrix entries of each face (upwind convection with the
+    /// mass flux m = α_p,upwind ρ_p φ, two-point conduction), from the
+    /// cells' α_p ρ_p and K.
+    void
+    face_couplings(const std::vector<FvFace<dim>>                         &faces,
+                   const std::vector<double>                              &phi,
+                   const std::vector<double>                              &mass,
+                   const std::vector<double>                              &conductivity,
+                   std::vector<typename ScalarOperators<dim>::FaceCoupling> &out) const;
+
     const FiniteVolumeSpace<dim>       &space;
     ParticleParameters                  particles;
     std::unique_ptr<RadialDistribution> g0;
     std::vector<ScalarOperators<dim>>   velocity_operators; ///< one per component of U_p
+    ScalarOperators<dim> agitation_operators; ///< q2p's gradients (SOLU reconstruction)
+    Reconstruction       reconstruction;      ///< of q2p's face values
     /// S_p:S_p and ∇·U_p of the owned cells at the step's U_p (advance()).
     std::vector<double> strain, divergence;
     ScalarOperators<dim>                structure; ///< holds the sparsity pattern
