@@ -82,10 +82,15 @@ add_test(NAME mpi2.two_fluid_whole_force_matches_serial
   --set "Two-fluid/Particle pressure force=whole")
 set_tests_properties(mpi2.two_fluid_whole_force_matches_serial PROPERTIES ENVIRONMENT "${MPI_ENV}")
 # The manufactured solution's sources, pressure mean and errors on 2 ranks.
+# q2p's Newton iterations to 1e-6 of each step's change (default 1e-4): with
+# its SOLU correction lagged by one iterate, where a step stops is the
+# solver tolerance that separates the runs (max q2p 1.8e-8 apart at 1e-4,
+# 3.5e-10 at 1e-6, as with upwind convection at 1e-4).
 add_test(NAME mpi2.mms_drum_rotor_stator_matches_serial
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compare_serial_parallel.sh
   $<TARGET_FILE:gyre> ${MPIEXEC_EXECUTABLE} ${CMAKE_SOURCE_DIR}/prm/mms/drum-rotor-stator.prm 1e-8 1e-12
-  --set "Output/Directory=output" --set "Time/End time=0.02")
+  --set "Output/Directory=output" --set "Time/End time=0.02"
+  --set "Particles/Agitation iteration tolerance=1e-6")
 set_tests_properties(mpi2.mms_drum_rotor_stator_matches_serial PROPERTIES ENVIRONMENT "${MPI_ENV}")
 add_test(NAME mpi2.two_fluid_packed_prediction_matches_serial
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compare_serial_parallel.sh
@@ -167,34 +172,43 @@ add_test(NAME prm.rotating_scalar_cylinder
 
 # The manufactured solution of the whole two-fluid system
 # (doc/verification/v5-mms.md): on the box's three coarsest levels every
-# field's L1 and L2 order between the last two (α_p and q2p lower: their
-# wall cells' error, open); on the drum's two coarsest with its rotor
-# turning the orders of the velocities and the pressure, and every error
-# within 20 % of the sliding wall's on the same mesh; the same in 3D on the
-# cylinder whose short rotor's interface is a cylinder and two discs.
+# field's L1 and L2 order between the last two (each at least 1.8; before
+# the cell velocity's wall rows took the prediction at the wall, α_p had
+# 1.38 / 1.10 and q2p 1.48 / 1.58); on the drum's two coarsest with its
+# rotor turning the orders of the velocities, the pressure and q2p, and
+# every error within 20 % of the sliding wall's on the same mesh; the same
+# in 3D on the cylinder whose short rotor's interface is a cylinder and two
+# discs, with α_p and q2p as well.
 add_test(NAME mms.box_orders
   COMMAND ${PYTHON3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_mms_orders.py
   $<TARGET_FILE:gyre> ${CMAKE_SOURCE_DIR}/prm/mms/box.prm 3
-  alpha_p:1.0,U_g:1.6,U_p:1.6,p:1.8,q2p:1.3
+  alpha_p:1.8,U_g:1.8,U_p:1.8,p:1.8,q2p:1.8
   --set "Output/Directory=mms-box")
 # The same with q2p's face conductivity the harmonic mean of α_p ρ_p times
 # the mean of K (Particles/Agitation conductivity at faces = mass-harmonic).
 add_test(NAME mms.box_orders_mass_harmonic_conductivity
   COMMAND ${PYTHON3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_mms_orders.py
   $<TARGET_FILE:gyre> ${CMAKE_SOURCE_DIR}/prm/mms/box.prm 3
-  alpha_p:1.0,U_g:1.6,U_p:1.6,p:1.8,q2p:1.3
+  alpha_p:1.8,U_g:1.8,U_p:1.8,p:1.8,q2p:1.8
   --set "Output/Directory=mms-box-mass-harmonic"
   --set "Particles/Agitation conductivity at faces=mass-harmonic")
+# q2p's SOLU convection (Particles/Agitation reconstruction = solu): its
+# order on the box's levels 2 to 3 (first-order convection gives 1.66 in L1).
+add_test(NAME mms.box_q2p_second_order_convection
+  COMMAND ${PYTHON3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_mms_orders.py
+  $<TARGET_FILE:gyre> ${CMAKE_SOURCE_DIR}/prm/mms/box.prm 4
+  q2p:1.8
+  --set "Output/Directory=mms-box-four-levels")
 add_test(NAME mms.cylinder_rotor_stator_against_sliding_wall
   COMMAND ${PYTHON3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_mms_orders.py
   $<TARGET_FILE:gyre> ${CMAKE_SOURCE_DIR}/prm/mms/cylinder-rotor-stator.prm 2
-  U_g:1.5,U_p:1.5,p:1.5
+  alpha_p:1.8,U_g:1.5,U_p:1.5,p:1.5,q2p:1.8
   --against ${CMAKE_SOURCE_DIR}/prm/mms/cylinder-sliding-wall.prm 0.2
   --set "Output/Directory=mms-cylinder")
 add_test(NAME mms.drum_rotor_stator_against_sliding_wall
   COMMAND ${PYTHON3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_mms_orders.py
   $<TARGET_FILE:gyre> ${CMAKE_SOURCE_DIR}/prm/mms/drum-rotor-stator.prm 2
-  U_g:1.5,U_p:1.5,p:1.5
+  U_g:1.5,U_p:1.5,p:1.5,q2p:1.6
   --against ${CMAKE_SOURCE_DIR}/prm/mms/drum-sliding-wall.prm 0.2
   --set "Output/Directory=mms-drum")
 

@@ -74,6 +74,42 @@ namespace gyre
         v[j] = x[j];
       return true;
     }
+
+    /// The least-squares gradients (owned cells and ghosts) of each
+    /// component d of the field value(d, i) given on the owned cells.
+    template <int dim, typename Value>
+    std::array<std::vector<Tensor<1, dim>>, dim>
+    component_gradients(const FiniteVolumeSpace<dim> &space, ScalarOperators<dim> &operators,
+                        const Value &value)
+    {
+      std::array<std::vector<Tensor<1, dim>>, dim> g;
+      DistributedVector                            u(space.get_partitioner());
+      for (unsigned int d = 0; d < dim; ++d)
+        {
+          for (unsigned int i = 0; i < space.n_owned(); ++i)
+            u.local_element(i) = value(d, i);
+          u.update_ghost_values();
+          operators.compute_gradients(u, false);
+          g[d] = operators.gradients();
+        }
+      return g;
+    }
+
+    /// The vectors of every local cell whose components are given on the
+    /// owned cells (ghost values sent here).
+    template <int dim>
+    std::vector<Tensor<1, dim>>
+    ghosted_vectors(const FiniteVolumeSpace<dim> &space, std::array<DistributedVector, dim> &c)
+    {
+      std::vector<Tensor<1, dim>> v(space.n_local());
+      for (unsigned int d = 0; d < dim; ++d)
+        {
+          c[d].update_ghost_values();
+          for (unsigned int i = 0; i < space.n_local(); ++i)
+            v[i][d] = c[d].local_element(i);
+        }
+      return v;
+    }
   } // namespace
 
   template <int dim>
@@ -163,6 +199,24 @@ namespace gyre
         // its least squares. As a row it is a penalty a_t (U·S_b − w) on
         // the force the next prediction sees, which moves a steady state
         // with Δt; its limit Δt → 0 is the constraint.
+        // With particles a wall's row takes Ū_k at the wall, extrapolated by
+        // its cell's gradient (an outlet's flux has the cell's value): with
+        // the centroid's, U_k·n of a wall cell was off by O(h), as ∂U_n/∂n ≠ 0
+        // where α_k varies, and the manufactured box's α_p drifted there at a
+        // rate that did not fall with h (doc/verification/v5-mms.md).
+        const bool extrapolated_base = parameters.with_particles && !fluxes_alone;
+        const std::array<std::vector<Tensor<1, dim>>, dim> base_gradient =
+            extrapolated_base ? component_gradients(space, operators, base) : std::array<std::vector<Tensor<1, dim>>, dim>();
+        auto base_at = [&](const FvFace<dim> &face) {
+          const unsigned int i = face.cell[0];
+          Tensor<1, dim>     u;
+          for (unsigned int d = 0; d < dim; ++d)
+            u[d] = base(d, i);
+          if (extrapolated_base && boundary_type(face.boundary_id) != FlowBoundary::outlet)
+            for (unsigned int d = 0; d < dim; ++d)
+              u[d] += base_gradient[d][i] * (face.centroid - space.centroid[i]);
+          return u;
+        };
         const bool kinematic_walls = k == gas && steady_interpolation();
         std::vector<std::vector<std::pair<Tensor<1, dim>, double>>> walls_of(
             kinematic_walls ? n_owned : 0);
@@ -170,10 +224,8 @@ namespace gyre
           {
             const FvFace<dim> &face = space.boundary_faces[f];
             const unsigned int i    = face.cell[0];
-            Tensor<1, dim>     u;
-            for (unsigned int d = 0; d < dim; ++d)
-              u[d] = base(d, i);
-            const double psi = flux[k].boundary[f] - u * face.area_vector - own_linear(i, face);
+            const double       psi =
+                flux[k].boundary[f] - base_at(face) * face.area_vector - own_linear(i, face);
             if (kinematic_walls && i < n_owned &&
                 boundary_type(face.boundary_id) != FlowBoundary::outlet)
               walls_of[i].emplace_back(face.area_vector, psi);
@@ -208,15 +260,7 @@ namespace gyre
         for (unsigned int d = 0; d < dim; ++d)
           velocity[k][d].update_ghost_values();
         if (keep_force)
-          {
-            fitted_force.resize(space.n_local());
-            for (unsigned int d = 0; d < dim; ++d)
-              {
-                force[d].update_ghost_values();
-                for (unsigned int i = 0; i < space.n_local(); ++i)
-                  fitted_force[i][d] = force[d].local_element(i);
-              }
-          }
+          fitted_force = ghosted_vectors<dim>(space, force);
       }
   }
 
