@@ -199,6 +199,14 @@ add_test(NAME mms.box_q2p_second_order_convection
   $<TARGET_FILE:gyre> ${CMAKE_SOURCE_DIR}/prm/mms/box.prm 4
   q2p:1.8
   --set "Output/Directory=mms-box-four-levels")
+# q2p's conduction on the drum's non-orthogonal O-grid: its order between
+# levels 2 and 3 (1.22 / 1.02 with the two-point part alone, 1.77 / 1.91
+# with the non-orthogonal part).
+add_test(NAME mms.drum_q2p_non_orthogonal_conduction
+  COMMAND ${PYTHON3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_mms_orders.py
+  $<TARGET_FILE:gyre> ${CMAKE_SOURCE_DIR}/prm/mms/drum-sliding-wall.prm 4
+  q2p:1.6
+  --set "Output/Directory=mms-drum-four-levels")
 add_test(NAME mms.cylinder_rotor_stator_against_sliding_wall
   COMMAND ${PYTHON3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_mms_orders.py
   $<TARGET_FILE:gyre> ${CMAKE_SOURCE_DIR}/prm/mms/cylinder-rotor-stator.prm 2

@@ -103,13 +103,15 @@ namespace gyre
     prm.declare_entry("Agitation reconstruction",
                       "first-order",
                       Patterns::Selection("first-order|solu|solu-limited"),
-                      "The face value of q2p in its convection. first-order: the upwind "
-                      "cell's value. solu: the upwind cell's value extrapolated to the face "
-                      "with its least-squares gradient (second order). solu-limited: the "
-                      "same, limited by Barth–Jespersen to the neighbours' range. The "
-                      "difference from upwind is taken from the latest Newton iterate, "
-                      "extra outflow as a sink proportional to q2p and extra inflow as a "
-                      "source, so that q2p stays positive.");
+                      "The face value of q2p in its convection, and with it the order of "
+                      "its conduction. first-order: the upwind cell's value, and the "
+                      "conduction's two-point part alone. solu: the upwind cell's value "
+                      "extrapolated to the face with its least-squares gradient, and the "
+                      "conduction's non-orthogonal part too (second order on any mesh). "
+                      "solu-limited: the same, the face values limited by Barth–Jespersen "
+                      "to the neighbours' range. The second-order parts are taken from the "
+                      "latest Newton iterate, a net outflow as a sink proportional to q2p "
+                      "and a net inflow as a source, so that q2p stays positive.");
     prm.leave_subsection();
   }
 

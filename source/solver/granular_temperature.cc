@@ -53,10 +53,25 @@ namespace gyre
   }
 
   template <int dim>
+  double
+  GranularTemperature<dim>::face_conductivity(const unsigned int         l,
+                                              const unsigned int         r,
+                                              const std::vector<double> &mass,
+                                              const std::vector<double> &conductivity) const
+  {
+    const double ml = mass[l], mr = mass[r];
+    if (particles.conductivity_mass_harmonic)
+      return 2 * ml * mr / (ml + mr) * 0.5 * (conductivity[l] + conductivity[r]);
+    const double kl = ml * conductivity[l], kr = mr * conductivity[r];
+    return kl + kr > 0 ? 2 * kl * kr / (kl + kr) : 0.;
+  }
+
+  template <int dim>
   std::vector<double>
-  GranularTemperature<dim>::convection_correction(const ParticleState<dim>  &state,
-                                                  const std::vector<double> &mass,
-                                                  const DistributedVector   &q_iterate)
+  GranularTemperature<dim>::second_order_correction(const ParticleState<dim>  &state,
+                                                    const std::vector<double> &mass,
+                                                    const std::vector<double> &conductivity,
+                                                    const DistributedVector   &q_iterate)
   {
     if (reconstruction == Reconstruction::first_order)
       return {};
@@ -82,6 +97,26 @@ namespace gyre
                                                inside, low);
     for (unsigned int i = 0; i < space.n_owned(); ++i)
       high[i] -= low[i];
+    // The conduction's non-orthogonal part, −(α_p ρ_p K)_f ∇q_f·k with
+    // k = S − a d and ∇q_f the mean of the cells' unlimited gradients (the
+    // matrix holds the two-point part a (q_r − q_l)). Without it the
+    // drum's q2p converged at order 1.0 in L2 between its two finest levels
+    // (doc/verification/v5-mms.md).
+    if (reconstruction == Reconstruction::solu_limited)
+      agitation_operators.compute_gradients(q_iterate, false);
+    const std::vector<Tensor<1, dim>> &g = agitation_operators.gradients();
+    for (const auto *faces : {&space.interior_faces, &space.mortar_faces})
+      for (const FvFace<dim> &face : *faces)
+        {
+          const unsigned int   l = face.cell[0], r = face.cell[1];
+          const Tensor<1, dim> d = space.centroid[r] - space.centroid[l];
+          const Tensor<1, dim> k = face.area_vector - two_point_coefficient(face.area_vector, d) * d;
+          const double outflow = -face_conductivity(l, r, mass, conductivity) * (0.5 * (g[l] + g[r]) * k);
+          if (l < space.n_owned())
+            high[l] += outflow;
+          if (r < space.n_owned())
+            high[r] -= outflow;
+        }
     return high;
   }
 
@@ -105,13 +140,7 @@ namespace gyre
         const double       F = phi[f];
         const double       m = F * (F >= 0 ? mass[l] : mass[r]);
         const Tensor<1, dim> d = space.centroid[r] - space.centroid[l];
-        const double alpha = two_point_coefficient(face.area_vector, d);
-        const double kl = mass[l] * conductivity[l], kr = mass[r] * conductivity[r];
-        const double ml = mass[l], mr = mass[r];
-        const double D =
-          alpha * (particles.conductivity_mass_harmonic ?
-                     2 * ml * mr / (ml + mr) * 0.5 * (conductivity[l] + conductivity[r]) :
-                     (kl + kr > 0 ? 2 * kl * kr / (kl + kr) : 0.));
+        const double D = two_point_coefficient(face.area_vector, d) * face_conductivity(l, r, mass, conductivity);
         // Cell l: inflow when m < 0, from r. Cell r: inflow when m > 0.
         const double cl = std::max(-m, 0.) + D, cr = std::max(m, 0.) + D;
         out[f] = {cl, -cl, -cr, cr};
@@ -165,10 +194,12 @@ namespace gyre
           owned_closures[i] = k;
       }
 
-    // SOLU's extra outflow enters as a sink proportional to q2p, its extra
-    // inflow as a source: equal to the correction once the iterate
-    // converges, and the matrix and the right-hand side keep their signs.
-    const std::vector<double> correction = convection_correction(state, mass, q_iterate);
+    // The second-order parts' net outflow enters as a sink proportional to
+    // q2p, a net inflow as a source: equal to the correction once the
+    // iterate converges, and the matrix and the right-hand side keep their
+    // signs.
+    const std::vector<double> correction =
+      second_order_correction(state, mass, conductivity, q_iterate);
 
     DistributedVector rhs(space.get_partitioner());
     positive_rhs = true;

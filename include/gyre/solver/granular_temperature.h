@@ -13,8 +13,9 @@
  * convection in the non-conservative form Σ_f m_f (q_f − q_c) (a uniform
  * q2p is not changed by any flux field, a spinning rotor's included),
  * upwind in the matrix and, with ParticleParameters::agitation_reconstruction
- * solu or solu-limited, SOLU's difference from upwind taken from the
- * latest iterate (convection_correction()), two-point diffusion with the harmonic mean
+ * solu or solu-limited, SOLU's difference from upwind and the conduction's
+ * non-orthogonal part taken from the latest iterate
+ * (second_order_correction()), two-point diffusion with the harmonic mean
  * of the cells' α_p ρ_p K (or of their α_p ρ_p times the mean of their K:
  * ParticleParameters::conductivity_mass_harmonic), zero flux through every
  * boundary. Every term that is not a positive source is implicit and
@@ -154,15 +155,24 @@ namespace gyre
                      const PreconditionerUse   use);
 
     /**
-     * Per owned cell, Σ_f m_f (q_f,SOLU − q_f,upwind) over its faces (m_f
-     * the outward mass flux, q_f,SOLU from the least-squares gradients of
-     * q_iterate, limited if asked): what SOLU convects out of the cell
-     * beyond upwind. Empty with first-order reconstruction.
+     * Per owned cell, what the second-order scheme takes out of the cell
+     * beyond the matrix's: Σ_f m_f (q_f,SOLU − q_f,upwind) over its faces
+     * (m_f the outward mass flux, q_f,SOLU from the least-squares
+     * gradients of q_iterate, limited if asked), and the conduction's
+     * non-orthogonal part. Empty with first-order reconstruction.
      */
     std::vector<double>
-    convection_correction(const ParticleState<dim>  &state,
-                          const std::vector<double> &mass,
-                          const DistributedVector   &q_iterate);
+    second_order_correction(const ParticleState<dim>  &state,
+                            const std::vector<double> &mass,
+                            const std::vector<double> &conductivity,
+                            const DistributedVector   &q_iterate);
+    /// The conductivity (α_p ρ_p K)_f between cells l and r (harmonic, or
+    /// mass-harmonic: ParticleParameters::conductivity_mass_harmonic).
+    double
+    face_conductivity(const unsigned int         l,
+                      const unsigned int         r,
+                      const std::vector<double> &mass,
+                      const std::vector<double> &conductivity) const;
 
     /// The four matrix entries of each face (upwind convection with the
     /// mass flux m = α_p,upwind ρ_p φ, two-point conduction), from the
