@@ -87,7 +87,8 @@ namespace gyre
     carried(space.interior_faces, state.flux->interior, mass_flux.interior);
     carried(space.mortar_faces, state.flux->mortar, mass_flux.mortar);
     mass_flux.boundary.assign(space.boundary_faces.size(), 0.);
-    agitation_operators.compute_gradients(q_iterate, reconstruction == Reconstruction::solu_limited);
+    agitation_operators.compute_gradients(q_iterate,
+                                          reconstruction == Reconstruction::solu_limited);
     auto inside = [](types::boundary_id, const Point<dim> &, const double q) { return q; };
     // Σ_f m_f q_f differs between the conservative and the non-conservative
     // form by q_c Σ_f m_f, which both reconstructions share.
@@ -110,8 +111,10 @@ namespace gyre
         {
           const unsigned int   l = face.cell[0], r = face.cell[1];
           const Tensor<1, dim> d = space.centroid[r] - space.centroid[l];
-          const Tensor<1, dim> k = face.area_vector - two_point_coefficient(face.area_vector, d) * d;
-          const double outflow = -face_conductivity(l, r, mass, conductivity) * (0.5 * (g[l] + g[r]) * k);
+          const Tensor<1, dim> k =
+            face.area_vector - two_point_coefficient(face.area_vector, d) * d;
+          const double outflow =
+            -face_conductivity(l, r, mass, conductivity) * (0.5 * (g[l] + g[r]) * k);
           if (l < space.n_owned())
             high[l] += outflow;
           if (r < space.n_owned())
@@ -140,7 +143,8 @@ namespace gyre
         const double       F = phi[f];
         const double       m = F * (F >= 0 ? mass[l] : mass[r]);
         const Tensor<1, dim> d = space.centroid[r] - space.centroid[l];
-        const double D = two_point_coefficient(face.area_vector, d) * face_conductivity(l, r, mass, conductivity);
+        const double D = two_point_coefficient(face.area_vector, d) *
+                         face_conductivity(l, r, mass, conductivity);
         // Cell l: inflow when m < 0, from r. Cell r: inflow when m > 0.
         const double cl = std::max(-m, 0.) + D, cr = std::max(m, 0.) + D;
         out[f] = {cl, -cl, -cr, cr};

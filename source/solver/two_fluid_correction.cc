@@ -194,19 +194,15 @@ namespace gyre
               add(face.cell[0], face.area_vector, psi - own_linear(face.cell[0], face));
               add(face.cell[1], face.area_vector, psi - own_linear(face.cell[1], face));
             }
-        // The gas alone with the steady interpolation: a wall's or symmetry
-        // plane's flux is a constraint on the cell velocity, not a row of
-        // its least squares. As a row it is a penalty a_t (U·S_b − w) on
-        // the force the next prediction sees, which moves a steady state
-        // with Δt; its limit Δt → 0 is the constraint.
         // With particles a wall's row takes Ū_k at the wall, extrapolated by
         // its cell's gradient (an outlet's flux has the cell's value): with
         // the centroid's, U_k·n of a wall cell was off by O(h), as ∂U_n/∂n ≠ 0
         // where α_k varies, and the manufactured box's α_p drifted there at a
         // rate that did not fall with h (doc/verification/v5-mms.md).
         const bool extrapolated_base = parameters.with_particles && !fluxes_alone;
-        const std::array<std::vector<Tensor<1, dim>>, dim> base_gradient =
-            extrapolated_base ? component_gradients(space, operators, base) : std::array<std::vector<Tensor<1, dim>>, dim>();
+        using Gradients = std::array<std::vector<Tensor<1, dim>>, dim>;
+        const Gradients base_gradient =
+            extrapolated_base ? component_gradients(space, operators, base) : Gradients();
         auto base_at = [&](const FvFace<dim> &face) {
           const unsigned int i = face.cell[0];
           Tensor<1, dim>     u;
@@ -217,6 +213,11 @@ namespace gyre
               u[d] += base_gradient[d][i] * (face.centroid - space.centroid[i]);
           return u;
         };
+        // The gas alone with the steady interpolation: a wall's or symmetry
+        // plane's flux is a constraint on the cell velocity, not a row of
+        // its least squares. As a row it is a penalty a_t (U·S_b − w) on
+        // the force the next prediction sees, which moves a steady state
+        // with Δt; its limit Δt → 0 is the constraint.
         const bool kinematic_walls = k == gas && steady_interpolation();
         std::vector<std::vector<std::pair<Tensor<1, dim>, double>>> walls_of(
             kinematic_walls ? n_owned : 0);

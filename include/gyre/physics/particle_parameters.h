@@ -56,8 +56,10 @@ namespace gyre
     /// The face conductivity of q2p: the harmonic mean of α_p ρ_p times
     /// the mean of K (true), or the harmonic mean of α_p ρ_p K (false).
     bool conductivity_mass_harmonic = false;
-    /// The face value of q2p in its convection: "first-order" (upwind),
-    /// "solu" or "solu-limited" (Particles/Agitation reconstruction).
+    /// The face value of q2p in its convection: "first-order" (upwind, and
+    /// the conduction's two-point part alone), "solu" or "solu-limited"
+    /// (second order, the conduction's non-orthogonal part too;
+    /// Particles/Agitation reconstruction).
     std::string agitation_reconstruction = "first-order";
     /// Whether ν_kin carries the anisotropy factor β of the kinetic
     /// stress (KineticTheoryOutputs::anisotropy); false is Simonin's.
