@@ -248,6 +248,16 @@ foreach(case drum-gravity/rotor-stator drum-gravity/sliding-wall)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_short.sh $<TARGET_FILE:gyre>
     ${CMAKE_SOURCE_DIR}/prm/${case}.prm --set "Time/End time=0.5")
 endforeach()
+# On 20480 cells the drum with gravity starts only with the ramp of
+# Time/Initial time step: at the case's first step of 4 ms its q2p solve
+# fails at 0.0076 s (doc/validation/drum-gravity.md).
+add_test(NAME prm.drum-gravity.sliding-wall_refined_starts_with_a_ramp
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_short.sh $<TARGET_FILE:gyre>
+  ${CMAKE_SOURCE_DIR}/prm/drum-gravity/sliding-wall.prm --set "Mesh/Refinements=1"
+  --set "Time/Initial time step=0.001" --set "Time/End time=0.06")
+# The passive scalar has no ramp, and says so.
+add_test(NAME input.initial_time_step_refused_by_the_scalar_case
+  COMMAND bash -c "! $<TARGET_FILE:gyre> --set 'Time/Initial time step=0.001' ${CMAKE_SOURCE_DIR}/prm/rotating-scalar.prm 2> err.txt && grep -q 'Initial time step.*two-fluid and gas cases' err.txt")
 # A bad override is refused with a message naming it.
 add_test(NAME input.bad-override
   COMMAND bash -c "! $<TARGET_FILE:gyre> --set 'Time/End time=soon' ${CMAKE_SOURCE_DIR}/prm/drum/rotor-stator.prm 2> err.txt && grep -q 'End time=soon.*does not match' err.txt")

@@ -2,7 +2,7 @@
 # The monitor series of a run on 2 ranks must equal the serial one to a
 # relative tolerance (default 1e-10; the solver tolerance for implicit runs).
 #   compare_serial_parallel.sh gyre mpirun case.prm [rel [abs [gyre options…]]]
-set -eu
+set -euo pipefail
 gyre=$1
 mpirun=$2
 prm=$3

@@ -4,7 +4,7 @@
 # tolerances given, or exactly when both are 0. The runs use `ranks` MPI
 # ranks (1: serial). Further arguments are --set overrides for all runs.
 #   restart_matches_uninterrupted.sh gyre mpirun ranks case.prm N rel abs [--set 'K=V' ...]
-set -eu
+set -euo pipefail
 gyre=$1 mpirun=$2 ranks=$3 prm=$4 steps=$5 rel=$6 abs=$7
 shift 7
 work=$(mktemp -d)
@@ -13,8 +13,10 @@ run() {
   if [ "$ranks" = 1 ]; then "$gyre" "$@"; else "$mpirun" -np "$ranks" "$gyre" "$@"; fi
 }
 cd "$work"
-run "$@" --set "Output/Directory=$work/whole" "$prm" | grep "^step" | tail -n 1
-run "$@" --set "Output/Directory=$work/parts" --set "Time/Maximum steps=$steps" "$prm" | grep "^step" | tail -n 1
+run "$@" --set "Output/Directory=$work/whole" "$prm" > whole.log
+grep "^step" whole.log | tail -n 1 || true
+run "$@" --set "Output/Directory=$work/parts" --set "Time/Maximum steps=$steps" "$prm" > parts.log
+grep "^step" parts.log | tail -n 1 || true
 cat parts/checkpoint/info
 run "$@" --set "Output/Directory=$work/parts" --restart "$prm" > restart.log
 grep "restarted from" restart.log

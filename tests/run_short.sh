@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
-# Run a shipped case file and check that it wrote its outputs.
+# Run a shipped case file and check that it ended without an error and wrote
+# its outputs (pipefail: a run that stops with an error after writing some
+# output fails here).
 #   run_short.sh gyre case.prm [gyre options, e.g. --set 'Time/End time=3']
-set -eu
+set -euo pipefail
 gyre=$1
 prm=$2
 shift 2

@@ -113,6 +113,9 @@ namespace gyre
     , motion(p.rotor_omega)
   {
     reconstruction = reconstruction_from_name(p.reconstruction);
+    AssertThrow(p.initial_dt == 0,
+                ExcMessage("'Initial time step' in subsection Time is for the two-fluid and "
+                           "gas cases; the passive scalar takes its steps without a ramp"));
   }
 
   template <int dim>

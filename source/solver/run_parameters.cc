@@ -43,6 +43,16 @@ namespace gyre
                       "Largest ω R_j Δt / s_j: the rotor turns by at most this "
                       "fraction of the smallest interface face per step.");
     prm.declare_entry("Maximum time step", "1e100", Patterns::Double(0), "[s]");
+    prm.declare_entry("Initial time step",
+                      "0",
+                      Patterns::Double(0),
+                      "The first step's longest [s], and from then on each step at most "
+                      "1.2 times the one before, until the other limits bind (0: neither; "
+                      "two-fluid and gas cases). A case at rest binds no CFL limit, so its "
+                      "first step is the maximum time step: on 20480 cells the drum with "
+                      "gravity (prm/drum-gravity/) did not start at 4 ms with the default "
+                      "q2p conductivity, and starts at 1 ms with the ramp "
+                      "(doc/validation/drum-gravity.md).");
     prm.leave_subsection();
 
     prm.enter_subsection("Linear solver");
@@ -102,6 +112,7 @@ namespace gyre
     cfl            = prm.get_double("CFL");
     rotation_limit = prm.get_double("Rotation limit");
     max_dt         = prm.get_double("Maximum time step");
+    initial_dt     = prm.get_double("Initial time step");
     prm.leave_subsection();
     prm.enter_subsection("Linear solver");
     solver_tolerance      = prm.get_double("Tolerance");

@@ -97,6 +97,17 @@ namespace gyre
         dt      = dt_rot;
         binding = 2;
       }
+    // The start's ramp: the first step at most Time/Initial time step, each
+    // later one at most 1.2 times the one before.
+    if (parameters.gas.initial_dt > 0)
+      {
+        const double ramp = previous_dt > 0 ? 1.2 * previous_dt : parameters.gas.initial_dt;
+        if (ramp < dt)
+          {
+            dt      = ramp;
+            binding = 5;
+          }
+      }
     // The next time the run must land on: a profile time or the end.
     double land         = parameters.gas.end_time;
     int    land_binding = 4;
@@ -271,6 +282,7 @@ namespace gyre
                                           : binding == 1 ? "cfl"
                                           : binding == 2 ? "rotation"
                                           : binding == 3 ? "profile"
+                                          : binding == 5 ? "ramp"
                                                          : "end")
                 << progress.str() << std::endl;
         stop_if_interrupted(loop);

@@ -24,6 +24,9 @@ namespace gyre
     double       cfl                   = 0.5;
     double       rotation_limit        = 1;
     double       max_dt                = 1e100;
+    /// Time/Initial time step: the first step's longest, and from then on
+    /// each step at most 1.2 times the one before (0: neither) [s].
+    double       initial_dt            = 0;
     double       solver_tolerance      = 1e-14;
     unsigned int solver_max_iterations = 1000;
     std::string  output_directory      = "output";
