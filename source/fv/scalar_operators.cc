@@ -307,6 +307,22 @@ namespace gyre
 
   template <int dim>
   void
+  ScalarOperators<dim>::add_reconstruction_correction(
+    const DistributedVector &u,
+    const FaceFluxes        &fluxes,
+    const Reconstruction     reconstruction,
+    const std::function<double(types::boundary_id, const Point<dim> &, double)> &boundary_value,
+    std::vector<double> &correction) const
+  {
+    std::vector<double> high(space.n_owned(), 0.), low(space.n_owned(), 0.);
+    add_convective_outflow(u, fluxes, reconstruction, boundary_value, high);
+    add_convective_outflow(u, fluxes, Reconstruction::first_order, boundary_value, low);
+    for (unsigned int i = 0; i < space.n_owned(); ++i)
+      correction[i] += high[i] - low[i];
+  }
+
+  template <int dim>
+  void
   ScalarOperators<dim>::add_diffusive_outflow(const DistributedVector &u,
                                               const double             kappa,
                                               const bool               two_point,
@@ -314,6 +330,18 @@ namespace gyre
   {
     if (kappa == 0)
       return;
+    add_diffusive_outflow(
+      u, [kappa](unsigned int, unsigned int) { return kappa; }, two_point, net_outflow);
+  }
+
+  template <int dim>
+  void
+  ScalarOperators<dim>::add_diffusive_outflow(
+    const DistributedVector                                    &u,
+    const std::function<double(unsigned int, unsigned int)> &kappa,
+    const bool                                                  two_point,
+    std::vector<double>                                        &net_outflow) const
+  {
     const unsigned int n_owned = space.n_owned();
     for_each_inner_face([&](const FvFace<dim> &face, int, unsigned int) {
       const unsigned int    l = face.cell[0], r = face.cell[1];
@@ -325,7 +353,7 @@ namespace gyre
       double               gradient_flux = 0.5 * (gradient[l] + gradient[r]) * k;
       if (two_point)
         gradient_flux += alpha * (u.local_element(r) - u.local_element(l));
-      const double flux = -kappa * gradient_flux;
+      const double flux = -kappa(l, r) * gradient_flux;
       if (l < n_owned)
         net_outflow[l] += flux;
       if (r < n_owned)

@@ -92,12 +92,9 @@ namespace gyre
     auto inside = [](types::boundary_id, const Point<dim> &, const double q) { return q; };
     // Σ_f m_f q_f differs between the conservative and the non-conservative
     // form by q_c Σ_f m_f, which both reconstructions share.
-    std::vector<double> high(space.n_owned(), 0.), low(space.n_owned(), 0.);
-    agitation_operators.add_convective_outflow(q_iterate, mass_flux, reconstruction, inside, high);
-    agitation_operators.add_convective_outflow(q_iterate, mass_flux, Reconstruction::first_order,
-                                               inside, low);
-    for (unsigned int i = 0; i < space.n_owned(); ++i)
-      high[i] -= low[i];
+    std::vector<double> correction(space.n_owned(), 0.);
+    agitation_operators.add_reconstruction_correction(q_iterate, mass_flux, reconstruction, inside,
+                                                      correction);
     // The conduction's non-orthogonal part, −(α_p ρ_p K)_f ∇q_f·k with
     // k = S − a d and ∇q_f the mean of the cells' unlimited gradients (the
     // matrix holds the two-point part a (q_r − q_l)). Without it the
@@ -105,22 +102,14 @@ namespace gyre
     // (doc/verification/v5-mms.md).
     if (reconstruction == Reconstruction::solu_limited)
       agitation_operators.compute_gradients(q_iterate, false);
-    const std::vector<Tensor<1, dim>> &g = agitation_operators.gradients();
-    for (const auto *faces : {&space.interior_faces, &space.mortar_faces})
-      for (const FvFace<dim> &face : *faces)
-        {
-          const unsigned int   l = face.cell[0], r = face.cell[1];
-          const Tensor<1, dim> d = space.centroid[r] - space.centroid[l];
-          const Tensor<1, dim> k =
-            face.area_vector - two_point_coefficient(face.area_vector, d) * d;
-          const double outflow =
-            -face_conductivity(l, r, mass, conductivity) * (0.5 * (g[l] + g[r]) * k);
-          if (l < space.n_owned())
-            high[l] += outflow;
-          if (r < space.n_owned())
-            high[r] -= outflow;
-        }
-    return high;
+    agitation_operators.add_diffusive_outflow(
+      q_iterate,
+      [&](const unsigned int l, const unsigned int r) {
+        return face_conductivity(l, r, mass, conductivity);
+      },
+      false,
+      correction);
+    return correction;
   }
 
   template <int dim>

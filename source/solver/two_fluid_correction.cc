@@ -75,41 +75,6 @@ namespace gyre
       return true;
     }
 
-    /// The least-squares gradients (owned cells and ghosts) of each
-    /// component d of the field value(d, i) given on the owned cells.
-    template <int dim, typename Value>
-    std::array<std::vector<Tensor<1, dim>>, dim>
-    component_gradients(const FiniteVolumeSpace<dim> &space, ScalarOperators<dim> &operators,
-                        const Value &value)
-    {
-      std::array<std::vector<Tensor<1, dim>>, dim> g;
-      DistributedVector                            u(space.get_partitioner());
-      for (unsigned int d = 0; d < dim; ++d)
-        {
-          for (unsigned int i = 0; i < space.n_owned(); ++i)
-            u.local_element(i) = value(d, i);
-          u.update_ghost_values();
-          operators.compute_gradients(u, false);
-          g[d] = operators.gradients();
-        }
-      return g;
-    }
-
-    /// The vectors of every local cell whose components are given on the
-    /// owned cells (ghost values sent here).
-    template <int dim>
-    std::vector<Tensor<1, dim>>
-    ghosted_vectors(const FiniteVolumeSpace<dim> &space, std::array<DistributedVector, dim> &c)
-    {
-      std::vector<Tensor<1, dim>> v(space.n_local());
-      for (unsigned int d = 0; d < dim; ++d)
-        {
-          c[d].update_ghost_values();
-          for (unsigned int i = 0; i < space.n_local(); ++i)
-            v[i][d] = c[d].local_element(i);
-        }
-      return v;
-    }
   } // namespace
 
   template <int dim>
@@ -202,7 +167,8 @@ namespace gyre
         const bool extrapolated_base = parameters.with_particles && !fluxes_alone;
         using Gradients = std::array<std::vector<Tensor<1, dim>>, dim>;
         const Gradients base_gradient =
-            extrapolated_base ? component_gradients(space, operators, base) : Gradients();
+            extrapolated_base ? two_fluid_internal::component_gradients(space, operators, base) :
+                              Gradients();
         auto base_at = [&](const FvFace<dim> &face) {
           const unsigned int i = face.cell[0];
           Tensor<1, dim>     u;
@@ -261,7 +227,7 @@ namespace gyre
         for (unsigned int d = 0; d < dim; ++d)
           velocity[k][d].update_ghost_values();
         if (keep_force)
-          fitted_force = ghosted_vectors<dim>(space, force);
+          fitted_force = two_fluid_internal::ghosted_vectors<dim>(space, force);
       }
   }
 

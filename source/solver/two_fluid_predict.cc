@@ -374,13 +374,9 @@ namespace gyre
     std::array<std::vector<double>, dim> &convective_correction     = system.convective_correction;
     auto                                  add_convective_correction = [&](const unsigned int e) {
       auto inside = [](types::boundary_id, const Point<dim> &, const double u) { return u; };
-      std::vector<double> high(n_owned, 0.), low(n_owned, 0.);
-      operators.add_convective_outflow(carried[e], mass_flux, reconstruction, inside, high);
-      operators.add_convective_outflow(carried[e], mass_flux, Reconstruction::first_order, inside,
-                                                                        low);
-      convective_correction[e].resize(n_owned);
-      for (unsigned int i = 0; i < n_owned; ++i)
-        convective_correction[e][i] = high[i] - low[i];
+      convective_correction[e].assign(n_owned, 0.);
+      operators.add_reconstruction_correction(carried[e], mass_flux, reconstruction, inside,
+                                              convective_correction[e]);
     };
     std::vector<Tensor<2, dim>> &grad_u = system.grad_u;
     grad_u.resize(n_local);
@@ -663,13 +659,7 @@ namespace gyre
         for (unsigned int d = 0; d < dim; ++d)
           fitted[d].local_element(i) = v[d];
       }
-    fitted_particle_force.resize(space.n_local());
-    for (unsigned int d = 0; d < dim; ++d)
-      {
-        fitted[d].update_ghost_values();
-        for (unsigned int i = 0; i < space.n_local(); ++i)
-          fitted_particle_force[i][d] = fitted[d].local_element(i);
-      }
+    fitted_particle_force = two_fluid_internal::ghosted_vectors<dim>(space, fitted);
   }
 
   // The members defined here, for each dimension (two_fluid.cc instantiates

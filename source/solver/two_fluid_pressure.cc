@@ -154,16 +154,15 @@ namespace gyre
         g.clear();
     if (!parameters.with_particles || !parameters.face_velocity_gradients)
       return;
-    DistributedVector u(space.get_partitioner());
     for (unsigned int k = 0; k < 2; ++k)
-      for (unsigned int d = 0; d < dim; ++d)
-        {
-          for (unsigned int i = 0; i < space.n_owned(); ++i)
-            u.local_element(i) = eliminated[k][d][i];
-          u.update_ghost_values();
-          operators.compute_gradients(u, false);
-          eliminated_gradient[k][d] = operators.gradients();
-        }
+      {
+        auto g = two_fluid_internal::component_gradients(
+            space, operators, [&](const unsigned int d, const unsigned int i) {
+              return eliminated[k][d][i];
+            });
+        for (unsigned int d = 0; d < dim; ++d)
+          eliminated_gradient[k][d] = std::move(g[d]);
+      }
   }
 
   template <int dim>

@@ -173,6 +173,20 @@ namespace gyre
                            std::vector<double> &net_outflow) const;
 
     /**
+     * Add to `correction` (owned cells) the deferred correction of an
+     * implicit upwind convection: the outflow with u_f reconstructed as
+     * asked less the first-order one (add_convective_outflow() twice;
+     * compute_gradients() first).
+     */
+    void
+    add_reconstruction_correction(
+      const DistributedVector &u,
+      const FaceFluxes        &fluxes,
+      const Reconstruction     reconstruction,
+      const std::function<double(types::boundary_id, const Point<dim> &, double)> &boundary_value,
+      std::vector<double> &correction) const;
+
+    /**
      * Add the diffusive flux −κ ∇u·S leaving each owned cell: two-point part
      * (u_r − u_l)|S|²/(S·d) plus the explicit non-orthogonal correction with
      * the mean gradient. Boundaries: zero flux. With two_point = false only
@@ -184,6 +198,13 @@ namespace gyre
                           const double             kappa,
                           const bool               two_point,
                           std::vector<double>     &net_outflow) const;
+
+    /// The same with a coefficient per face, kappa(l, r) between its cells.
+    void
+    add_diffusive_outflow(const DistributedVector                                    &u,
+                          const std::function<double(unsigned int, unsigned int)> &kappa,
+                          const bool                                                  two_point,
+                          std::vector<double> &net_outflow) const;
 
     /**
      * Matrix of the implicit operator: diag(V/Δt) + first-order upwind

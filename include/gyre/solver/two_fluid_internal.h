@@ -15,6 +15,7 @@
 #include <gyre/fv/scalar_operators.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <vector>
 
@@ -77,6 +78,42 @@ namespace gyre
                                         ? std::max((pc_r - pc_l) / dalpha, 0.)
                                         : 0.5 * (friction_tangent_l + friction_tangent_r);
       return friction_slope + 0.5 * (kinetic_l + kinetic_r);
+    }
+
+    /// The least-squares gradients (owned cells and ghosts) of each
+    /// component d of the field value(d, i) given on the owned cells.
+    template <int dim, typename Value>
+    std::array<std::vector<Tensor<1, dim>>, dim>
+    component_gradients(const FiniteVolumeSpace<dim> &space, ScalarOperators<dim> &operators,
+                        const Value &value)
+    {
+      std::array<std::vector<Tensor<1, dim>>, dim> g;
+      DistributedVector                            u(space.get_partitioner());
+      for (unsigned int d = 0; d < dim; ++d)
+        {
+          for (unsigned int i = 0; i < space.n_owned(); ++i)
+            u.local_element(i) = value(d, i);
+          u.update_ghost_values();
+          operators.compute_gradients(u, false);
+          g[d] = operators.gradients();
+        }
+      return g;
+    }
+
+    /// The vectors of every local cell whose components are given on the
+    /// owned cells (ghost values sent here).
+    template <int dim>
+    std::vector<Tensor<1, dim>>
+    ghosted_vectors(const FiniteVolumeSpace<dim> &space, std::array<DistributedVector, dim> &c)
+    {
+      std::vector<Tensor<1, dim>> v(space.n_local());
+      for (unsigned int d = 0; d < dim; ++d)
+        {
+          c[d].update_ghost_values();
+          for (unsigned int i = 0; i < space.n_local(); ++i)
+            v[i][d] = c[d].local_element(i);
+        }
+      return v;
     }
   } // namespace two_fluid_internal
 } // namespace gyre
