@@ -22,7 +22,7 @@ set(MPI_ENV "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_
 set(FILTER_GEOMETRY "SlidingInterface*:ClipPolygon*:RotorMotion*:CompositeMesh*")
 add_test(NAME unit.geometry COMMAND unit_tests --gtest_filter=${FILTER_GEOMETRY})
 # Granular closures against hand-computed values.
-set(FILTER_CLOSURES "Drag*:RadialDistribution*:Friction*:KineticTheory*:ParticleParameters*:Closures*:DualNumber*")
+set(FILTER_CLOSURES "Drag*:RadialDistribution*:Friction*:WallCondition*:KineticTheory*:ParticleParameters*:Closures*:DualNumber*")
 add_test(NAME unit.closures COMMAND unit_tests --gtest_filter=${FILTER_CLOSURES})
 # Particle agitation q2p: Haff cooling, homogeneous shear balance.
 set(FILTER_AGITATION "Agitation*")

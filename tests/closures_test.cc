@@ -8,6 +8,7 @@
 #include <gyre/physics/kinetic_theory.h>
 #include <gyre/physics/particle_parameters.h>
 #include <gyre/physics/radial_distribution.h>
+#include <gyre/physics/wall_condition.h>
 
 #include <cmath>
 #include <string>
@@ -163,6 +164,49 @@ TEST(Friction, schaeffer_and_none)
     }
   const NoFriction none;
   EXPECT_EQ(none.evaluate(FrictionInputs{0.6, 1., 1., 3e-3}).pressure, 0.);
+}
+
+// Johnson & Jackson's wall at α_p = 0.5 (g0 = 0.21875^−1.6 = 11.3784...),
+// q2p = 0.015 m²/s² (Θ = 0.01), ρ_p 2500, α_max 0.64, φ' = 0.2, e_w = 0.8,
+// δ_w = 20°, p_c = 10 Pa; the values computed by hand from the formulas of
+// Johnson & Jackson (1987) with Θ = 2 q2p/3.
+TEST(WallCondition, johnson_jackson_by_hand)
+{
+  const JohnsonJacksonWall  wall(0.2, 0.8, 20, 2500, 0.64);
+  const ParticleWallState   s{0.5, 11.378449891175341, 0.015, 10.};
+  // C_s = (π√3/6) φ' (α_p/α_max) ρ_p g0 √Θ.
+  EXPECT_NEAR(wall.slip_coefficient(s), 403.0903355192332, 1e-10);
+  // (√3π/4)(1 − e_w²)(α_p/α_max) ρ_p g0 Θ^{3/2}.
+  EXPECT_NEAR(wall.dissipation(s), 10.883439059019292, 1e-11);
+  EXPECT_NEAR(wall.dissipation_factor(s) * std::pow(0.015, 1.5), 10.883439059019292, 1e-11);
+
+  // Sliding: G = 50 kg/(m² s), |w| = 0.2 m/s; u_s = (G |w| − p_c tan δ_w)/(G + C_s).
+  const WallTraction slide = wall.traction(s, 50, 0.2);
+  EXPECT_NEAR(slide.slip, 0.014037592856729538, 1e-14);
+  EXPECT_NEAR(slide.traction, 9.298120357163524, 1e-11);
+  // The wall's law and the half cell's pull agree: τ = C_s u_s + p_c tan δ_w = G (|w| − u_s).
+  EXPECT_NEAR(slide.traction,
+              403.0903355192332 * slide.slip + 10 * std::tan(20 * M_PI / 180), 1e-11);
+  EXPECT_NEAR(slide.slip_fraction, slide.slip / 0.2, 1e-15);
+  EXPECT_NEAR(slide.production, 0.079430568300756, 1e-13);
+
+  // Stuck: G |w| = 2 Pa below p_c tan δ_w = 3.64 Pa.
+  const WallTraction stuck = wall.traction(s, 50, 0.04);
+  EXPECT_EQ(stuck.slip, 0.);
+  EXPECT_NEAR(stuck.traction, 2., 1e-14);
+  EXPECT_EQ(stuck.slip_fraction, 0.);
+  EXPECT_EQ(stuck.production, 0.);
+  EXPECT_EQ(wall.traction(s, 50, 0.).slip_fraction, 0.);
+
+  // A smooth wall without friction lets the particles slide freely; a
+  // wall of φ' = 1 at a hot cell holds them nearly to no slip.
+  const JohnsonJacksonWall smooth(0., 1., 0, 2500, 0.64);
+  EXPECT_EQ(smooth.traction(s, 50, 0.2).traction, 0.);
+  EXPECT_EQ(smooth.traction(s, 50, 0.2).slip_fraction, 1.);
+  EXPECT_EQ(smooth.dissipation(s), 0.);
+  const JohnsonJacksonWall rough(1., 0.9, 0, 2500, 0.64);
+  const ParticleWallState  hot{0.5, 11.378449891175341, 1.5, 0.};
+  EXPECT_LT(rough.traction(hot, 50, 0.2).slip_fraction, 0.01);
 }
 
 TEST(KineticTheory, simonin_closures_at_three_states)

@@ -112,6 +112,35 @@ namespace gyre
                       "to the neighbours' range. The second-order parts are taken from the "
                       "latest Newton iterate, a net outflow as a sink proportional to q2p "
                       "and a net inflow as a source, so that q2p stays positive.");
+    prm.declare_entry("Wall condition",
+                      "no-slip",
+                      Patterns::Selection("no-slip|johnson-jackson"),
+                      "The particles' condition on every wall (the gas keeps no slip). "
+                      "no-slip: the particles' velocity is the wall's, and no agitation "
+                      "crosses the wall. johnson-jackson: Johnson & Jackson (1987) partial "
+                      "slip, the wall traction τ_w = C_s u_s + p_c tan δ_w u_s/|u_s| with "
+                      "C_s = (π√3/6) φ' (α_p/α_max) ρ_p g0 √Θ (Θ = 2 q2p/3): the particles "
+                      "stick where the cell's pull is below the Coulomb friction p_c tan δ_w "
+                      "and slide otherwise; and the agitation's flux into the particles "
+                      "C_s u_s² − (√3π/4)(1 − e_w²)(α_p/α_max) ρ_p g0 Θ^{3/2}. The wall "
+                      "cell's values stand for the wall's. No normal velocity either way.");
+    prm.declare_entry("Specularity coefficient",
+                      "0.05",
+                      Patterns::Double(0, 1),
+                      "φ' of the johnson-jackson wall, in [0, 1]: the share of collisions "
+                      "that transfer the particles' tangential momentum to the wall (0: a "
+                      "smooth wall, which the particles slide along freely but for δ_w).");
+    prm.declare_entry("Wall restitution coefficient",
+                      "0.9",
+                      Patterns::Double(0, 1),
+                      "e_w of particle–wall collisions for the johnson-jackson wall, in "
+                      "(0, 1] (1: the wall dissipates no agitation).");
+    prm.declare_entry("Wall friction angle",
+                      "0",
+                      Patterns::Double(0, 89),
+                      "δ_w [degrees] of the johnson-jackson wall: the frictional part "
+                      "p_c tan δ_w of the wall traction, p_c the wall cell's frictional "
+                      "pressure (0: Johnson & Jackson's collisional part alone).");
     prm.leave_subsection();
   }
 
@@ -138,6 +167,10 @@ namespace gyre
     agitation_reconstruction   = prm.get("Agitation reconstruction");
     kinetic_anisotropy  = prm.get_bool("Kinetic stress anisotropy");
     residual_alpha      = prm.get_double("Residual volume fraction");
+    johnson_jackson_wall = prm.get("Wall condition") == "johnson-jackson";
+    specularity          = prm.get_double("Specularity coefficient");
+    wall_restitution     = prm.get_double("Wall restitution coefficient");
+    wall_friction_angle  = prm.get_double("Wall friction angle");
     prm.leave_subsection();
 
     auto check = [](const bool ok, const std::string &what) {
@@ -180,6 +213,8 @@ namespace gyre
       else
         (void)initial_alpha_function<3>();
     }
+    check(wall_restitution > 0,
+          "Wall restitution coefficient = " + str(wall_restitution) + " must be in (0, 1]");
     check(residual_alpha > 0 && residual_alpha <= 1e-3,
           "Residual volume fraction = " + str(residual_alpha) + " must be in (0, 1e-3]");
     check(initial_temperature >= 0,
@@ -244,5 +279,11 @@ namespace gyre
     if (friction == "schaeffer")
       return std::make_unique<SchaefferFriction>(1e25, 10, alpha_min, friction_angle);
     return std::make_unique<NoFriction>();
+  }
+
+  JohnsonJacksonWall
+  ParticleParameters::make_wall_condition() const
+  {
+    return {specularity, wall_restitution, wall_friction_angle, density, alpha_max};
   }
 } // namespace gyre

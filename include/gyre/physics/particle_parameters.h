@@ -15,6 +15,7 @@
 #include <gyre/physics/friction.h>
 #include <gyre/physics/kinetic_theory.h>
 #include <gyre/physics/radial_distribution.h>
+#include <gyre/physics/wall_condition.h>
 
 #include <algorithm>
 #include <functional>
@@ -68,6 +69,13 @@ namespace gyre
     /// and drag, and the closures and the q2p equation see this much
     /// (Particles/Residual volume fraction).
     double residual_alpha = 1e-6;
+    /// The particles' wall condition on every wall: no slip (false), or
+    /// Johnson & Jackson's partial slip (true; physics/wall_condition.h)
+    /// with the three values below (Particles/Wall condition).
+    bool   johnson_jackson_wall = false;
+    double specularity          = 0.05; ///< φ'
+    double wall_restitution     = 0.9;  ///< e_w
+    double wall_friction_angle  = 0;    ///< δ_w [degrees]
 
     /// The α_p that the closures and the q2p equation see: α_p in
     /// [residual_alpha, α_max (1 − 1e-10)], so that every closure of a
@@ -146,6 +154,8 @@ namespace gyre
     make_radial_distribution() const;
     std::unique_ptr<FrictionModel>
     make_friction() const;
+    JohnsonJacksonWall
+    make_wall_condition() const;
   };
 } // namespace gyre
 
