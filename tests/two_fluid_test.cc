@@ -12,6 +12,7 @@
 #include <gyre/physics/friction.h>
 #include <gyre/physics/kinetic_theory.h>
 #include <gyre/physics/radial_distribution.h>
+#include <gyre/physics/wall_condition.h>
 #include <gyre/solver/two_fluid.h>
 
 #include "thrown_message.h"
@@ -21,6 +22,7 @@
 #include <cmath>
 #include <functional>
 #include <map>
+#include <numeric>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -829,6 +831,169 @@ TEST(TwoFluid, granular_shear_core_matches_the_local_agitation_balance)
       for (const auto &h : s.dt_history)
         other += h[2] != 1 && h[2] != 3 && h[2] != 4;
       EXPECT_EQ(other, 0u) << "alpha_p(0) = " << alpha0;
+    }
+}
+
+namespace
+{
+  /// The shear annulus's rings (the mesh's radial layers), inner to outer:
+  /// their radius and mean α_p, q2p, u_θ of the particles and |U_p − U_g|².
+  struct Rings
+  {
+    std::vector<double> r, alpha, q, u, vr2;
+    /// The mean distance from the axis of the inner and the outer wall's
+    /// face centroids (the chords' midpoints, inside the circles).
+    double inner_wall = 0, outer_wall = 0;
+  };
+
+  Rings
+  rings_of(const TwoFluidProblem<2> &problem)
+  {
+    std::map<double, std::array<double, 5>> sums;
+    const auto &space = problem.fv_space();
+    for (unsigned int i = 0; i < space.n_owned(); ++i)
+      {
+        const Point<2> &x = space.centroid[i];
+        const double    r = x.norm(), V = space.volume[i];
+        auto            u = [&](const unsigned int k, const unsigned int d) {
+          return problem.phase_velocity(k, d).local_element(i);
+        };
+        auto &ring = sums[std::round(r * 1e7) / 1e7];
+        ring[0] += problem.alpha().local_element(i) * V;
+        ring[1] += problem.agitation().local_element(i) * V;
+        ring[2] += (x[0] * u(1, 1) - x[1] * u(1, 0)) / r * V;
+        ring[3] += (std::pow(u(1, 0) - u(0, 0), 2) + std::pow(u(1, 1) - u(0, 1), 2)) * V;
+        ring[4] += V;
+      }
+    Rings        out;
+    double       wall_sums[2][2] = {{0, 0}, {0, 0}};
+    const double middle          = space.centroid.empty() ? 0 : 1.01;
+    for (const FvFace<2> &face : space.boundary_faces)
+      {
+        const double r = face.centroid.norm();
+        wall_sums[r > middle][0] += r;
+        wall_sums[r > middle][1] += 1;
+      }
+    out.inner_wall = wall_sums[0][0] / wall_sums[0][1];
+    out.outer_wall = wall_sums[1][0] / wall_sums[1][1];
+    for (const auto &[r, v] : sums)
+      {
+        out.r.push_back(r);
+        out.alpha.push_back(v[0] / v[4]);
+        out.q.push_back(v[1] / v[4]);
+        out.u.push_back(v[2] / v[4]);
+        out.vr2.push_back(v[3] / v[4]);
+      }
+    return out;
+  }
+} // namespace
+
+// Johnson & Jackson's walls on the shear annulus (prm/two-fluid/shear-annulus.prm,
+// walls sliding past each other at 0.2 m/s, α_p 0.44, φ' = 0.05, e_w = 0.9):
+// the discrete solution meets the continuous wall law at both walls. The
+// traction is the torque that the middle of the gap carries (μ_p γ r², the
+// closures at the rings' state), at the wall's radius; the wall's α_p, q2p
+// and slip are the first two rings' linear extrapolation, the heat flux
+// α_p ρ_p K ∂q2p/∂n the first three's quadratic. The particles slide at
+// about three quarters of the walls' speed, and the walls heat the layer.
+TEST(TwoFluid, johnson_jackson_walls_of_the_shear_annulus_meet_their_wall_law)
+{
+  ASSERT_EQ(Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD), 1u);
+  const double d_p = 3e-3, rho_p = 2500, e_c = 0.9, alpha_max = 0.64;
+  const GobinDrag                   drag;
+  const LunSavageRadialDistribution radial(alpha_max);
+  auto closures = [&](const double a, const double q, const double vr2) {
+    DragInputs din{a, 1e-6, rho_p, d_p, 1e-12, std::sqrt(vr2 + 2 * q)};
+    return simonin_kinetic_theory(
+      {a, rho_p, d_p, e_c, q, radial.evaluate(a).g0, drag.evaluate(din).inverse_tau});
+  };
+  const JohnsonJacksonWall wall(0.05, 0.9, 0, rho_p, alpha_max);
+  // The relative misses of the traction law and of the heat law at the
+  // inner and the outer wall, with `cells` radial cells on each side.
+  auto misses = [&](const unsigned int cells) {
+    Rings      g;
+    const auto s = run_case(
+      "set Case = two-fluid\nsubsection Particles\n  set Wall condition = johnson-jackson\n"
+      "  set Specularity coefficient = 0.05\n  set Wall restitution coefficient = 0.9\nend\n"
+      "subsection Mesh\n  set Rotor radial cells = " + std::to_string(cells) +
+        "\n  set Stator radial cells = " + std::to_string(cells) +
+        "\nend\nsubsection Flow\n  set Density = 1e-6\n  set Viscosity = 1e-12\nend\n"
+        "subsection Output\n  set Directory = output-two-fluid-test\nend\n",
+      std::string(GYRE_SOURCE_DIR) + "/prm/two-fluid/shear-annulus.prm",
+      [&](const TwoFluidProblem<2> &problem) { g = rings_of(problem); });
+    const unsigned int n = g.r.size();
+    EXPECT_EQ(n, 2 * cells);
+    EXPECT_LE(s.particle_mass_change, 1e-12);
+    // The torque τ r² between rings j and j+1, τ = μ_p r d(u/r)/dr.
+    auto torque = [&](const unsigned int j) {
+      const double rf  = 0.5 * (g.r[j] + g.r[j + 1]);
+      const double mu  = 0.5 * (closures(g.alpha[j], g.q[j], g.vr2[j]).viscosity +
+                               closures(g.alpha[j + 1], g.q[j + 1], g.vr2[j + 1]).viscosity);
+      const double gam = rf * (g.u[j + 1] / g.r[j + 1] - g.u[j] / g.r[j]) / (g.r[j + 1] - g.r[j]);
+      return std::make_pair(rf, mu * gam * rf * rf);
+    };
+    std::cout << "Johnson-Jackson walls, shear annulus of " << n << " rings to t = " << s.time
+              << " s\n";
+    std::array<double, 4> out;
+    for (const bool outer : {false, true})
+      {
+        // Rings from the wall inwards: a, b, c; x their distances from it.
+        const unsigned int a = outer ? n - 1 : 0, b = outer ? n - 2 : 1, c = outer ? n - 3 : 2;
+        const double       R = outer ? g.outer_wall : g.inner_wall, u_wall = outer ? 0.1 : -0.1;
+        const double xa = std::abs(g.r[a] - R), xb = std::abs(g.r[b] - R), xc = std::abs(g.r[c] - R);
+        auto at_wall = [&](const std::vector<double> &v) {
+          return v[a] - (v[b] - v[a]) / (xb - xa) * xa;
+        };
+        const double alpha_w = at_wall(g.alpha), q_w = at_wall(g.q);
+        const double slip    = std::abs(at_wall(g.u) - u_wall);
+        const ParticleWallState ws{alpha_w, radial.evaluate(alpha_w).g0, q_w, 0.};
+        // The traction at the wall: the torque between the second and third
+        // and between the third and fourth rings from the wall (the cells'
+        // two-point differences, clear of the wall cell's one-sided one),
+        // extrapolated to the wall. (Not yet steady at 4 s: the torque still
+        // varies by 1 % across the middle half of the gap.)
+        const auto [r1, T1] = torque(outer ? n - 3 : 1);
+        const auto [r2, T2] = torque(outer ? n - 4 : 2);
+        const double traction = std::abs(T1 + (T2 - T1) / (r2 - r1) * (R - r1)) / (R * R);
+        const double law      = wall.slip_coefficient(ws) * slip;
+        // ∂q/∂x at the wall (x inwards) from the quadratic through a, b, c.
+        const double dq = g.q[a] * (-(xb + xc)) / ((xa - xb) * (xa - xc)) +
+                          g.q[b] * (-(xa + xc)) / ((xb - xa) * (xb - xc)) +
+                          g.q[c] * (-(xa + xb)) / ((xc - xa) * (xc - xb));
+        const KineticTheoryOutputs kw = closures(alpha_w, q_w, at_wall(g.vr2));
+        // Heat into the particles from the wall: −κ ∂q/∂x.
+        const double heat     = -alpha_w * rho_p * (kw.K_kinetic + kw.K_collisional) * dq;
+        const double heat_law = wall.slip_coefficient(ws) * slip * slip - wall.dissipation(ws);
+        std::cout << (outer ? "  outer" : "  inner") << " wall: alpha_p " << alpha_w << ", q2p "
+                  << q_w << ", slip " << slip << " m/s of 0.1; traction " << traction
+                  << " Pa, C_s u_s " << law << " Pa (" << law / traction - 1
+                  << "); heat into the layer " << heat << " W/m², C_s u_s² − dissipation "
+                  << heat_law << " W/m² (" << heat_law / heat - 1 << ")" << std::endl;
+        EXPECT_GT(slip, 0.05);
+        out[2 * outer]     = law / traction - 1;
+        out[2 * outer + 1] = heat_law / heat - 1;
+      }
+    return out;
+  };
+  // Measured (inner traction, inner heat, outer traction, outer heat):
+  // 16 rings −3.9 %, −2.8 %, −3.7 %, −2.5 %; 32 rings −2.0 %, −2.9 %, −1.8 %,
+  // −2.7 %; 64 rings −1.0 %, −1.8 %, −0.8 %, −1.8 %: the traction law is met
+  // at first order, as the wall cell's one-sided difference gives it, its
+  // miss extrapolated from 16 and 32 rings to 0.02 % and 0.01 %. Without
+  // the stress's transpose at the wall (ParticleWallPull) the misses are
+  // −4.5 %, −2.6 % and −3.0 %, −1.1 %, extrapolated to −0.70 % and +0.78 %.
+  // The heat law is met within 3 % (without the wall's dissipation it would
+  // miss by about half).
+  const auto coarse = misses(8), fine = misses(16);
+  for (unsigned int m = 0; m < 4; ++m)
+    {
+      const std::string what = std::string(m < 2 ? "inner" : "outer") + " wall, " +
+                               (m % 2 == 0 ? "traction" : "heat");
+      std::cout << "  " << what << ": miss " << coarse[m] << " on 16 rings, " << fine[m]
+                << " on 32, extrapolated " << 2 * fine[m] - coarse[m] << std::endl;
+      EXPECT_LE(std::abs(fine[m]), m % 2 == 0 ? 0.025 : 0.035) << what;
+      if (m % 2 == 0)
+        EXPECT_LE(std::abs(2 * fine[m] - coarse[m]), 0.003) << what;
     }
 }
 

@@ -19,6 +19,7 @@ namespace gyre
     : space(space)
     , particles(particles)
     , g0(particles.make_radial_distribution())
+    , wall_condition(particles.make_wall_condition())
     , agitation_operators(space)
     , reconstruction(reconstruction_from_name(particles.agitation_reconstruction))
     , structure(space)
@@ -141,6 +142,30 @@ namespace gyre
   }
 
   template <int dim>
+  void
+  GranularTemperature<dim>::add_wall_terms(const ParticleState<dim> &state,
+                                           const DistributedVector  &q_iterate,
+                                           std::vector<double>      &diagonal,
+                                           DistributedVector        &rhs) const
+  {
+    // Johnson–Jackson walls: the slip's production C_s u_s² a source, the
+    // dissipation b q^{3/2} by Newton about the iterate as the collisions'
+    // (b √q* (3/2 q − q*/2)), both at the iterate's C_s and g0.
+    for (const ParticleWallFace &w : *state.walls)
+      {
+        const unsigned int i = w.cell;
+        const double       a = particles.closure_alpha((*state.alpha).local_element(i));
+        const double q = std::max(q_iterate.local_element(i), particles.agitation_floor);
+        const ParticleWallState s{a, g0->evaluate(a).g0, q, w.frictional_pressure};
+        const double b = wall_condition.dissipation_factor(s) * std::sqrt(q);
+        rhs.local_element(i) +=
+          w.area * (wall_condition.traction(s, w.conductance, w.tangential_speed).production +
+                    0.5 * b * q);
+        diagonal[i] += w.area * 1.5 * b;
+      }
+  }
+
+  template <int dim>
   unsigned int
   GranularTemperature<dim>::solve_linearised(const ParticleState<dim> &state,
                                              const double              a0,
@@ -258,10 +283,14 @@ namespace gyre
         rhs.local_element(i) -= V * newton * q;
       }
 
+    if (state.walls)
+      add_wall_terms(state, q_iterate, diagonal, rhs);
+
     face_couplings(space.interior_faces, state.flux->interior, mass, conductivity, coupling[0]);
     face_couplings(space.mortar_faces, state.flux->mortar, mass, conductivity, coupling[1]);
-    // Boundaries: zero diffusive flux; inflow would carry q2p from outside,
-    // of which there is none yet (walls and symmetry carry no mass).
+    // Boundaries: zero diffusive flux but for the Johnson–Jackson walls'
+    // (above); inflow would carry q2p from outside, of which there is none
+    // yet (walls and symmetry carry no mass).
     const ScalarOperators<dim> &assembler = shared_structure ? *shared_structure : structure;
     assembler.assemble_matrix(diagonal, coupling[0], coupling[1], matrix);
 

@@ -17,6 +17,7 @@ namespace gyre
 {
   using two_fluid_internal::Coupling;
   using two_fluid_internal::FluxFit;
+  using two_fluid_internal::particle_wall_face;
   using two_fluid_internal::two_point;
 
   namespace
@@ -138,19 +139,57 @@ namespace gyre
     };
     inner(space.interior_faces, rel.interior, coupling[0]);
     inner(space.mortar_faces, rel.mortar, coupling[1]);
-    std::vector<double> &wall = system.wall;
+    // Walls: no slip, D (U − U_w) with D = μ |S|/d. A Johnson–Jackson
+    // particle wall slips by u_s = λ w (λ the slip fraction, w the pull of
+    // particle_wall_face()), so its force on the cell, −G (v − u_s) |S|, is
+    // −G (1 − λ) |S| v (the matrix, every component) less λ μ |S| [(∇U)ᵀ
+    // n]_t (explicit, `wall_force`), both at the latest velocity; the
+    // normal part keeps D: the rest, (D − G (1 − λ) |S|)((U − U_w)·n) n,
+    // is added per component in solve_momentum (`wall_normal`).
+    const bool slip_wall = k == solid && parameters.particles.johnson_jackson_wall;
+    const JohnsonJacksonWall jj = parameters.particles.make_wall_condition();
+    std::vector<double> &wall = system.wall, &wall_normal = system.wall_normal;
     wall.assign(space.boundary_faces.size(), 0.);
+    wall_normal.assign(slip_wall ? space.boundary_faces.size() : 0, 0.);
+    system.wall_force.assign(slip_wall ? space.boundary_faces.size() : 0, Tensor<1, dim>());
+    std::array<std::vector<Tensor<1, dim>>, dim> gradient;
+    if (slip_wall)
+      gradient = two_fluid_internal::component_gradients(
+          space, operators,
+          [&](const unsigned int d, const unsigned int i) { return velocity[k][d].local_element(i); });
     for (unsigned int f = 0; f < space.boundary_faces.size(); ++f)
       {
         const FvFace<dim> &face = space.boundary_faces[f];
         const FlowBoundary type = boundary_type(face.boundary_id);
         const unsigned int i    = face.cell[0];
         const double       D    = mu[i] * two_point(face, space.centroid[i], face.centroid);
-        if (type == FlowBoundary::wall || type == FlowBoundary::moving_wall)
+        if (type != FlowBoundary::wall && type != FlowBoundary::moving_wall)
+          continue;
+        wall[f] = D;
+        if (slip_wall)
           {
-            wall[f] = D;
-            diagonal[i] += D;
+            Tensor<1, dim> u_rel = -walls.wall_velocity(face, t, face.centroid);
+            Tensor<2, dim> grad;
+            for (unsigned int e = 0; e < dim; ++e)
+              {
+                u_rel[e] += velocity[k][e].local_element(i);
+                grad[e] = gradient[e][i];
+              }
+            const auto pull =
+                particle_wall_face(face, space.centroid[i], u_rel, grad, mu[i], friction_pressure[i]);
+            const ParticleWallFace &w = pull.face;
+            const double a = parameters.particles.closure_alpha(alpha_p.local_element(i));
+            const ParticleWallState state{
+                a, g0->evaluate(a).g0,
+                std::max(q2p.local_element(i), parameters.particles.agitation_floor),
+                w.frictional_pressure};
+            const double lambda =
+                jj.traction(state, w.conductance, w.tangential_speed).slip_fraction;
+            wall[f]               = (1 - lambda) * D;
+            wall_normal[f]        = lambda * D;
+            system.wall_force[f]  = -lambda * mu[i] * w.area * pull.transpose;
           }
+        diagonal[i] += wall[f];
       }
     // (The face couplings' diagonal parts are in `diagonal` already.)
     for (auto &faces : coupling)
@@ -476,7 +515,8 @@ namespace gyre
     const double                                a1 = system.a1, a2 = system.a2;
     const unsigned int                          n_owned = space.n_owned();
     const std::vector<double>                  &alpha = system.alpha, &mu = system.mu;
-    const std::vector<double>                  &diagonal = system.diagonal, &wall = system.wall;
+    const std::vector<double> &diagonal = system.diagonal, &wall = system.wall,
+                              &wall_normal = system.wall_normal;
     const std::array<std::vector<double>, dim> &convective_correction =
         system.convective_correction;
     const std::vector<Tensor<1, dim>> &transpose_force = system.transpose_force;
@@ -485,6 +525,7 @@ namespace gyre
     bool any_symmetry = false;
     for (const FvFace<dim> &face : space.boundary_faces)
       any_symmetry |= boundary_type(face.boundary_id) == FlowBoundary::symmetry;
+    any_symmetry |= !wall_normal.empty();
     any_symmetry      = Utilities::MPI::logical_or(any_symmetry, comm);
     unsigned int most = 0; // GMRES iterations, the most over the components
     // The rotating frame's Coriolis force −2ρα ω e_z × U couples u_x and
@@ -529,9 +570,27 @@ namespace gyre
           {
             const FvFace<dim> &face = space.boundary_faces[f];
             const unsigned int i    = face.cell[0];
-            if (wall[f] > 0)
-              rhs.local_element(i) += wall[f] * walls.wall_velocity(face, t, face.centroid)[d];
-            else if (boundary_type(face.boundary_id) == FlowBoundary::symmetry)
+            const FlowBoundary type = boundary_type(face.boundary_id);
+            if (type == FlowBoundary::wall || type == FlowBoundary::moving_wall)
+              {
+                const Tensor<1, dim> w = walls.wall_velocity(face, t, face.centroid);
+                rhs.local_element(i) += wall[f] * w[d];
+                if (wall_normal.empty() || wall_normal[f] == 0)
+                  continue;
+                rhs.local_element(i) += system.wall_force[f][d];
+                // A Johnson–Jackson wall's normal part E ((U − U_w)·n) n,
+                // E = λ D: its own component implicit, as a symmetry
+                // plane's, the others from the latest velocity.
+                const double         E = wall_normal[f];
+                const Tensor<1, dim> n = face.area_vector / face.area_vector.norm();
+                double               others = 0;
+                for (unsigned int e = 0; e < dim; ++e)
+                  if (e != d)
+                    others += (velocity[k][e].local_element(i) - w[e]) * n[e];
+                rhs.local_element(i) += E * (n[d] * n[d] * w[d] - others * n[d]);
+                symmetry_diagonal.emplace_back(i, E * n[d] * n[d]);
+              }
+            else if (type == FlowBoundary::symmetry)
               {
                 // No normal velocity on the plane: the viscous flux
                 // D (U·n) n, D = μ |S|/d. Explicit as a whole it is a

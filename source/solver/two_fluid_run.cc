@@ -10,6 +10,7 @@
 #include <gyre/base/timed_run.h>
 #include <gyre/solver/run_schedule.h>
 #include <gyre/solver/two_fluid.h>
+#include <gyre/solver/two_fluid_internal.h>
 
 #include <algorithm>
 #include <cmath>
@@ -23,6 +24,8 @@
 
 namespace gyre
 {
+  using two_fluid_internal::particle_wall_face;
+
   template <int dim>
   double
   TwoFluidProblem<dim>::choose_time_step(const double t, int &binding) const
@@ -463,6 +466,33 @@ namespace gyre
     state.time             = t;
     if (manufactured)
       state.source = &manufactured_agitation_source;
+    // The Johnson–Jackson walls at the corrected U_p^{n+1}.
+    std::vector<ParticleWallFace> wall_faces;
+    if (parameters.particles.johnson_jackson_wall)
+      {
+        const auto gradient = two_fluid_internal::component_gradients(
+            space, operators, [&](const unsigned int d, const unsigned int i) {
+              return velocity[solid][d].local_element(i);
+            });
+        for (const FvFace<dim> &face : space.boundary_faces)
+          {
+            const FlowBoundary type = boundary_type(face.boundary_id);
+            if (type != FlowBoundary::wall && type != FlowBoundary::moving_wall)
+              continue;
+            const unsigned int i     = face.cell[0];
+            Tensor<1, dim>     u_rel = -walls.wall_velocity(face, t, face.centroid);
+            Tensor<2, dim>     grad;
+            for (unsigned int e = 0; e < dim; ++e)
+              {
+                u_rel[e] += velocity[solid][e].local_element(i);
+                grad[e] = gradient[e][i];
+              }
+            wall_faces.push_back(particle_wall_face(face, space.centroid[i], u_rel, grad,
+                                                    particle_viscosity[i], friction_pressure[i])
+                                     .face);
+          }
+        state.walls = &wall_faces;
+      }
     const auto report =
         temperature.advance(state, dt, previous_dt, q2p, q2p_old, parameters.gas.solver_tolerance);
     loop.agitation_iterations += report.picard_iterations;

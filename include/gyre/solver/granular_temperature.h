@@ -48,6 +48,17 @@
 
 namespace gyre
 {
+  /// A wall face of a Johnson–Jackson particle wall, as the agitation's
+  /// wall flux sees it (JohnsonJacksonWall::traction()).
+  struct ParticleWallFace
+  {
+    unsigned int cell = 0;          ///< the owned cell it bounds
+    double       area = 0;          ///< |S| [m²]
+    double       conductance = 0;   ///< the cell's μ_p/d [kg/(m² s)]
+    double       tangential_speed = 0; ///< |U_p − U_wall| along the wall [m/s]
+    double       frictional_pressure = 0; ///< the cell's p_c [Pa]
+  };
+
   /// The particle state q2p is advanced in (ghost values up to date).
   template <int dim>
   struct ParticleState
@@ -63,6 +74,8 @@ namespace gyre
     /// A source per volume of each owned cell [W/m³] (a manufactured
     /// solution's; null: none).
     const std::vector<double> *source = nullptr;
+    /// The Johnson–Jackson wall faces (null: every wall adiabatic).
+    const std::vector<ParticleWallFace> *walls = nullptr;
   };
 
   /// What one step of q2p did.
@@ -138,6 +151,14 @@ namespace gyre
       rebuilt
     };
 
+    /// The Johnson–Jackson walls' production and dissipation of agitation
+    /// (ParticleState::walls) into the matrix's diagonal and the right-hand side.
+    void
+    add_wall_terms(const ParticleState<dim> &state,
+                   const DistributedVector  &q_iterate,
+                   std::vector<double>      &diagonal,
+                   DistributedVector        &rhs) const;
+
     /// One linear solve of the step, its closures and linearisations
     /// about q_iterate.
     unsigned int
@@ -187,6 +208,7 @@ namespace gyre
     const FiniteVolumeSpace<dim>       &space;
     ParticleParameters                  particles;
     std::unique_ptr<RadialDistribution> g0;
+    JohnsonJacksonWall                  wall_condition;
     std::vector<ScalarOperators<dim>>   velocity_operators; ///< one per component of U_p
     ScalarOperators<dim> agitation_operators; ///< q2p's gradients (SOLU reconstruction)
     Reconstruction       reconstruction;      ///< of q2p's face values

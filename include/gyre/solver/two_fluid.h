@@ -90,8 +90,7 @@ namespace gyre
     /// Steps over which one preconditioner of each system serves
     /// (Two-fluid/Preconditioner reuse); 1 rebuilds them every step.
     unsigned int preconditioner_reuse = 10;
-    /// Fill level of the momentum ILUs (Two-fluid/Momentum ILU fill).
-    unsigned int momentum_ilu_fill = 1;
+    unsigned int momentum_ilu_fill = 1; ///< Two-fluid/Momentum ILU fill
     /// Two-fluid/Particle momentum preconditioner = amg: an algebraic
     /// multigrid (ILU smoother) built once per step serves the particles'
     /// momentum solves of the step; ilu: the kept ILU of the gas's kind.
@@ -388,10 +387,11 @@ namespace gyre
       std::vector<double> alpha, mu;
       /// The mesh-relative fluxes (U_k − W)·S that convect the momentum.
       FaceFluxes rel;
-      /// The matrix's diagonal (owned cells); a wall face's viscous coupling.
-      std::vector<double> diagonal, wall;
-      /// The convection's part of `diagonal` (its inflow couplings).
-      std::vector<double> convection;
+      /// The matrix's diagonal (owned cells); a wall face's coupling, its normal
+      /// rest and explicit force (Johnson–Jackson). Then the convection's part
+      /// of `diagonal` (its inflow couplings).
+      std::vector<double> diagonal, wall, wall_normal, convection;
+      std::vector<Tensor<1, dim>> wall_force;
       /// The explicit terms: SOLU minus upwind per component (empty: none),
       /// the cells' ∇U^n, and the rest of the stress per owned cell.
       std::array<std::vector<double>, dim> convective_correction;

@@ -13,6 +13,7 @@
 
 #include <gyre/fv/finite_volume_space.h>
 #include <gyre/fv/scalar_operators.h>
+#include <gyre/solver/granular_temperature.h>
 
 #include <algorithm>
 #include <array>
@@ -61,6 +62,45 @@ namespace gyre
     two_point(const FvFace<dim> &face, const Point<dim> &xl, const Point<dim> &xr)
     {
       return two_point_coefficient(face.area_vector, xr - xl);
+    }
+
+    /// A Johnson–Jackson wall face's inputs, and the part of the particles'
+    /// stress that its one-sided difference does not see.
+    template <int dim>
+    struct ParticleWallPull
+    {
+      ParticleWallFace face;
+      /// [(∇U)ᵀ n]_t, the tangential part of the stress's transpose per μ
+      /// (the cell's gradient; n outwards). With it the traction of the
+      /// half cell is G (v − u_s) − μ [(∇U)ᵀ n]_t = G (w − u_s), w = v − d
+      /// [(∇U)ᵀ n]_t: on a curved wall [(∇U)ᵀ n]_t is −κ U_t, and without
+      /// it a bed turning rigidly with the drum would pull at its wall by μ ω.
+      Tensor<1, dim> transpose;
+    };
+
+    /// The inputs of a wall face: its cell's conductance μ/d to the face (d
+    /// along the normal, as the matrix's two-point coefficient) and the
+    /// pull |w|, from u_rel (the cell's velocity relative to the wall at the
+    /// face) and the cell's ∇U (grad_u[e][d] = ∂U_e/∂x_d).
+    template <int dim>
+    inline ParticleWallPull<dim>
+    particle_wall_face(const FvFace<dim> &face, const Point<dim> &centroid,
+                       const Tensor<1, dim> &u_rel, const Tensor<2, dim> &grad_u,
+                       const double mu, const double p_c)
+    {
+      ParticleWallPull<dim> out;
+      ParticleWallFace     &w = out.face;
+      w.cell                  = face.cell[0];
+      w.area                  = face.area_vector.norm();
+      const Tensor<1, dim> n  = face.area_vector / w.area;
+      const double distance   = w.area / two_point(face, centroid, face.centroid);
+      w.conductance           = mu / distance;
+      const Tensor<1, dim> tr = n * grad_u; // Σ_e n_e ∂U_e/∂x_d
+      out.transpose           = tr - (tr * n) * n;
+      const Tensor<1, dim> v  = u_rel - (u_rel * n) * n;
+      w.tangential_speed      = (v - distance * out.transpose).norm();
+      w.frictional_pressure   = p_c;
+      return out;
     }
 
     /// ∂Π/∂α_p on a face: for the frictional p_c(α_p) the secant
