@@ -5,6 +5,10 @@ the other.
 
     compare-drum-gravity.py [--data CSV] [--omega 1.2147] [--radius 0.12]
                             [--revolutions 1] [--out-dir DIR] RUN [RUN_B]
+    compare-drum-gravity.py --height H --slab ZMIN,ZMAX ... RUN3D [RUN_B]
+
+A 3D drum (its axis along z, --height long) is analysed on the slab of
+cells whose centres lie in ZMIN <= z <= ZMAX, taken as one 2D drum.
 
 For each run folder (solution.pvd and its VTU files, monitor.csv):
   - averages the fields over the last --revolutions turns of the drum (the
@@ -108,7 +112,8 @@ def read_vtu(path):
     header_type = "<u8" if root.get("header_type") == "UInt64" else "<u4"
     piece = root.find("UnstructuredGrid/Piece")
     arr = lambda node: read_data_array(node, compressed, header_type)
-    pts = arr(piece.find("Points/DataArray")).reshape(-1, 3)[:, :2].astype(float)
+    pts3 = arr(piece.find("Points/DataArray")).reshape(-1, 3).astype(float)
+    pts = pts3[:, :2]
     cells = {a.get("Name"): arr(a) for a in piece.find("Cells")}
     conn = cells["connectivity"].astype(np.int64)
     offsets = cells["offsets"].astype(np.int64)
@@ -118,9 +123,16 @@ def read_vtu(path):
         raise SystemExit("%s: cells of different vertex counts are not supported" % path)
     idx = conn.reshape(len(offsets), nv[0])
     # deal.II's quadrilaterals in VTK order (counter-clockwise): shoelace.
-    px, py = pts[idx, 0], pts[idx, 1]
+    # A hexahedron of a drum extruded along z: its lower face's area times
+    # its height over the drum's (--height), an area per unit depth, and its
+    # centre's z in the fields as "_z" (for --slab).
+    face = idx[:, :4]
+    px, py = pts[face, 0], pts[face, 1]
     area = 0.5 * np.abs(np.sum(px * np.roll(py, -1, axis=1) - np.roll(px, -1, axis=1) * py, axis=1))
-    centre = np.stack([px.mean(axis=1), py.mean(axis=1)], axis=1)
+    centre = np.stack([pts[idx, 0].mean(axis=1), pts[idx, 1].mean(axis=1)], axis=1)
+    z = pts3[idx, 2]
+    if nv[0] == 8:
+        area = area * (z.max(axis=1) - z.min(axis=1)) / HEIGHT[0]
     fields = {}
     pd = piece.find("PointData")
     if pd is not None:
@@ -134,11 +146,19 @@ def read_vtu(path):
             v = arr(a).astype(float)
             if len(v) == len(offsets):
                 fields[a.get("Name")] = v
+    fields["_z"] = z.mean(axis=1)
     return centre, area, fields
 
 
-def read_snapshot(pvtu_paths):
-    """All pieces of one output time (the stator's and the rotor's .pvtu)."""
+# A 3D run: the drum's length [m] (--height), and the slab of cells whose
+# centres lie in zmin <= z <= zmax that the fields are taken from (--slab).
+HEIGHT = [1.0]
+SLAB = [None]
+
+
+def read_snapshot(pvtu_paths, whole=False):
+    """All pieces of one output time (the stator's and the rotor's .pvtu); in
+    3D the cells of --slab only, unless whole."""
     centres, areas, fields = [], [], {}
     for p in pvtu_paths:
         root = ET.parse(p).getroot()
@@ -148,8 +168,13 @@ def read_snapshot(pvtu_paths):
             areas.append(a)
             for k, v in f.items():
                 fields.setdefault(k, []).append(v)
-    return (np.concatenate(centres), np.concatenate(areas),
-            {k: np.concatenate(v) for k, v in fields.items()})
+    centre, area = np.concatenate(centres), np.concatenate(areas)
+    fields = {k: np.concatenate(v) for k, v in fields.items()}
+    if SLAB[0] is not None and not whole:
+        keep = (fields["_z"] >= SLAB[0][0]) & (fields["_z"] <= SLAB[0][1])
+        centre, area = centre[keep], area[keep]
+        fields = {k: v[keep] for k, v in fields.items()}
+    return centre, area, fields
 
 
 def read_pvd(run):
@@ -259,6 +284,27 @@ def average_run(run, grid, omega, revolutions, t_end=None):
     avg["u_p_x"] = avg["ap_ux"] / safe
     avg["u_p_y"] = avg["ap_uy"] / safe
     return avg, [t for t, _ in window], snaps
+
+
+def bed_at_the_wall(run, window, omega):
+    """The bed's speed at the wall over the outputs at the times `window`: on
+    the cells of the outermost ring (centres within 0.5 mm of the largest
+    radius) where alpha_p > 0.5, the alpha_p-weighted mean of u_theta/(omega r)
+    (1: turning with the drum), and the share of those cells below 0.9."""
+    ratio, weight, slow, n = 0.0, 0.0, 0, 0
+    for t, files in read_pvd(run):
+        if not any(abs(t - w) < 1e-9 for w in window):
+            continue
+        c, a, f = read_snapshot(files)
+        r = np.hypot(c[:, 0], c[:, 1])
+        ring = (r > r.max() - 5e-4) & (f["alpha_p"] > 0.5)
+        u_theta = (c[ring, 0] * f["u_p_y"][ring] - c[ring, 1] * f["u_p_x"][ring]) / r[ring]
+        q = u_theta / (omega * r[ring])
+        ratio += np.sum(f["alpha_p"][ring] * q)
+        weight += np.sum(f["alpha_p"][ring])
+        slow += int(np.sum(q < 0.9))
+        n += int(np.sum(ring))
+    return ratio / max(weight, 1e-300), slow / max(n, 1)
 
 
 def free_surface(grid, alpha, half_width, bed=None):
@@ -402,6 +448,10 @@ def analyse(run, args, grid, y_exp, u_exp):
           "(at y = %.4f m), %.0f %% of points within +-10 %%" % (
               len(y_exp), rel_l2, res["max_diff"], res["y_max_diff"], 100 * within))
 
+    res["wall_ratio"], res["wall_slow"] = bed_at_the_wall(run, window, args.omega)
+    print("the bed at the wall (outermost cells, alpha_p > 0.5): u_theta/(omega r) %.4f, "
+          "%.0f %% of them below 0.9" % (res["wall_ratio"], 100 * res["wall_slow"]))
+
     # Steadiness: each of the last revolutions on its own.
     t_last = snaps[-1][0]
     n_rev = int((t_last - snaps[0][0]) / period + 1e-9)
@@ -434,7 +484,7 @@ def analyse(run, args, grid, y_exp, u_exp):
     expression = initial_expression(run)
     alpha0 = muparser_to_numpy(expression)
     exact = args.rho_p * integrate_over_disc(alpha0, args.radius)
-    m0 = mon["particle_mass"][0]
+    m0 = mon["particle_mass"][0] / HEIGHT[0]
     a_seg = segment_area(args.radius, args.fill_depth)
     print("charge: Initial volume fraction = '%s'" % expression)
     print("charge: particle mass per unit depth %.6f kg/m (monitor, t = %g s), exact integral of the "
@@ -443,9 +493,9 @@ def analyse(run, args, grid, y_exp, u_exp):
               m0, mon["time"][0], exact, m0 / exact - 1, args.fill_depth,
               args.rho_p * args.bed * a_seg, m0 / (args.rho_p * args.bed * a_seg) - 1))
     res["charge_error"] = m0 / exact - 1
-    res["mass_change"] = np.max(np.abs(mon["particle_mass"] / m0 - 1))
+    res["mass_change"] = np.max(np.abs(mon["particle_mass"] / mon["particle_mass"][0] - 1))
     print("largest relative change of the particle mass over the run: %.2e" % res["mass_change"])
-    c0, a0, f0 = read_snapshot(snaps[0][1])
+    c0, a0, f0 = read_snapshot(snaps[0][1], whole=True)
     centre = args.rho_p * np.sum(alpha0(c0[:, 0], c0[:, 1]) * a0)
     written = args.rho_p * np.sum(f0["alpha_p"] * a0)
     print("charge on the first VTU's straight-sided cells (area %.3e off pi R^2): as written %.2e "
@@ -473,11 +523,19 @@ def main():
     parser.add_argument("--bed", type=float, default=0.59, help="nominal bed alpha_p of the charge")
     parser.add_argument("--fill-depth", type=float, default=0.03, help="initial surface below the axis [m]")
     parser.add_argument("--rho-p", type=float, default=2500.0)
+    parser.add_argument("--height", type=float, default=None,
+                        help="3D: the drum's length [m]; the charge is then per unit depth")
+    parser.add_argument("--slab", default=None,
+                        help="3D: 'zmin,zmax' [m], the cells whose centres lie between, as one 2D drum")
     parser.add_argument("--out-dir", default=".")
     parser.add_argument("--label", default=None)
     parser.add_argument("--label-b", default=None)
     args = parser.parse_args()
 
+    if args.height:
+        HEIGHT[0] = args.height
+    if args.slab:
+        SLAB[0] = tuple(float(v) for v in args.slab.split(","))
     y_exp, u_exp = read_measurement(args.data)
     grid = Grid(args.radius, args.grid)
     os.makedirs(args.out_dir, exist_ok=True)
