@@ -8,7 +8,9 @@ the other.
     compare-drum-gravity.py --height H --slab ZMIN,ZMAX ... RUN3D [RUN_B]
 
 A 3D drum (its axis along z, --height long) is analysed on the slab of
-cells whose centres lie in ZMIN <= z <= ZMAX, taken as one 2D drum.
+cells whose centres lie in ZMIN <= z <= ZMAX, taken as one 2D drum. A run
+by the rotating frame (--rotating-frame, both runs) is turned back into
+the absolute frame, its cells by omega t and its absolute velocity with them.
 
 For each run folder (solution.pvd and its VTU files, monitor.csv):
   - averages the fields over the last --revolutions turns of the drum (the
@@ -150,6 +152,25 @@ def read_vtu(path):
     return centre, area, fields
 
 
+# A run by the rotating frame (--rotating-frame): its cells are at rest in
+# the frame that turns at omega t, its absolute velocity (u_p_abs_*) in the
+# frame's components.
+FRAME = [False]
+
+
+def in_the_drum(t, centre, area, fields, omega):
+    """The cells and the particle velocity of an output at time t in the
+    absolute frame: as they are, or turned by omega t (--rotating-frame)."""
+    if not FRAME[0]:
+        return centre, area, fields
+    c, s = math.cos(omega * t), math.sin(omega * t)
+    turn = lambda x, y: (c * x - s * y, s * x + c * y)
+    x, y = turn(centre[:, 0], centre[:, 1])
+    fields = dict(fields)
+    fields["u_p_x"], fields["u_p_y"] = turn(fields["u_p_abs_x"], fields["u_p_abs_y"])
+    return np.stack([x, y], axis=1), area, fields
+
+
 # A 3D run: the drum's length [m] (--height), and the slab of cells whose
 # centres lie in zmin <= z <= zmax that the fields are taken from (--slab).
 HEIGHT = [1.0]
@@ -250,7 +271,7 @@ class Grid:
         return ((1 - tx) * (1 - ty) * v00 + tx * (1 - ty) * v10 + (1 - tx) * ty * v01 + tx * ty * v11)
 
 
-SAMPLED = {}  # the grid samples of each output read, by its files
+SAMPLED = {}  # the grid samples of each output read, by its files and slab
 
 
 def average_run(run, grid, omega, revolutions, t_end=None):
@@ -267,9 +288,9 @@ def average_run(run, grid, omega, revolutions, t_end=None):
     sums = {"alpha_p": 0, "ap_ux": 0, "ap_uy": 0}
     weights = 0
     for k, (t, files) in enumerate(window):
-        key = tuple(files)
+        key = (tuple(files), SLAB[0])
         if key not in SAMPLED:
-            c, a, f = read_snapshot(files)
+            c, a, f = in_the_drum(t, *read_snapshot(files), omega)
             cell = nearest_cells(c, grid.points)
             al = f["alpha_p"][cell]
             SAMPLED[key] = {"alpha_p": al, "ap_ux": al * f["u_p_x"][cell],
@@ -295,7 +316,7 @@ def bed_at_the_wall(run, window, omega):
     for t, files in read_pvd(run):
         if not any(abs(t - w) < 1e-9 for w in window):
             continue
-        c, a, f = read_snapshot(files)
+        c, a, f = in_the_drum(t, *read_snapshot(files), omega)
         r = np.hypot(c[:, 0], c[:, 1])
         ring = (r > r.max() - 5e-4) & (f["alpha_p"] > 0.5)
         u_theta = (c[ring, 0] * f["u_p_y"][ring] - c[ring, 1] * f["u_p_x"][ring]) / r[ring]
@@ -527,11 +548,16 @@ def main():
                         help="3D: the drum's length [m]; the charge is then per unit depth")
     parser.add_argument("--slab", default=None,
                         help="3D: 'zmin,zmax' [m], the cells whose centres lie between, as one 2D drum")
+    parser.add_argument("--rotating-frame", action="store_true",
+                        help="the runs are by the rotating frame (turned back by omega t)")
+    parser.add_argument("--axial-slabs", type=int, default=0,
+                        help="3D: also the angle of repose of this many equal slabs along z")
     parser.add_argument("--out-dir", default=".")
     parser.add_argument("--label", default=None)
     parser.add_argument("--label-b", default=None)
     args = parser.parse_args()
 
+    FRAME[0] = args.rotating_frame
     if args.height:
         HEIGHT[0] = args.height
     if args.slab:
@@ -657,7 +683,41 @@ def main():
     fig.tight_layout()
     fig.savefig(os.path.join(args.out_dir, "drum-gravity-alpha_p.png"), dpi=80)
     plt.close(fig)
+    if args.axial_slabs:
+        axial_angles(args, grid, runs, labels)
     print("PNGs in", os.path.abspath(args.out_dir))
+
+
+def axial_angles(args, grid, runs, labels):
+    """3D: the dynamic angle of repose of each of --axial-slabs equal slabs
+    along z, printed and drawn against the slab's distance from z = 0 (an end
+    wall) in drum-gravity-axial-angle.png."""
+    n = args.axial_slabs
+    edges = np.linspace(0, HEIGHT[0], n + 1)
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for run, label in zip(runs, labels):
+        z, angle = [], []
+        for k in range(n):
+            SLAB[0] = (edges[k], edges[k + 1])
+            avg, _, _ = average_run(run, grid, args.omega, args.revolutions)
+            beta = free_surface(grid, avg["alpha_p"], args.surface_half_width)[0]
+            z.append(0.5 * (edges[k] + edges[k + 1]))
+            angle.append(math.degrees(beta))
+            print("%s: slab %.4f .. %.4f m, dynamic angle of repose %.2f deg" % (
+                label, edges[k], edges[k + 1], angle[-1]))
+        ax.plot(z, angle, "o-", label=label)
+    ax.axhline(27, color="k", ls=":", label="measured, about 27 deg")
+    lo, hi = ax.get_ylim()
+    ax.set_ylim(lo, max(hi, 28))
+    ax.set_xlabel("distance from the end wall z [m]")
+    ax.set_ylabel("dynamic angle of repose [deg]")
+    ax.set_xlim(0, HEIGHT[0])
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    ax.set_title("surface angle along the drum, last revolution averaged", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(os.path.join(args.out_dir, "drum-gravity-axial-angle.png"), dpi=80)
+    plt.close(fig)
 
 
 if __name__ == "__main__":

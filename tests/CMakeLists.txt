@@ -248,6 +248,10 @@ foreach(case drum-gravity/rotor-stator drum-gravity/sliding-wall)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_short.sh $<TARGET_FILE:gyre>
     ${CMAKE_SOURCE_DIR}/prm/${case}.prm --set "Time/End time=0.5")
 endforeach()
+# Its 3D half drum with the end wall: CI runs its first 0.1 s.
+add_test(NAME prm.drum-gravity.sliding-wall-3d
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_short.sh $<TARGET_FILE:gyre>
+  ${CMAKE_SOURCE_DIR}/prm/drum-gravity/sliding-wall-3d.prm --set "Time/End time=0.1")
 # On 20480 cells the drum with gravity starts only with the ramp of
 # Time/Initial time step: at the case's first step of 4 ms its q2p solve
 # fails at 0.0076 s (doc/validation/drum-gravity.md).
