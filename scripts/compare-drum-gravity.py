@@ -9,8 +9,9 @@ the other.
 
 A 3D drum (its axis along z, --height long) is analysed on the slab of
 cells whose centres lie in ZMIN <= z <= ZMAX, taken as one 2D drum. A run
-by the rotating frame (--rotating-frame, both runs) is turned back into
-the absolute frame, its cells by omega t and its absolute velocity with them.
+by the rotating frame (--rotating-frame for RUN, --rotating-frame-b for
+RUN_B) is turned back into the absolute frame, its cells by omega t and its
+absolute velocity with them.
 
 For each run folder (solution.pvd and its VTU files, monitor.csv):
   - averages the fields over the last --revolutions turns of the drum (the
@@ -549,15 +550,17 @@ def main():
     parser.add_argument("--slab", default=None,
                         help="3D: 'zmin,zmax' [m], the cells whose centres lie between, as one 2D drum")
     parser.add_argument("--rotating-frame", action="store_true",
-                        help="the runs are by the rotating frame (turned back by omega t)")
-    parser.add_argument("--axial-slabs", type=int, default=0,
-                        help="3D: also the angle of repose of this many equal slabs along z")
+                        help="RUN is by the rotating frame (turned back by omega t)")
+    parser.add_argument("--rotating-frame-b", action="store_true",
+                        help="RUN_B is by the rotating frame")
+    parser.add_argument("--axial-slabs", default=None,
+                        help="3D: also the angle of repose of N equal slabs along z ('N' or "
+                             "'N,N_B', one per run: best one slab per layer of cells)")
     parser.add_argument("--out-dir", default=".")
     parser.add_argument("--label", default=None)
     parser.add_argument("--label-b", default=None)
     args = parser.parse_args()
 
-    FRAME[0] = args.rotating_frame
     if args.height:
         HEIGHT[0] = args.height
     if args.slab:
@@ -569,7 +572,10 @@ def main():
     labels = [args.label or os.path.basename(os.path.normpath(args.run))]
     if args.run_b:
         labels.append(args.label_b or os.path.basename(os.path.normpath(args.run_b)))
-    results = [analyse(r, args, grid, y_exp, u_exp) for r in runs]
+    results = []
+    for r, frame in zip(runs, (args.rotating_frame, args.rotating_frame_b)):
+        FRAME[0] = frame
+        results.append(analyse(r, args, grid, y_exp, u_exp))
     y_zero_exp = crossing(y_exp, u_exp, 0.0, from_top=True)
     print("measured: zero velocity at y = %.4f m; flowing layer %.4f m deep below y = %.4f m "
           "(the first point); largest u %.4f m/s" % (y_zero_exp, y_exp.max() - y_zero_exp,
@@ -691,11 +697,15 @@ def main():
 def axial_angles(args, grid, runs, labels):
     """3D: the dynamic angle of repose of each of --axial-slabs equal slabs
     along z, printed and drawn against the slab's distance from z = 0 (an end
-    wall) in drum-gravity-axial-angle.png."""
-    n = args.axial_slabs
-    edges = np.linspace(0, HEIGHT[0], n + 1)
+    wall) in drum-gravity-axial-angle.png. Within a slab each grid point takes
+    the cell nearest in (x, y), of any of the slab's layers: one slab per
+    layer of cells is the clean choice."""
+    counts = [int(v) for v in args.axial_slabs.split(",")]
     fig, ax = plt.subplots(figsize=(6, 4))
-    for run, label in zip(runs, labels):
+    for j, (run, label) in enumerate(zip(runs, labels)):
+        n = counts[min(j, len(counts) - 1)]
+        FRAME[0] = (args.rotating_frame, args.rotating_frame_b)[j]
+        edges = np.linspace(0, HEIGHT[0], n + 1)
         z, angle = [], []
         for k in range(n):
             SLAB[0] = (edges[k], edges[k + 1])
