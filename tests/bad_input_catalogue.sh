@@ -163,7 +163,7 @@ for c in unknown-key wrong-type out-of-range interface-outside zero-cells missin
   new "prm-$c"; cp "$prm"/*.msh . 2>/dev/null
   expect "$(sed -n 's/^# expect: //p' "$prm/bad-$c.prm")" -- "$gyre" "$prm/bad-$c.prm"
 done
-new wall-restitution-zero; expect "Wall restitution coefficient = 0 must be in \\(0, 1\\]" -- "$gyre" "${O[@]}" --set "Particles/Wall condition=johnson-jackson" --set "Particles/Wall restitution coefficient=0" "$TF"
+new wall-restitution-negative; expect "Wall restitution coefficient.*does not match" -- "$gyre" "${O[@]}" --set "Particles/Wall condition=johnson-jackson" --set "Particles/Wall restitution coefficient=-0.1" "$TF"
 new wall-specularity-over; expect "Specularity coefficient.*does not match" -- "$gyre" "${O[@]}" --set "Particles/Specularity coefficient=1.5" "$TF"
 new end-time-zero;         expect "'End time' in subsection Time must be positive" -- "$gyre" "${O[@]}" --set "Time/End time=0" "$TF"
 new omega-division-by-zero; expect "angular velocity '1/0' is inf at t = 0" -- "$gyre" "${O[@]}" --set "Rotor/Angular velocity=1/0" "$TF"

@@ -969,7 +969,11 @@ TEST(TwoFluid, johnson_jackson_walls_of_the_shear_annulus_meet_their_wall_law)
                   << " Pa, C_s u_s " << law << " Pa (" << law / traction - 1
                   << "); heat into the layer " << heat << " W/m², C_s u_s² − dissipation "
                   << heat_law << " W/m² (" << heat_law / heat - 1 << ")" << std::endl;
-        EXPECT_GT(slip, 0.05);
+        // The particles slide at about three quarters of the walls' speed
+        // (0.071–0.074 m/s measured), and the walls heat the layer.
+        EXPECT_GT(slip, 0.06);
+        EXPECT_LT(slip, 0.085);
+        EXPECT_GT(heat, 0);
         out[2 * outer]     = law / traction - 1;
         out[2 * outer + 1] = heat_law / heat - 1;
       }
@@ -993,7 +997,9 @@ TEST(TwoFluid, johnson_jackson_walls_of_the_shear_annulus_meet_their_wall_law)
                 << " on 32, extrapolated " << 2 * fine[m] - coarse[m] << std::endl;
       EXPECT_LE(std::abs(fine[m]), m % 2 == 0 ? 0.025 : 0.035) << what;
       if (m % 2 == 0)
-        EXPECT_LE(std::abs(2 * fine[m] - coarse[m]), 0.003) << what;
+        {
+          EXPECT_LE(std::abs(2 * fine[m] - coarse[m]), 0.003) << what;
+        }
     }
 }
 

@@ -134,13 +134,17 @@ namespace gyre
                       "0.9",
                       Patterns::Double(0, 1),
                       "e_w of particle–wall collisions for the johnson-jackson wall, in "
-                      "(0, 1] (1: the wall dissipates no agitation).");
+                      "[0, 1] (1: the wall dissipates no agitation).");
     prm.declare_entry("Wall friction angle",
                       "0",
                       Patterns::Double(0, 89),
                       "δ_w [degrees] of the johnson-jackson wall: the frictional part "
                       "p_c tan δ_w of the wall traction, p_c the wall cell's frictional "
-                      "pressure (0: Johnson & Jackson's collisional part alone).");
+                      "pressure (0: Johnson & Jackson's collisional part alone; nothing "
+                      "with Friction = none, whose p_c is 0). A packed bed's q2p is nearly "
+                      "zero, and so is its C_s: without this part a wall does not carry a "
+                      "bed (the drum with gravity's bed then turns at 5 % of the drum's "
+                      "speed, doc/validation/drum-gravity.md).");
     prm.leave_subsection();
   }
 
@@ -213,8 +217,6 @@ namespace gyre
       else
         (void)initial_alpha_function<3>();
     }
-    check(wall_restitution > 0,
-          "Wall restitution coefficient = " + str(wall_restitution) + " must be in (0, 1]");
     check(residual_alpha > 0 && residual_alpha <= 1e-3,
           "Residual volume fraction = " + str(residual_alpha) + " must be in (0, 1e-3]");
     check(initial_temperature >= 0,
