@@ -203,6 +203,11 @@ TEST(WallCondition, johnson_jackson_by_hand)
   const JohnsonJacksonWall smooth(0., 1., 0, 2500, 0.64);
   EXPECT_EQ(smooth.traction(s, 50, 0.2).traction, 0.);
   EXPECT_EQ(smooth.traction(s, 50, 0.2).slip_fraction, 1.);
+  // At rest a wall without friction still lets the particles slip: the
+  // limit of w → 0, G/(G + C_s), not the stuck 0.
+  EXPECT_EQ(smooth.traction(s, 50, 0.).slip_fraction, 1.);
+  const JohnsonJacksonWall collisional(0.2, 0.8, 0, 2500, 0.64);
+  EXPECT_NEAR(collisional.traction(s, 50, 0.).slip_fraction, 50 / (50 + 403.0903355192332), 1e-15);
   EXPECT_EQ(smooth.dissipation(s), 0.);
   const JohnsonJacksonWall rough(1., 0.9, 0, 2500, 0.64);
   const ParticleWallState  hot{0.5, 11.378449891175341, 1.5, 0.};

@@ -590,15 +590,18 @@ TEST(TwoFluid, packed_bed_prediction_with_forces_relaxes_the_v4_bed_to_its_balan
 // the planes packed the rows unevenly by 0.006.
 TEST(TwoFluid, settling_column_between_symmetry_planes_stays_one_dimensional)
 {
-  auto run_column = [](const unsigned int n_x, double &spread) {
+  auto run_column = [](const unsigned int n_x, double &spread,
+                       const std::string &sides = "0: symmetry", const std::string &extra = "") {
     std::map<double, std::pair<double, double>> rows; // y -> (min, max) α_p
     std::map<double, std::pair<double, double>> layer; // y -> (Σ α V, Σ V)
     std::ostringstream text;
     text << "set Case = two-fluid\nsubsection Mesh\n  set Box cells x = " << n_x
          << "\n  set Box width = " << 0.005 * n_x
-         << "\nend\nsubsection Flow\n  set Boundary conditions = 0: symmetry, 2: wall, 3: wall\n"
+         << "\nend\nsubsection Flow\n  set Boundary conditions = " << sides
+         << ", 2: wall, 3: wall\n"
             "  set Profile times =\nend\nsubsection Time\n  set End time = 1\nend\n"
-            "subsection Output\n  set Directory = output-two-fluid-test\nend\n";
+            "subsection Output\n  set Directory = output-two-fluid-test\nend\n"
+         << extra;
     const auto s = run_case(text.str(),
                             std::string(GYRE_SOURCE_DIR) + "/prm/two-fluid/settling-box.prm",
                             [&](const TwoFluidProblem<2> &problem) {
@@ -642,6 +645,30 @@ TEST(TwoFluid, settling_column_between_symmetry_planes_stays_one_dimensional)
   EXPECT_LE(spread_10, 1e-9);
   EXPECT_LE(worst, 1e-9);
   EXPECT_GT(one.front(), 0.58); // the bed has packed at the bottom
+
+  // Side walls of Johnson–Jackson's without friction or specularity, e_w = 1
+  // (free slip, no agitation through them), 10 cells across, are a mirror
+  // for the particles: their matrix drops the tangential coupling, and a_p
+  // counts the mirror's λ D/2 (λ = 1). Without that half the column packed
+  // unevenly along its rows, by 1.6e-3 (1e-13 with it).
+  // The gas keeps its no-slip walls, so it is made negligible in both.
+  const std::string light = "subsection Flow\n  set Density = 1e-6\n  set Viscosity = 1e-12\nend\n";
+  double            spread_mirror = 0, spread_jj = 0;
+  const auto        mirror = run_column(1, spread_mirror, "0: symmetry", light);
+  const auto        jj     = run_column(10, spread_jj, "0: wall",
+                                        light +
+                                 "subsection Particles\n  set Wall condition = johnson-jackson\n"
+                                 "  set Specularity coefficient = 0\n"
+                                 "  set Wall restitution coefficient = 1\nend\n");
+  double worst_jj = 0;
+  for (unsigned int j = 0; j < mirror.size(); ++j)
+    worst_jj = std::max(worst_jj, std::abs(mirror[j] - jj[j]));
+  // (Not the mirror's column, whose gas has symmetry planes too: 1.7e-4
+  // apart in a row's α_p; the test asks for the rows' homogeneity.)
+  std::cout << "between free-slip Johnson-Jackson walls: largest spread along a row " << spread_jj
+            << ", largest difference of a row's alpha_p against the mirror's column " << worst_jj
+            << std::endl;
+  EXPECT_LE(spread_jj, 1e-9);
 }
 
 namespace

@@ -47,9 +47,16 @@ namespace gyre
     const double G = conductance, C = slip_coefficient(s);
     const double drive = G * w - s.frictional_pressure * tan_friction;
     WallTraction out;
-    out.slip          = drive > 0 ? drive / (G + C) : 0.;
+    // (G + C_s = 0: nothing holds the particles, they slip freely.)
+    const double resist = G + C;
+    out.slip          = drive > 0 ? (resist > 0 ? drive / resist : w) : 0.;
     out.traction      = G * (w - out.slip);
-    out.slip_fraction = w > 0 ? out.slip / w : 0.;
+    // At w = 0 the limit w → 0+: stuck under any friction, else G/(G + C_s).
+    const double friction = s.frictional_pressure * tan_friction;
+    out.slip_fraction = w > 0        ? out.slip / w :
+                        friction > 0 ? 0. :
+                        resist > 0   ? G / resist :
+                                       1.;
     out.production    = C * out.slip * out.slip;
     return out;
   }

@@ -242,12 +242,19 @@ namespace gyre
         // not vary along the plane (a settling column) does: a column ten
         // cells wide between two such planes packed 0.006 unevenly across
         // its rows; with the mirror it equals the column one cell wide.
+        // A Johnson–Jackson wall that lets the particles slip by λ is that
+        // far a mirror: its matrix holds (1 − λ) D, a_p counts λ D/2 more.
         std::vector<double> minus(n_owned, 0.);
-        for (const FvFace<dim> &face : space.boundary_faces)
-          if (boundary_type(face.boundary_id) == FlowBoundary::symmetry && face.cell[0] < n_owned)
-            minus[face.cell[0]] -= 0.5 * mu[face.cell[0]] *
-                                   two_point(face, space.centroid[face.cell[0]], face.centroid) /
-                                   space.volume[face.cell[0]];
+        for (unsigned int f = 0; f < space.boundary_faces.size(); ++f)
+          {
+            const FvFace<dim> &face = space.boundary_faces[f];
+            const unsigned int i    = face.cell[0];
+            if (boundary_type(face.boundary_id) == FlowBoundary::symmetry && i < n_owned)
+              minus[i] -=
+                  0.5 * mu[i] * two_point(face, space.centroid[i], face.centroid) / space.volume[i];
+            else if (!system.wall_normal.empty())
+              minus[i] -= 0.5 * system.wall_normal[f] / space.volume[i];
+          }
         // Nor does a_p count the convection's part of the diagonal (its
         // inflow couplings): the convective operator, in the form
         // Σ_f M_f (u_f − u_c), has zero row sums, so a smooth force — the

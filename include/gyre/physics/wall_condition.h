@@ -37,7 +37,7 @@ namespace gyre
   {
     double slip;          ///< |u_s|, the slip at the wall [m/s] (0: stuck)
     double traction;      ///< |τ_w| [Pa]
-    double slip_fraction; ///< |u_s| / |w| in [0, 1] (0: stuck, or w = 0; 1: free)
+    double slip_fraction; ///< |u_s| / |w| in [0, 1] (0: stuck; 1: free; at w = 0 its limit)
     double production;    ///< C_s u_s², the agitation the slip makes [W/m²]
   };
 
