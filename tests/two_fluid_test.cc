@@ -663,8 +663,9 @@ TEST(TwoFluid, settling_column_between_symmetry_planes_stays_one_dimensional)
   double worst_jj = 0;
   for (unsigned int j = 0; j < mirror.size(); ++j)
     worst_jj = std::max(worst_jj, std::abs(mirror[j] - jj[j]));
-  // (Not the mirror's column, whose gas has symmetry planes too: 1.7e-4
-  // apart in a row's α_p; the test asks for the rows' homogeneity.)
+  // (It is not the mirror's column: there the floor and the ceiling are
+  // no-slip for the particles, and the gas has symmetry planes; a row's α_p
+  // is 1.7e-4 apart. The test asks for the rows' homogeneity.)
   std::cout << "between free-slip Johnson-Jackson walls: largest spread along a row " << spread_jj
             << ", largest difference of a row's alpha_p against the mirror's column " << worst_jj
             << std::endl;
