@@ -168,15 +168,9 @@ namespace gyre
         wall[f] = D;
         if (slip_wall)
           {
-            Tensor<1, dim> u_rel = -walls.wall_velocity(face, t, face.centroid);
-            Tensor<2, dim> grad;
-            for (unsigned int e = 0; e < dim; ++e)
-              {
-                u_rel[e] += velocity[k][e].local_element(i);
-                grad[e] = gradient[e][i];
-              }
-            const auto pull =
-                particle_wall_face(face, space.centroid[i], u_rel, grad, mu[i], friction_pressure[i]);
+            const auto pull = particle_wall_face<dim>(face, space.centroid[i], velocity[k], gradient,
+                                                 walls.wall_velocity(face, t, face.centroid),
+                                                 mu[i], friction_pressure[i]);
             const ParticleWallFace &w = pull.face;
             const double a = parameters.particles.closure_alpha(alpha_p.local_element(i));
             const ParticleWallState state{

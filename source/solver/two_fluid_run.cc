@@ -479,15 +479,10 @@ namespace gyre
             const FlowBoundary type = boundary_type(face.boundary_id);
             if (type != FlowBoundary::wall && type != FlowBoundary::moving_wall)
               continue;
-            const unsigned int i     = face.cell[0];
-            Tensor<1, dim>     u_rel = -walls.wall_velocity(face, t, face.centroid);
-            Tensor<2, dim>     grad;
-            for (unsigned int e = 0; e < dim; ++e)
-              {
-                u_rel[e] += velocity[solid][e].local_element(i);
-                grad[e] = gradient[e][i];
-              }
-            wall_faces.push_back(particle_wall_face(face, space.centroid[i], u_rel, grad,
+            const unsigned int i = face.cell[0];
+            wall_faces.push_back(particle_wall_face<dim>(face, space.centroid[i], velocity[solid],
+                                                    gradient,
+                                                    walls.wall_velocity(face, t, face.centroid),
                                                     particle_viscosity[i], friction_pressure[i])
                                      .face);
           }

@@ -80,14 +80,24 @@ namespace gyre
 
     /// The inputs of a wall face: its cell's conductance μ/d to the face (d
     /// along the normal, as the matrix's two-point coefficient) and the
-    /// pull |w|, from u_rel (the cell's velocity relative to the wall at the
-    /// face) and the cell's ∇U (grad_u[e][d] = ∂U_e/∂x_d).
+    /// pull |w|, from the cell's velocity U relative to the wall's velocity
+    /// at the face and the cell's ∇U (gradient[e] of component e, as
+    /// component_gradients() gives them).
     template <int dim>
     inline ParticleWallPull<dim>
     particle_wall_face(const FvFace<dim> &face, const Point<dim> &centroid,
-                       const Tensor<1, dim> &u_rel, const Tensor<2, dim> &grad_u,
-                       const double mu, const double p_c)
+                       const std::array<DistributedVector, dim>           &U,
+                       const std::array<std::vector<Tensor<1, dim>>, dim> &gradient,
+                       const Tensor<1, dim> &wall_velocity, const double mu, const double p_c)
     {
+      const unsigned int i     = face.cell[0];
+      Tensor<1, dim>     u_rel = -wall_velocity;
+      Tensor<2, dim>     grad_u; // grad_u[e][d] = ∂U_e/∂x_d
+      for (unsigned int e = 0; e < dim; ++e)
+        {
+          u_rel[e] += U[e].local_element(i);
+          grad_u[e] = gradient[e][i];
+        }
       ParticleWallPull<dim> out;
       ParticleWallFace     &w = out.face;
       w.cell                  = face.cell[0];
