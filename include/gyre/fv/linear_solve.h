@@ -139,8 +139,7 @@ namespace gyre
    * from a copy of the matrix (the caller's matrix may be reused for other
    * systems or change its pattern), rebuilt after `max_age` solves, or
    * sooner when a solve needed more than 1.5 times (+2) the iterations of
-   * the first solve after the last build. max_age = 1 builds it every time,
-   * on the matrix itself.
+   * the first solve after the last build. max_age = 1 builds it every time.
    */
   template <typename Preconditioner>
   class ReusedPreconditioner
@@ -163,13 +162,16 @@ namespace gyre
     {
       if (!ready || age >= max_age || slowed(last, fresh))
         {
-          if (max_age > 1)
-            {
-              copy.copy_from(matrix);
-              preconditioner.initialize(copy, data);
-            }
-          else
-            preconditioner.initialize(matrix, data);
+          // Always on a copy that only this object changes: a
+          // preconditioner built on the caller's matrix refers to it, and
+          // the caller frees it when the pattern changes (a rotor that
+          // starts to turn reinitializes the matrix); rebuilding ML then
+          // read the freed matrix (a segfault in libtrilinos_ml, the mixer
+          // at the step its blades started). The old preconditioner goes
+          // first, before copy_from() may reallocate the copy it refers to.
+          preconditioner.clear();
+          copy.copy_from(matrix);
+          preconditioner.initialize(copy, data);
           ready = true;
           age   = 0;
           ++n_builds;
