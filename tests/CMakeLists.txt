@@ -226,7 +226,7 @@ add_test(NAME doc.parameters_current
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_parameter_doc.sh $<TARGET_FILE:gyre>
           ${CMAKE_SOURCE_DIR}/doc/parameters.md)
 add_test(NAME prm.print_parameters
-  COMMAND bash -c "$<TARGET_FILE:gyre> --print-parameters > all.prm && grep -q 'set Angular velocity = 0' all.prm && grep -q 'subsection Scalar transport' all.prm && grep -q 'pattern: \\[Selection drum|annulus|cylinder|box|gmsh' all.prm")
+  COMMAND bash -c "$<TARGET_FILE:gyre> --print-parameters > all.prm && grep -q 'set Angular velocity = 0' all.prm && grep -q 'subsection Scalar transport' all.prm && grep -q 'pattern: \\[Selection drum|annulus|cylinder|mixer|box|gmsh' all.prm")
 foreach(case couette/rotor-stator couette/sliding-wall spin-up/rotor-stator two-fluid/settling-drum)
   string(REPLACE "/" "." name ${case})
   add_test(NAME prm.${name}

@@ -226,3 +226,80 @@ TEST(CompositeMesh, core_polar_layers_move_the_interface_and_keep_every_cell)
   p.core_polar_layers = 30; // 30 x 0.004 m > 0.1 m
   EXPECT_NE(collapse(build_error<2>(p)).find("do not fit inside"), std::string::npos);
 }
+
+TEST(CompositeMesh, mixer_has_a_shaft_two_flat_blades_and_a_ring_stator)
+{
+  // The coarse mesh of prm/mixer/: 96 lines around (4 across each blade,
+  // 22 in each quarter), 20 layers from the shaft to the tips and 1 to the
+  // interface; axially 1 under the blades, 10 over them, 10 above.
+  MeshParameters p;
+  p.type                = "mixer";
+  p.outer_radius        = 0.1245;
+  p.interface_radius    = 0.1235;
+  p.inner_radius        = 0.016;
+  p.height              = 0.1;
+  p.rotor_cells_around  = 96;
+  p.rotor_radial_cells  = 20;
+  p.stator_radial_cells = 1;
+  p.rotor_axial_cells   = 10;
+  p.stator_axial_cells  = 10;
+  CompositeMesh<3> mesh(MPI_COMM_WORLD);
+  build_composite_mesh(p, mesh);
+  EXPECT_EQ(mesh.rotor.n_global_active_cells(), 96u * 21u * 21u - 2u * 4u * 20u * 10u);
+  EXPECT_EQ(mesh.stator.n_global_active_cells(), 96u * 21u);
+  EXPECT_EQ(n_interface_faces(mesh.rotor), 96u * 21u);
+  EXPECT_EQ(n_interface_faces(mesh.stator), 96u * 21u);
+
+  // Every blade face is a side y = ±t/2, the tip r = 0.1225, or the lower
+  // or upper edge; the sides have their exact area, the blades are where
+  // the volume is missing (the polygonal wall's own deficit is 7e-4).
+  const double h = 0.005, tol = 1e-12;
+  double       side_area = 0, volume = 0;
+  unsigned int misplaced = 0;
+  for (const auto &tria : {&mesh.stator, &mesh.rotor})
+    for (const auto &cell : tria->active_cell_iterators())
+      {
+        volume += cell->measure();
+        for (const auto f : cell->face_indices())
+          if (cell->face(f)->at_boundary() && cell->face(f)->boundary_id() == BoundaryIds::blade)
+            {
+              const auto face = cell->face(f);
+              auto       all  = [&](auto &&pred) {
+                for (const auto v : face->vertex_indices())
+                  if (!pred(face->vertex(v)))
+                    return false;
+                return true;
+              };
+              if (all([&](const Point<3> &x) { return std::abs(std::abs(x[1]) - h) < tol; }))
+                side_area += face->measure();
+              else if (!all([&](const Point<3> &x) {
+                         return std::abs(std::hypot(x[0], x[1]) - p.blade_tip_radius) < tol;
+                       }) &&
+                       !all([&](const Point<3> &x) { return std::abs(x[2] - p.blade_bottom) < tol; }) &&
+                       !all([&](const Point<3> &x) { return std::abs(x[2] - p.blade_top) < tol; }))
+                ++misplaced;
+            }
+      }
+  EXPECT_EQ(misplaced, 0u);
+  const double length = std::sqrt(std::pow(p.blade_tip_radius, 2) - h * h) -
+                        std::sqrt(std::pow(p.inner_radius, 2) - h * h);
+  EXPECT_NEAR(side_area, 4 * length * (p.blade_top - p.blade_bottom), 1e-12);
+  const double vessel =
+      numbers::PI * (std::pow(p.outer_radius, 2) - std::pow(p.inner_radius, 2)) * p.height;
+  const double blades = 2 * 2 * h * length * (p.blade_top - p.blade_bottom);
+  EXPECT_NEAR(volume / (vessel - blades), 1., 1e-3);
+  EXPECT_GT(std::abs(volume / vessel - 1.), 1e-2);
+
+  // Geometries that do not close are refused with their reason.
+  MeshParameters bad = p;
+  bad.blade_thickness = 0.04;
+  EXPECT_NE(collapse(build_error<3>(bad)).find("thinner than the shaft"), std::string::npos);
+  bad                  = p;
+  bad.blade_tip_radius = 0.124;
+  EXPECT_NE(collapse(build_error<3>(bad)).find("in the gap between the blade tips"),
+            std::string::npos);
+  bad                    = p;
+  bad.rotor_cells_around = 98;
+  EXPECT_NE(collapse(build_error<3>(bad)).find("multiple of 4"), std::string::npos);
+  EXPECT_NE(collapse(build_error<2>(p)).find("three-dimensional"), std::string::npos);
+}

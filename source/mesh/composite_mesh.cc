@@ -1,4 +1,6 @@
 #include <gyre/mesh/composite_mesh.h>
+#include <gyre/mesh/extrusion.h>
+#include <gyre/mesh/mixer_mesh.h>
 
 #include <deal.II/grid/grid_generator.h>
 #include <deal.II/grid/grid_in.h>
@@ -20,14 +22,19 @@ namespace gyre
     prm.declare_entry(
       "Type",
       "drum",
-      Patterns::Selection("drum|annulus|cylinder|box|gmsh"),
+      Patterns::Selection("drum|annulus|cylinder|mixer|box|gmsh"),
       "drum: a disk whose fixed core (a square block inside an O-grid ring) "
       "is the stator and whose outer crown is the rotor. annulus: a ring "
       "split at the interface radius, the rotor inside or outside. In 3D "
       "both are extruded along z over the whole height. cylinder (3D only): "
       "a rotor r < 'Interface radius', 'Rotor bottom' < z < 'Rotor top' "
       "inside a stator cylinder r < 'Outer radius', 0 < z < 'Height'; the "
-      "interface is a cylinder and two discs. gmsh: read each part from a "
+      "interface is a cylinder and two discs. mixer (3D only): a vessel "
+      "r < 'Outer radius', 0 < z < 'Height', with a shaft r < 'Inner radius' "
+      "and two opposed flat blades along x (the Blade entries); the rotor is "
+      "r < 'Interface radius' over the whole height, the stator the ring "
+      "outside it; ids 0 vessel wall, 1 shaft, 2 floor, 3 lid, 4 blades "
+      "(doc/validation/mixer.md). gmsh: read each part from a "
       ".msh file (boundary ids: 0 outer wall, 1 inner wall, 2 bottom, 3 top, "
       "10 interface). box (2D only): a single fixed part, no rotor and no "
       "interface, the parallelogram 0 < y < 'Box height' with its sides "
@@ -113,6 +120,19 @@ namespace gyre
                       "0.07",
                       Patterns::Double(0),
                       "cylinder: z of the rotor's upper disc [m].");
+    prm.declare_entry("Blade thickness", "0.01", Patterns::Double(0),
+                      "mixer: thickness of each blade [m] (its sides are y = +-t/2).");
+    prm.declare_entry("Blade bottom", "0.002", Patterns::Double(0),
+                      "mixer: z of the blades' lower edge [m].");
+    prm.declare_entry("Blade top", "0.042", Patterns::Double(0),
+                      "mixer: z of the blades' upper edge [m].");
+    prm.declare_entry("Blade tip radius", "0.1225", Patterns::Double(0),
+                      "mixer: radius of the blades' tips [m], below 'Interface radius'.");
+    prm.declare_entry("Blade cells across", "4", Patterns::Integer(1),
+                      "mixer: cells across each blade's thickness (the O-grid's lines "
+                      "along y = const there); 'Rotor cells around' less twice this is "
+                      "shared by the four quarters between the blades, 'Rotor radial "
+                      "cells' go from the shaft to the tips.");
     prm.declare_entry("Refinements",
                       "0",
                       Patterns::Integer(0, 6),
@@ -166,6 +186,11 @@ namespace gyre
     rotor_axial_cells   = prm.get_integer("Rotor axial cells");
     rotor_bottom        = prm.get_double("Rotor bottom");
     rotor_top           = prm.get_double("Rotor top");
+    blade_thickness     = prm.get_double("Blade thickness");
+    blade_bottom        = prm.get_double("Blade bottom");
+    blade_top           = prm.get_double("Blade top");
+    blade_tip_radius    = prm.get_double("Blade tip radius");
+    blade_cells_across  = prm.get_integer("Blade cells across");
     refinements         = prm.get_integer("Refinements");
     stator_file         = prm.get("Stator file");
     rotor_file          = prm.get("Rotor file");
@@ -186,13 +211,9 @@ namespace gyre
 
   namespace
   {
-    /// A 2D section: vertices and quadrilaterals in deal.II's lexicographic
-    /// vertex order.
-    struct Section
-    {
-      std::vector<Point<2>>                    vertices;
-      std::vector<std::array<unsigned int, 4>> quads;
-    };
+    using mesh_internal::append_levels;
+    using mesh_internal::extrude;
+    using mesh_internal::Section;
 
     /// Structured polar ring r0 < r < r1, vertices exactly on the circles.
     Section
@@ -312,46 +333,6 @@ namespace gyre
       if (rim)
         *rim = previous;
       return s;
-    }
-
-    /// Extrude a section through the z levels, keeping quad q in layer k
-    /// where keep(q, k).
-    Triangulation<3> *
-    extrude(const Section                                        &s,
-            const std::vector<double>                            &z,
-            const std::function<bool(unsigned int, unsigned int)> &keep,
-            Triangulation<3>                                     &tria)
-    {
-      const unsigned int    nv = s.vertices.size();
-      std::vector<Point<3>> vertices;
-      for (const double zk : z)
-        for (const auto &p : s.vertices)
-          vertices.emplace_back(p[0], p[1], zk);
-      std::vector<CellData<3>> cells;
-      for (unsigned int k = 0; k + 1 < z.size(); ++k)
-        for (unsigned int q = 0; q < s.quads.size(); ++q)
-          if (keep(q, k))
-            {
-              CellData<3> c;
-              for (unsigned int v = 0; v < 4; ++v)
-                {
-                  c.vertices[v]     = s.quads[q][v] + k * nv;
-                  c.vertices[v + 4] = s.quads[q][v] + (k + 1) * nv;
-                }
-              cells.push_back(c);
-            }
-      SubCellData none;
-      GridTools::delete_unused_vertices(vertices, cells, none);
-      tria.create_triangulation(vertices, cells, none);
-      return &tria;
-    }
-
-    /// n levels from a to b.
-    void
-    append_levels(std::vector<double> &z, const double a, const double b, const unsigned int n)
-    {
-      for (unsigned int k = z.empty() ? 0 : 1; k <= n; ++k)
-        z.push_back(a + (b - a) * k / n);
     }
 
     template <int dim>
@@ -496,6 +477,16 @@ namespace gyre
 
     template <int dim>
     void
+    build_mixer(const MeshParameters &p, Triangulation<dim> &stator, Triangulation<dim> &rotor)
+    {
+      if constexpr (dim == 3)
+        build_mixer_mesh(p, stator, rotor);
+      else
+        AssertThrow(false, ExcMessage("Mesh type 'mixer' is three-dimensional: set Dimension = 3"));
+    }
+
+    template <int dim>
+    void
     read_gmsh(const std::string &file, Triangulation<dim> &tria)
     {
       AssertThrow(!file.empty(),
@@ -625,7 +616,7 @@ namespace gyre
       }
     else
       {
-        const double r_in = p.type == "annulus" ? p.inner_radius : 0.;
+        const double r_in = p.type == "annulus" || p.type == "mixer" ? p.inner_radius : 0.;
         AssertThrow(p.outer_radius > 0, ExcMessage("'Outer radius' must be positive"));
         AssertThrow(r_in < p.interface_radius && p.interface_radius < p.outer_radius,
                     ExcMessage("'Interface radius' = " +
@@ -636,6 +627,8 @@ namespace gyre
         Section s_stator, s_rotor;
         if (p.type == "cylinder")
           build_short_rotor_cylinder(p, stator, rotor);
+        else if (p.type == "mixer")
+          build_mixer(p, stator, rotor);
         else if (p.type == "drum")
           {
             // The O-grid ends k crown layers inside the interface; k polar
@@ -672,7 +665,7 @@ namespace gyre
                                  p.rotor_cells_around * scale,
                                  p.rotor_radial_cells * scale);
           }
-        if (p.type != "cylinder")
+        if (p.type != "cylinder" && p.type != "mixer")
           {
             make_part<dim>(s_stator, p.height, p.stator_axial_cells * scale, stator);
             make_part<dim>(s_rotor, p.height, p.rotor_axial_cells * scale, rotor);

@@ -24,6 +24,7 @@ namespace gyre
     constexpr types::boundary_id inner_wall = 1; ///< r = inner radius (annulus)
     constexpr types::boundary_id bottom     = 2; ///< z = 0 (3D)
     constexpr types::boundary_id top        = 3; ///< z = height (3D)
+    constexpr types::boundary_id blade      = 4; ///< mixer: the blades' faces
     constexpr types::boundary_id interface  = 10; ///< sliding interface
     // Mesh type `box` (2D): the side walls x = const carry outer_wall (0),
     // the bottom y = 0 `bottom` (2) and the top y = H `top` (3).
@@ -54,6 +55,11 @@ namespace gyre
     double       height              = 0.1;
     double       rotor_bottom        = 0.03;
     double       rotor_top           = 0.07;
+    double       blade_thickness     = 0.01;
+    double       blade_bottom        = 0.002;
+    double       blade_top           = 0.042;
+    double       blade_tip_radius    = 0.1225;
+    unsigned int blade_cells_across  = 4;
     unsigned int stator_axial_cells  = 10;
     unsigned int rotor_axial_cells   = 10;
     unsigned int refinements         = 0;
