@@ -21,37 +21,51 @@ namespace gyre
 {
   template <int dim>
   void
-  TwoFluidProblem<dim>::measure_flow(const double t, const double dt,
-                                     const std::vector<double> &u_previous)
+  TwoFluidProblem<dim>::measure_wall_torques(const double t)
   {
-    FlowSummary &s = flow;
-    s.torque.clear();
-    const double mu       = parameters.gas.viscosity;
-    const auto  &velocity = this->velocity[gas];
-    const auto  &flux     = this->flux[gas];
-    // Wall torques: force on the wall ρν α_w (U_c − U_w) at the face centroid.
+    // The force of the fluid on each wall face: the pressures at the wall
+    // cell (the gas's p, and with particles Π = P_p + p_c) on its area
+    // vector, and each phase's shear μ_k (U_k − w)|S|/d, w the wall's
+    // rigid rotation at the cell's centroid (a rigid rotation carries no
+    // stress, so that is the traction of the velocity relative to it).
+    flow.torque.clear();
     for (const auto &[id, type] : parameters.gas.boundaries)
       if (type == FlowBoundary::wall || type == FlowBoundary::moving_wall)
-        s.torque[id] = 0;
+        flow.torque[id] = 0;
+    const bool particles = parameters.with_particles;
     for (const FvFace<dim> &face : space.boundary_faces)
       {
         const FlowBoundary type = boundary_type(face.boundary_id);
         if (type != FlowBoundary::wall && type != FlowBoundary::moving_wall)
           continue;
-        const unsigned int   i     = face.cell[0];
-        const Tensor<1, dim> d     = face.centroid - space.centroid[i];
-        const double         alpha = mu * two_point_coefficient(face.area_vector, d);
-        // Rigid rotation carries no stress, so the traction is that of the
-        // velocity relative to the wall's rigid rotation, which vanishes on
-        // the wall: take that rotation at the cell's centroid.
+        const unsigned int   i = face.cell[0];
+        const double         a = two_point_coefficient(face.area_vector, face.centroid - space.centroid[i]);
         const Tensor<1, dim> w = walls.wall_velocity(face, t, space.centroid[i]);
-        Tensor<1, dim>       force;
-        for (unsigned int e = 0; e < dim; ++e)
-          force[e] = alpha * (velocity[e].local_element(i) - w[e]);
-        s.torque[face.boundary_id] += face.centroid[0] * force[1] - face.centroid[1] * force[0];
+        const double         alpha_p_i = particles ? alpha_p.local_element(i) : 0.;
+        const std::array<double, 2> mu = {
+            {(1 - alpha_p_i) * parameters.gas.viscosity, particles ? particle_viscosity[i] : 0.}};
+        Tensor<1, dim> force;
+        if (particles)
+          force = (pressure.local_element(i) + particle_pressure[i]) * face.area_vector;
+        for (unsigned int k = 0; k < (particles ? 2u : 1u); ++k)
+          for (unsigned int e = 0; e < dim; ++e)
+            force[e] += mu[k] * a * (velocity[k][e].local_element(i) - w[e]);
+        flow.torque[face.boundary_id] += face.centroid[0] * force[1] - face.centroid[1] * force[0];
       }
-    for (auto &[id, torque] : s.torque)
+    for (auto &[id, torque] : flow.torque)
       torque = Utilities::MPI::sum(torque, comm);
+  }
+
+  template <int dim>
+  void
+  TwoFluidProblem<dim>::measure_flow(const double t, const double dt,
+                                     const std::vector<double> &u_previous)
+  {
+    FlowSummary &s = flow;
+    measure_wall_torques(t);
+    const double mu       = parameters.gas.viscosity;
+    const auto &velocity = this->velocity[gas];
+    const auto &flux     = this->flux[gas];
 
     // Couette: u_θ = A r + B/r between the walls r = R1 (id 1) and R2 (id 0).
     double       reference_speed = 0;
@@ -380,6 +394,10 @@ namespace gyre
         "step",          "time",        "dt",      "binding", "particle_mass", "gas_mass",
         "min_alpha_p",   "max_alpha_p", "max_q2p", "max_u_g", "max_u_p",       "max_u_p_packed",
         "max_u_g_packed"};
+    if (parameters.with_particles)
+      for (const auto &[id, type] : parameters.gas.boundaries)
+        if (type == FlowBoundary::wall || type == FlowBoundary::moving_wall)
+          columns.push_back("torque_" + std::to_string(id));
     if (!parameters.with_particles)
       {
         columns = {"step",      "time", "dt", "binding", "max_divergence", "interface_net_flux",
@@ -489,8 +507,13 @@ namespace gyre
     summary.min_alpha       = std::min(summary.min_alpha, lo);
     summary.max_alpha       = std::max(summary.max_alpha, global_hi);
     summary.dt_history.push_back({{t, dt, double(binding)}});
-    monitor.row({double(step), t, dt, double(binding), mp, mg, lo, global_hi, qmax, umax[0],
-                 umax[1], upacked[1], upacked[0]});
+    measure_wall_torques(t);
+    std::vector<double> row = {double(step), t,       dt,      double(binding), mp,        mg,
+                               lo,           global_hi, qmax, umax[0],         umax[1],
+                               upacked[1],   upacked[0]};
+    for (const auto &[id, torque] : flow.torque)
+      row.push_back(torque);
+    monitor.row(row);
     if (!finite || global_hi >= parameters.particles.alpha_max || lo < -1e-10)
       {
         std::ostringstream head;

@@ -24,19 +24,14 @@
  *     α_g/Δt + K for the gas and the whole diagonal of its matrix per
  *     volume for the particles; the pressure equation is volumetric
  *     continuity Σ_k α_k,f φ_k = 0 (CG + AMG).
- *  5. α_p transport with the corrected particle flux, the α_p part of its
- *     particle-pressure force (∂Π/∂α_p Δα_p) made implicit, the q2p part
- *     explicit: as α_p → α_max its stiffness grows
- *     without bound, and so does the implicit diffusion that holds the bed
- *     below α_max. Both parts are carried by one face value of α_p: the
- *     rest's upwind cell's α^{n+1} plus, explicit, its limited SOLU
- *     extrapolation of α^n to the face (positivity-limited; upwind next to
- *     cells below 1e-3), so that a steady mass flux is α_f φ_p; BDF2 in
- *     time (backward Euler in a step where BDF2 would lose positivity).
- *     The particle mass
- *     fluxes are antisymmetric per face: particle mass is conserved to
- *     solver tolerance, and α_g = 1 − α_p conserves the gas in a closed
- *     domain.
+ *  5. α_p transport with the corrected particle flux, the α_p part of its particle-pressure force
+ *     (∂Π/∂α_p Δα_p) made implicit, the q2p part explicit: as α_p → α_max its stiffness grows
+ *     without bound, and so does the implicit diffusion that holds the bed below α_max. Both parts
+ *     are carried by one face value of α_p: the rest's upwind cell's α^{n+1} plus, explicit, its
+ *     limited SOLU extrapolation of α^n to the face (positivity-limited; upwind next to cells below
+ *     1e-3), so that a steady mass flux is α_f φ_p; BDF2 in time (backward Euler in a step where
+ *     BDF2 would lose positivity). The particle mass fluxes are antisymmetric per face: particle
+ *     mass is conserved to solver tolerance, and α_g = 1 − α_p conserves the gas in a closed domain.
  *  6. Cell velocities: with particles, each phase's U_k is the vector that
  *     best fits its face fluxes φ_k; the gas alone takes Ū plus the fit of
  *     φ − Ū_f·S. Then q2p (GranularTemperature).
@@ -617,6 +612,10 @@ namespace gyre
     /// interface's net flux (u_previous: polar components before the step).
     void
     measure_flow(const double t, const double dt, const std::vector<double> &u_previous);
+    /// The torque about the axis on each wall id [N m; per m in 2D] at t: gas shear, and with
+    /// particles both phases' pressure and shear (no-slip form), into flow.torque.
+    void
+    measure_wall_torques(const double t);
     /// Without particles: stop on a speed far beyond every wall's or a
     /// field that is not finite, naming the field, the cell and the time.
     void
