@@ -150,6 +150,25 @@ set_tests_properties(restart.two_fluid_drum_is_exact mpi2.restart_two_fluid_drum
   mpi2.restart_couette_rotor_stator mpi2.restart_refuses_other_ranks
   PROPERTIES ENVIRONMENT "${MPI_ENV}")
 
+# The coarse mixer (doc/validation/mixer.md), each method, 4 steps with
+# the blades turning: mass, alpha_p < alpha_max, and 2 ranks against 1 to
+# the solver tolerance. The rotating frame agrees to 1e-8. By rotor-stator
+# the q2p Newton iterations of the blades' first steps stop at their
+# tolerance, 1e-4 of the step's change (Particles/Agitation iteration
+# tolerance), before they converge (asked for 1e-10, they stop at the cap
+# of 50 in 3 of the 4 steps), so the ranks' different preconditioners leave
+# differences at that level: 4e-7 in max q2p, 3e-5 in the wall's torque.
+foreach(method_tolerance rotor-stator:1e-4 rotating-frame:1e-8)
+  string(REPLACE ":" ";" pair ${method_tolerance})
+  list(GET pair 0 method)
+  list(GET pair 1 tolerance)
+  add_test(NAME mpi2.mixer_${method}_short_run
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mixer_short_run.sh
+    $<TARGET_FILE:gyre> ${MPIEXEC_EXECUTABLE} ${CMAKE_SOURCE_DIR}/prm/mixer/${method}.prm 4
+    ${tolerance})
+  set_tests_properties(mpi2.mixer_${method}_short_run PROPERTIES ENVIRONMENT "${MPI_ENV}")
+endforeach()
+
 # Bad input: one clear message, a non-zero exit, nothing written.
 foreach(case unknown-key wrong-type out-of-range interface-outside zero-cells missing-mesh
         zero-rotation-limit diverging
