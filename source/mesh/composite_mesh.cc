@@ -375,51 +375,30 @@ namespace gyre
                         const double               height,
                         const std::vector<double> &disc_z = {})
     {
-      const double tol = 1e-10 * r_outer;
-      for (const auto &cell : tria.active_cell_iterators())
-        for (const auto f : cell->face_indices())
-          if (cell->face(f)->at_boundary())
-            {
-              const auto face = cell->face(f);
-              auto       all  = [&](auto &&predicate) {
-                for (const auto v : face->vertex_indices())
-                  if (!predicate(face->vertex(v)))
-                    return false;
-                return true;
-              };
-              auto radius = [](const Point<dim> &p) {
-                return std::hypot(p[0], p[1]);
-              };
-              types::boundary_id id = numbers::invalid_boundary_id;
-              if (all([&](const Point<dim> &p) {
-                    return std::abs(radius(p) - r_interface) < tol;
-                  }))
-                id = BoundaryIds::interface;
-              else if (dim == 3 && std::any_of(disc_z.begin(), disc_z.end(), [&](const double z) {
-                         return all([&](const Point<dim> &p) {
-                           return std::abs(p[dim - 1] - z) < tol && radius(p) < r_interface + tol;
-                         });
-                       }))
-                id = BoundaryIds::interface;
-              else if (all([&](const Point<dim> &p) {
-                         return std::abs(radius(p) - r_outer) < tol;
-                       }))
-                id = BoundaryIds::outer_wall;
-              else if (all([&](const Point<dim> &p) {
-                         return std::abs(radius(p) - r_inner) < tol;
-                       }))
-                id = BoundaryIds::inner_wall;
-              else if (dim == 3 && all([&](const Point<dim> &p) {
-                         return std::abs(p[dim - 1]) < tol;
-                       }))
-                id = BoundaryIds::bottom;
-              else if (dim == 3 && all([&](const Point<dim> &p) {
-                         return std::abs(p[dim - 1] - height) < tol;
-                       }))
-                id = BoundaryIds::top;
-              Assert(id != numbers::invalid_boundary_id, ExcInternalError());
-              face->set_boundary_id(id);
-            }
+      const double tol    = 1e-10 * r_outer;
+      const auto   radius = [](const Point<dim> &p) { return std::hypot(p[0], p[1]); };
+      mesh_internal::set_boundary_ids(tria, [&](const auto &all) {
+        types::boundary_id id = numbers::invalid_boundary_id;
+        if (all([&](const Point<dim> &p) { return std::abs(radius(p) - r_interface) < tol; }))
+          id = BoundaryIds::interface;
+        else if (dim == 3 && std::any_of(disc_z.begin(), disc_z.end(), [&](const double z) {
+                   return all([&](const Point<dim> &p) {
+                     return std::abs(p[dim - 1] - z) < tol && radius(p) < r_interface + tol;
+                   });
+                 }))
+          id = BoundaryIds::interface;
+        else if (all([&](const Point<dim> &p) { return std::abs(radius(p) - r_outer) < tol; }))
+          id = BoundaryIds::outer_wall;
+        else if (all([&](const Point<dim> &p) { return std::abs(radius(p) - r_inner) < tol; }))
+          id = BoundaryIds::inner_wall;
+        else if (dim == 3 && all([&](const Point<dim> &p) { return std::abs(p[dim - 1]) < tol; }))
+          id = BoundaryIds::bottom;
+        else if (dim == 3 &&
+                 all([&](const Point<dim> &p) { return std::abs(p[dim - 1] - height) < tol; }))
+          id = BoundaryIds::top;
+        Assert(id != numbers::invalid_boundary_id, ExcInternalError());
+        return id;
+      });
     }
 
     /// A rotor r < R_j, z0 < z < z1 inside a stator r < R_o, 0 < z < H.

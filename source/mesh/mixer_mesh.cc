@@ -85,36 +85,25 @@ namespace gyre
     assign_mixer_boundary_ids(Triangulation<3> &tria, const MeshParameters &p)
     {
       const double tol = 1e-10 * p.outer_radius;
-      for (const auto &cell : tria.active_cell_iterators())
-        for (const auto f : cell->face_indices())
-          if (cell->face(f)->at_boundary())
-            {
-              const auto face = cell->face(f);
-              auto       all  = [&](auto &&predicate) {
-                for (const auto v : face->vertex_indices())
-                  if (!predicate(face->vertex(v)))
-                    return false;
-                return true;
-              };
-              auto at_radius = [&](const double r) {
-                return all([&](const Point<3> &x) { return std::abs(std::hypot(x[0], x[1]) - r) < tol; });
-              };
-              auto at_height = [&](const double z) {
-                return all([&](const Point<3> &x) { return std::abs(x[2] - z) < tol; });
-              };
-              types::boundary_id id = BoundaryIds::blade;
-              if (at_radius(p.interface_radius))
-                id = BoundaryIds::interface;
-              else if (at_radius(p.outer_radius))
-                id = BoundaryIds::outer_wall;
-              else if (at_radius(p.inner_radius))
-                id = BoundaryIds::inner_wall;
-              else if (at_height(0.))
-                id = BoundaryIds::bottom;
-              else if (at_height(p.height))
-                id = BoundaryIds::top;
-              face->set_boundary_id(id);
-            }
+      mesh_internal::set_boundary_ids(tria, [&](const auto &all) {
+        auto at_radius = [&](const double r) {
+          return all([&](const Point<3> &x) { return std::abs(std::hypot(x[0], x[1]) - r) < tol; });
+        };
+        auto at_height = [&](const double z) {
+          return all([&](const Point<3> &x) { return std::abs(x[2] - z) < tol; });
+        };
+        if (at_radius(p.interface_radius))
+          return BoundaryIds::interface;
+        if (at_radius(p.outer_radius))
+          return BoundaryIds::outer_wall;
+        if (at_radius(p.inner_radius))
+          return BoundaryIds::inner_wall;
+        if (at_height(0.))
+          return BoundaryIds::bottom;
+        if (at_height(p.height))
+          return BoundaryIds::top;
+        return BoundaryIds::blade;
+      });
     }
   } // namespace
 

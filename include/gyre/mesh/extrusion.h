@@ -1,8 +1,8 @@
 /**
  * @file
- * Building blocks of the built-in 3D meshes: a 2D section of quadrilaterals
+ * Building blocks of the built-in meshes: a 2D section of quadrilaterals
  * extruded through a list of z levels, with cells left out where a part
- * has a solid (a blade).
+ * has a solid (a blade), and boundary ids from where faces lie.
  */
 #ifndef gyre_mesh_extrusion_h
 #define gyre_mesh_extrusion_h
@@ -41,6 +41,28 @@ namespace gyre
     /// z is empty).
     void
     append_levels(std::vector<double> &z, const double a, const double b, const unsigned int n);
+
+    /// Give every boundary face of `tria` the id `id_of(all)` returns, where
+    /// `all(predicate)` tells whether every vertex of that face satisfies
+    /// `predicate(const Point<dim> &)`.
+    template <int dim, typename IdOf>
+    void
+    set_boundary_ids(Triangulation<dim> &tria, IdOf &&id_of)
+    {
+      for (const auto &cell : tria.active_cell_iterators())
+        for (const auto f : cell->face_indices())
+          if (cell->face(f)->at_boundary())
+            {
+              const auto face = cell->face(f);
+              const auto all  = [&](auto &&predicate) {
+                for (const auto v : face->vertex_indices())
+                  if (!predicate(face->vertex(v)))
+                    return false;
+                return true;
+              };
+              face->set_boundary_id(id_of(all));
+            }
+    }
   } // namespace mesh_internal
 } // namespace gyre
 
