@@ -70,17 +70,21 @@ add_test(NAME mpi2.couette_rotor_stator_matches_serial
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compare_serial_parallel.sh
   $<TARGET_FILE:gyre> ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/prm/mpi-couette.prm 1e-8 1e-13)
 set_tests_properties(mpi2.couette_rotor_stator_matches_serial PROPERTIES ENVIRONMENT "${MPI_ENV}")
+# (The settling drum's wall carries no torque: its torque_0 column is the
+# shear of velocities at the solvers' tolerance, about 1e-10 N m per m, and
+# 1 and 2 ranks differ there by as much; those comparisons leave it out.
+# The mixer's tests compare the torques a flow makes.)
 add_test(NAME mpi2.two_fluid_settling_matches_serial
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compare_serial_parallel.sh
   $<TARGET_FILE:gyre> ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/prm/mpi-two-fluid.prm 1e-8 1e-12)
-set_tests_properties(mpi2.two_fluid_settling_matches_serial PROPERTIES ENVIRONMENT "${MPI_ENV}")
+set_tests_properties(mpi2.two_fluid_settling_matches_serial PROPERTIES ENVIRONMENT "${MPI_ENV};DROP_COLUMNS=^torque_")
 # The same with the whole particle-pressure force (its Newton iterations
 # read alpha_p of the ghost cells at every iterate).
 add_test(NAME mpi2.two_fluid_whole_force_matches_serial
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compare_serial_parallel.sh
   $<TARGET_FILE:gyre> ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/prm/mpi-two-fluid.prm 1e-8 1e-12
   --set "Two-fluid/Particle pressure force=whole")
-set_tests_properties(mpi2.two_fluid_whole_force_matches_serial PROPERTIES ENVIRONMENT "${MPI_ENV}")
+set_tests_properties(mpi2.two_fluid_whole_force_matches_serial PROPERTIES ENVIRONMENT "${MPI_ENV};DROP_COLUMNS=^torque_")
 # The manufactured solution's sources, pressure mean and errors on 2 ranks.
 # q2p's Newton iterations to 1e-6 of each step's change (default 1e-4): with
 # its SOLU correction lagged by one iterate, where a step stops is the
@@ -96,7 +100,7 @@ add_test(NAME mpi2.two_fluid_packed_prediction_matches_serial
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compare_serial_parallel.sh
   $<TARGET_FILE:gyre> ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/prm/mpi-two-fluid.prm 1e-8 1e-12
   --set "Two-fluid/Particle pressure force=whole" --set "Two-fluid/Packed bed prediction=with-forces")
-set_tests_properties(mpi2.two_fluid_packed_prediction_matches_serial PROPERTIES ENVIRONMENT "${MPI_ENV}")
+set_tests_properties(mpi2.two_fluid_packed_prediction_matches_serial PROPERTIES ENVIRONMENT "${MPI_ENV};DROP_COLUMNS=^torque_")
 # The rotating frame: the drum turning at 2 rad/s, its gravity turning in
 # the frame, the Coriolis and centrifugal forces.
 add_test(NAME mpi2.two_fluid_rotating_frame_matches_serial
@@ -110,7 +114,7 @@ add_test(NAME mpi2.two_fluid_particle_amg_matches_serial
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compare_serial_parallel.sh
   $<TARGET_FILE:gyre> ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/prm/mpi-two-fluid.prm 1e-8 1e-12
   --set "Two-fluid/Particle momentum preconditioner=amg")
-set_tests_properties(mpi2.two_fluid_particle_amg_matches_serial PROPERTIES ENVIRONMENT "${MPI_ENV}")
+set_tests_properties(mpi2.two_fluid_particle_amg_matches_serial PROPERTIES ENVIRONMENT "${MPI_ENV};DROP_COLUMNS=^torque_")
 
 # Checkpoint and restart: stopped after N steps and restarted, a run gives
 # the monitor of the uninterrupted one. The two-fluid drum (its rotor
