@@ -40,6 +40,8 @@ namespace gyre
   void
   RunSchedule::resume(const double t)
   {
+    resumed_at  = t;
+    start       = std::chrono::steady_clock::now();
     next_output = parameters.output_interval;
     while (parameters.output_interval > 0 && next_output <= t * (1 + 1e-12))
       next_output += parameters.output_interval;
@@ -67,7 +69,11 @@ namespace gyre
     double done = t / parameters.end_time;
     if (parameters.max_steps > 0)
       done = std::max(done, double(step) / parameters.max_steps);
-    const long eta = std::lround(done > 0 ? elapsed * (1 - done) / done : 0.);
+    // The rate is that of this run: after a restart, of the part since it.
+    const double done_before = resumed_at / parameters.end_time;
+    const double done_here   = done - done_before;
+    const long   eta =
+      std::lround(done_here > 0 ? elapsed * (1 - done) / done_here : 0.);
     std::ostringstream o;
     o << "step " << std::setw(6) << step << "  t = " << std::setw(10) << std::setprecision(5) << t
       << " s  dt = " << std::setw(10) << dt << " s (" << binding << ")  " << std::setw(5)

@@ -38,7 +38,8 @@ namespace gyre
     progress_due(const double t, const unsigned int step);
 
     /// Go on from time t (a restart): the next output is the first one
-    /// after t, as the uninterrupted run would have it.
+    /// after t, as the uninterrupted run would have it, and the ETA counts
+    /// the rate from here.
     void
     resume(const double t);
 
@@ -52,6 +53,7 @@ namespace gyre
   private:
     const RunParameters                  &parameters;
     double                                next_output;
+    double                                resumed_at = 0;
     std::chrono::steady_clock::time_point start, last_progress;
   };
 } // namespace gyre
