@@ -19,7 +19,7 @@ target_compile_definitions(unit_tests PRIVATE GYRE_TEST_DATA_DIR="${CMAKE_CURREN
 set(MPI_ENV "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
 
 # Geometry and closures: serial, fast.
-set(FILTER_GEOMETRY "SlidingInterface*:ClipPolygon*:RotorMotion*:CompositeMesh*")
+set(FILTER_GEOMETRY "SlidingInterface*:ClipPolygon*:RotorMotion*:RotationAxis*:CompositeMesh*")
 add_test(NAME unit.geometry COMMAND unit_tests --gtest_filter=${FILTER_GEOMETRY})
 # Granular closures against hand-computed values.
 set(FILTER_CLOSURES "Drag*:RadialDistribution*:Friction*:WallCondition*:KineticTheory*:ParticleParameters*:Closures*:DualNumber*")
@@ -171,6 +171,30 @@ foreach(method_tolerance rotor-stator:1e-4 rotating-frame:1e-8)
     $<TARGET_FILE:gyre> ${MPIEXEC_EXECUTABLE} ${CMAKE_SOURCE_DIR}/prm/mixer/${method}.prm 4
     ${tolerance})
   set_tests_properties(mpi2.mixer_${method}_short_run PROPERTIES ENVIRONMENT "${MPI_ENV}")
+endforeach()
+
+# The axis anywhere (Mesh/Axis origin, Mesh/Axis direction): the 3D
+# stirred bed about z and about another axis, gravity and the bed turned
+# with it, agree in every monitor column to round-off. By rotor-stator about
+# a tilted, shifted axis (measured 2e-13); by the rotating frame about the x
+# axis through a shifted origin (6e-10): its Coriolis sweep then takes the
+# same two components in the same order. (About an axis that is no
+# coordinate axis the sweep couples all three components and the rotating
+# frame agrees only to the sweep's splitting, 1e-6 in 5 steps.) The bed is
+# below the frictional range: a packed bed's stiff friction amplifies
+# round-off to 1e-5 in a few steps, as the coarse mixer shows.
+foreach(method_axis "rotor-stator|0.3, -0.2, 0.5|1, 2, 2|1e-10" "rotating-frame|0.3, -0.2, 0.5|1, 0, 0|1e-8")
+  string(REPLACE "|" ";" fields "${method_axis}")
+  list(GET fields 0 method)
+  list(GET fields 1 origin)
+  list(GET fields 2 direction)
+  list(GET fields 3 tolerance)
+  add_test(NAME axis.${method}_about_another_axis_equals_z
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tilted_axis.sh
+    $<TARGET_FILE:gyre> ${MPIEXEC_EXECUTABLE} ${CMAKE_SOURCE_DIR}/prm/bench/cylinder-bed.prm 5
+    ${tolerance} "${origin}" "${direction}" --set "Flow/Rotation method=${method}"
+    --set "Particles/Initial volume fraction=0.4 - 2*z")
+  set_tests_properties(axis.${method}_about_another_axis_equals_z PROPERTIES ENVIRONMENT "${MPI_ENV}")
 endforeach()
 
 # Bad input: one clear message, a non-zero exit, nothing written.

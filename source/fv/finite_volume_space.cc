@@ -48,12 +48,6 @@ namespace gyre
         }
     }
 
-    template <int dim>
-    double
-    axial_moment_density(const Point<dim> &x, const Tensor<1, dim> &n)
-    {
-      return x[0] * n[1] - x[1] * n[0];
-    }
   } // namespace
 
   template <int dim>
@@ -61,7 +55,7 @@ namespace gyre
     : mesh(mesh)
     , comm(comm)
     , fe(0)
-    , interface(mesh.interface_radius)
+    , interface(mesh.interface_radius, mesh.axis)
   {}
 
   template <int dim>
@@ -89,7 +83,7 @@ namespace gyre
   }
 
   template <int dim>
-  void
+  bool
   FiniteVolumeSpace<dim>::add_rim_segments(
     const typename Triangulation<dim>::face_iterator &face,
     FvFace<dim>                                      &ff) const
@@ -101,14 +95,17 @@ namespace gyre
     // the face see the same change, every such cell has two such faces (top
     // and bottom), so the cells stay closed; and on a disc of the
     // interface the faces of both sides then tile the disc exactly.
-    if (std::abs(ff.area_vector[dim - 1]) < (1 - 1e-10) * ff.area_vector.norm())
-      return;
+    const RotationAxis<dim> &axis = mesh.axis;
+    Tensor<1, dim>           S    = axis.vector_to_axis(ff.area_vector);
+    if (std::abs(S[dim - 1]) < (1 - 1e-10) * ff.area_vector.norm())
+      return false;
     const double R = mesh.interface_radius, tol = mesh.gap_tolerance * R;
     const std::array<unsigned int, 5> cycle{{0, 1, 3, 2, 0}};
     double                            segments = 0;
     for (unsigned int e = 0; e < 4; ++e)
       {
-        const Point<dim> a = face->vertex(cycle[e]), b = face->vertex(cycle[e + 1]);
+        const Point<dim> a = axis.to_axis(face->vertex(cycle[e]));
+        const Point<dim> b = axis.to_axis(face->vertex(cycle[e + 1]));
         if (std::abs(std::hypot(a[0], a[1]) - R) < tol && std::abs(std::hypot(b[0], b[1]) - R) < tol)
           {
             const double delta =
@@ -117,9 +114,11 @@ namespace gyre
           }
       }
     if (segments == 0)
-      return;
-    const double inside = std::hypot(ff.centroid[0], ff.centroid[1]) < R ? 1. : -1.;
-    ff.area_vector[dim - 1] += (ff.area_vector[dim - 1] > 0 ? 1. : -1.) * inside * segments;
+      return false;
+    const double inside = axis.radius(ff.centroid) < R ? 1. : -1.;
+    S[dim - 1] += (S[dim - 1] > 0 ? 1. : -1.) * inside * segments;
+    ff.area_vector = axis.vector_from_axis(S);
+    return true;
   }
 
   /// What the stages of setup() integrate with: one mapping, one pair of
@@ -176,11 +175,13 @@ namespace gyre
     // the circular segment times its height.
     if (dim == 3)
       {
+        // (z along the axis, in the axis frame.)
+        const RotationAxis<dim> &axis = mesh.axis;
         double z_lo = std::numeric_limits<double>::max(), z_hi = -z_lo;
         for (const auto w : cell->vertex_indices())
           {
-            z_lo = std::min(z_lo, cell->vertex(w)[dim - 1]);
-            z_hi = std::max(z_hi, cell->vertex(w)[dim - 1]);
+            z_lo = std::min(z_lo, axis.axial(cell->vertex(w)));
+            z_hi = std::max(z_hi, axis.axial(cell->vertex(w)));
           }
         for (const auto f : cell->face_indices())
           {
@@ -189,17 +190,18 @@ namespace gyre
             double      zf_lo = std::numeric_limits<double>::max(), zf_hi = -zf_lo;
             for (const auto w : face->vertex_indices())
               {
-                zf_lo = std::min(zf_lo, face->vertex(w)[dim - 1]);
-                zf_hi = std::max(zf_hi, face->vertex(w)[dim - 1]);
+                zf_lo = std::min(zf_lo, axis.axial(face->vertex(w)));
+                zf_hi = std::max(zf_hi, axis.axial(face->vertex(w)));
               }
             if (zf_hi - zf_lo > 1e-12 * (z_hi - z_lo))
               continue; // not normal to the axis
-            probe.area_vector[dim - 1] = 1;
-            probe.centroid             = face->center();
-            add_rim_segments(face, probe);
-            if (probe.area_vector[dim - 1] != 1)
+            Tensor<1, dim> along;
+            along[dim - 1]    = 1;
+            probe.area_vector = axis.vector_from_axis(along);
+            probe.centroid    = face->center();
+            if (add_rim_segments(face, probe))
               {
-                v += (probe.area_vector[dim - 1] - 1) * (z_hi - z_lo);
+                v += (axis.vector_to_axis(probe.area_vector)[dim - 1] - 1) * (z_hi - z_lo);
                 break; // top and bottom carry the same segment
               }
           }
@@ -265,9 +267,11 @@ namespace gyre
             if (cell->face(f)->at_boundary() &&
                 cell->face(f)->boundary_id() == BoundaryIds::interface)
               {
+                // The vertices in the axis frame, where the surfaces are
+                // r = R and z = const.
                 std::vector<Point<dim>> x;
                 for (const auto v : cell->face(f)->vertex_indices())
-                  x.push_back(cell->face(f)->vertex(v));
+                  x.push_back(mesh.axis.to_axis(cell->face(f)->vertex(v)));
                 // A 3D face off the cylinder lies on a disc z = const (the
                 // mesh check has made sure of that).
                 const bool on_disc = dim == 3 && !on_interface_circle(x);
@@ -409,7 +413,7 @@ namespace gyre
         area += w;
         ff.area_vector += w * n;
         ff.centroid += w * x;
-        ff.axial_moment += w * axial_moment_density(x, n);
+        ff.axial_moment += w * mesh.axis.moment(x, n);
       }
     ff.centroid /= area;
     ff.area_vector *= sign;
@@ -435,7 +439,7 @@ namespace gyre
         for (unsigned int i = 0; i < faces[s].size(); ++i)
           local_of_interface_face[s][i] = partitioner->global_to_local(faces[s][i].cell);
       }
-    interface = SlidingInterface<dim>(mesh.interface_radius);
+    interface = SlidingInterface<dim>(mesh.interface_radius, mesh.axis);
     interface.set_faces(std::move(faces[0]), std::move(faces[1]));
   }
 
@@ -477,15 +481,14 @@ namespace gyre
     ++geometry_counter;
     for (unsigned int i = 0; i < n_local(); ++i)
       if (on_rotor[i])
-        centroid[i] = Point<dim>(RotorMotion::rotate<dim>(centroid_reference[i], theta));
+        centroid[i] = mesh.axis.rotate_point(centroid_reference[i], theta);
     for (auto [faces, reference] : {std::make_pair(&interior_faces, &interior_reference),
                                     std::make_pair(&boundary_faces, &boundary_reference)})
       for (unsigned int f = 0; f < faces->size(); ++f)
         if ((*reference)[f].on_rotor)
           {
-            (*faces)[f].area_vector = RotorMotion::rotate<dim>((*reference)[f].area_vector, theta);
-            (*faces)[f].centroid =
-              Point<dim>(RotorMotion::rotate<dim>((*reference)[f].centroid, theta));
+            (*faces)[f].area_vector = mesh.axis.rotate_vector((*reference)[f].area_vector, theta);
+            (*faces)[f].centroid    = mesh.axis.rotate_point((*reference)[f].centroid, theta);
           }
 
     if (mesh.has_rotor())
@@ -505,7 +508,7 @@ namespace gyre
         ff.cell        = {{ls, lr}};
         ff.area_vector = m.area_vector;
         ff.centroid    = m.centroid;
-        // On a surface of revolution (x × n)·e_z = 0: the rotation field
+        // On a surface of revolution e·((x − o) × n) = 0: the rotation field
         // neither enters nor leaves through the interface.
         ff.axial_moment = 0;
         mortar_faces.push_back(ff);
@@ -545,7 +548,7 @@ namespace gyre
               {
                 Point<dim> x = fe_values.quadrature_point(q);
                 if (p == Part::rotor)
-                  x = Point<dim>(RotorMotion::rotate<dim>(x, theta));
+                  x = mesh.axis.rotate_point(x, theta);
                 sum += fe_values.JxW(q) * f(x);
                 v += fe_values.JxW(q);
               }
@@ -562,8 +565,7 @@ namespace gyre
       return;
     for (const auto &cell : mesh.rotor.active_cell_iterators())
       for (const auto v : cell->vertex_indices())
-        cell->vertex(v) =
-          Point<dim>(RotorMotion::rotate<dim>(rotor_vertices_reference[cell->vertex_index(v)], angle));
+        cell->vertex(v) = mesh.axis.rotate_point(rotor_vertices_reference[cell->vertex_index(v)], angle);
   }
 
   template class FiniteVolumeSpace<2>;

@@ -134,8 +134,9 @@ namespace gyre
   }
 
   template <int dim>
-  SlidingInterface<dim>::SlidingInterface(const double radius)
+  SlidingInterface<dim>::SlidingInterface(const double radius, const RotationAxis<dim> &axis)
     : R(radius)
+    , axis(axis)
   {}
 
   template <int dim>
@@ -424,7 +425,10 @@ namespace gyre
     m.cell = {{stator[is].cell, rotor[ir].cell}};
     // The normal points from the stator into the rotor: outwards when the
     // stator lies inside the cylinder, up when it lies below a disc.
-    const auto &c = stator[is].cell_centroid;
+    Point<dim> c_world;
+    for (unsigned int d = 0; d < dim; ++d)
+      c_world[d] = stator[is].cell_centroid[d];
+    const Point<dim> c = axis.to_axis(c_world);
     if (dim == 3 && stator[is].surface == InterfaceSurface::disc)
       {
         const double sign           = c[dim - 1] < stator[is].plane_z ? 1. : -1.;
@@ -437,6 +441,7 @@ namespace gyre
         m.centroid[1]               = centroid[1];
         m.centroid[dim - 1]         = stator[is].plane_z;
         m.area_vector[dim - 1]      = sign * area;
+        to_world(m);
         mortars.push_back(m);
         return;
       }
@@ -480,7 +485,16 @@ namespace gyre
         m.area_vector[0]    = sign * R * int_cos;
         m.area_vector[1]    = sign * R * int_sin;
       }
+    to_world(m);
     mortars.push_back(m);
+  }
+
+  template <int dim>
+  void
+  SlidingInterface<dim>::to_world(MortarFace<dim> &m) const
+  {
+    m.centroid    = axis.from_axis(m.centroid);
+    m.area_vector = axis.vector_from_axis(m.area_vector);
   }
 
   template <int dim>

@@ -15,6 +15,25 @@
 
 namespace gyre
 {
+  namespace
+  {
+    /// Mesh/Axis origin and Mesh/Axis direction.
+    void
+    declare_axis(ParameterHandler &prm)
+    {
+      prm.declare_entry("Axis origin", "0, 0, 0", Patterns::List(Patterns::Double(), 3, 3),
+                        "A point of the rotation axis [m] (in 2D the point the "
+                        "case turns about; the third number is ignored). Every "
+                        "radius, azimuthal velocity, rotation and torque is taken "
+                        "about this axis. The built-in meshes are built about "
+                        "the z axis and then moved rigidly so that their axis is "
+                        "this one; Gmsh meshes are taken as they are.");
+      prm.declare_entry("Axis direction", "0, 0, 1", Patterns::List(Patterns::Double(), 3, 3),
+                        "Direction of the rotation axis (any length; 0, 0, 1 in "
+                        "2D). The rotor turns right-handed about it at ω > 0.");
+    }
+  } // namespace
+
   void
   MeshParameters::declare(ParameterHandler &prm)
   {
@@ -162,6 +181,7 @@ namespace gyre
                       "box: angle [degrees] of the sides from the vertical: 0 is a "
                       "rectangle, anything else a parallelogram whose cells are "
                       "skewed by that angle.");
+    declare_axis(prm);
     prm.leave_subsection();
   }
 
@@ -200,6 +220,12 @@ namespace gyre
     box_cells_x         = prm.get_integer("Box cells x");
     box_cells_y         = prm.get_integer("Box cells y");
     box_skew_degrees    = prm.get_double("Box skew angle");
+    for (const bool origin : {true, false})
+      {
+        const std::vector<double> v = Utilities::string_to_double(
+          Utilities::split_string_list(prm.get(origin ? "Axis origin" : "Axis direction")));
+        std::copy(v.begin(), v.end(), (origin ? axis_origin : axis_direction).begin());
+      }
     prm.leave_subsection();
   }
 
@@ -515,7 +541,7 @@ namespace gyre
                        r_max = 0;
                 for (const auto v : face->vertex_indices())
                   {
-                    const Point<dim> p = face->vertex(v);
+                    const Point<dim> p = mesh.axis.to_axis(face->vertex(v));
                     const double     r = std::hypot(p[0], p[1]);
                     off                = std::max(off, std::abs(r - R));
                     r_max              = std::max(r_max, r);
@@ -557,6 +583,7 @@ namespace gyre
     const unsigned int scale = 1u << p.refinements;
     mesh.interface_radius    = p.interface_radius;
     mesh.gap_tolerance       = p.gap_tolerance;
+    mesh.axis                = RotationAxis<dim>(p.axis_origin, p.axis_direction);
     Triangulation<dim> stator, rotor;
     if (p.type == "box")
       {
@@ -652,6 +679,11 @@ namespace gyre
               assign_boundary_ids(*t, p.interface_radius, r_in, p.outer_radius, p.height);
           }
       }
+    // The built-in meshes are made about the z axis: move them onto the
+    // case's axis.
+    if (p.type != "gmsh" && !mesh.axis.is_standard())
+      for (Triangulation<dim> *t : {&stator, &rotor})
+        GridTools::transform([&](const Point<dim> &x) { return mesh.axis.from_axis(x); }, *t);
     mesh.stator.copy_triangulation(stator);
     mesh.rotor.copy_triangulation(rotor);
     check_interface_surfaces(mesh, p.gap_tolerance);

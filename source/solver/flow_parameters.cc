@@ -63,10 +63,10 @@ namespace gyre
                       "rotor-stator: the rotor mesh turns at the rotor's angular "
                       "velocity and its walls with it. sliding-wall: no mesh "
                       "moves; boundaries of type moving-wall have the tangential "
-                      "velocity ω e_z × x. rotating-frame: no mesh moves; both "
+                      "velocity ω e × (x − o) (Mesh/Axis origin o, Mesh/Axis direction e). rotating-frame: no mesh moves; both "
                       "phases' equations are written in the frame turning with the "
-                      "rotor at ω(t) about the z axis, with the Coriolis force "
-                      "−2ρα ω×U, the centrifugal force −ρα ω×(ω×x) (in the face fluxes "
+                      "rotor at ω(t) about the axis, with the Coriolis force "
+                      "−2ρα ω×U (a Gauss–Seidel sweep over the components, its order alternating from step to step: neutral about an axis along x, y or z; about any other axis it grows by up to 5e-7 per step at 2ωΔt = 0.05), the centrifugal force −ρα ω×(ω×x) (in the face fluxes "
                       "as gravity, which turns in the frame), and −ρα (dω/dt)×x. The "
                       "rotor's walls are at rest in the frame; every other wall, and "
                       "every moving wall whose angular velocity is not the rotor's, "
@@ -81,7 +81,7 @@ namespace gyre
                       Patterns::Map(Patterns::Integer(0, 255),
                                     Patterns::Selection("wall|moving-wall|symmetry|outlet")),
                       "Type of each boundary id: wall (no slip relative to the part "
-                      "it belongs to), moving-wall (tangential velocity ω e_z × x "
+                      "it belongs to), moving-wall (tangential velocity ω e × (x − o) "
                       "with the rotor's ω: the sliding wall), symmetry, outlet "
                       "(pressure 0). Built-in meshes: 0 outer wall, 1 inner wall, "
                       "2 bottom, 3 top.");

@@ -134,11 +134,12 @@ namespace gyre
   double
   PassiveScalarProblem<dim>::exact_solution(const Point<dim> &x, const double t) const
   {
-    // Carry x back along the rotation about c by −Ω t.
+    // Carry x back along the rotation about the axis direction through c
+    // by −Ω t.
     Tensor<1, dim> c;
     for (unsigned int d = 0; d < 2; ++d)
       c[d] = parameters.rotation_centre[d];
-    const Tensor<1, dim> back = RotorMotion::rotate<dim>(x - c, -parameters.fluid_omega * t);
+    const Tensor<1, dim> back = space.axis().rotate_vector(x - c, -parameters.fluid_omega * t);
     return initial_value(Point<dim>(c + back));
   }
 
@@ -146,11 +147,13 @@ namespace gyre
   void
   PassiveScalarProblem<dim>::compute_face_fluxes(const double t)
   {
-    // u = Ω e_z × (x − c): its flux through a face is Ω (M_f − (e_z × c)·S_f),
-    // M_f the face's axial moment; the rotor subtracts the mesh flux ω M_f.
-    Tensor<1, dim> ez_cross_c;
-    ez_cross_c[0]       = -parameters.rotation_centre[1];
-    ez_cross_c[1]       = parameters.rotation_centre[0];
+    // u = Ω e × (x − c), e the axis direction: its flux through a face is
+    // Ω (M_f − (e × (c − o))·S_f), M_f the face's moment about the axis
+    // through o; the rotor subtracts the mesh flux ω M_f.
+    Point<dim> c;
+    for (unsigned int d = 0; d < 2; ++d)
+      c[d] = parameters.rotation_centre[d];
+    const Tensor<1, dim> ez_cross_c = space.axis().omega_cross(1., c - space.axis().origin());
     const double Omega  = parameters.fluid_omega;
     const double omega  = motion.omega(t);
     auto         flux   = [&](const FvFace<dim> &f) {

@@ -11,7 +11,7 @@ namespace gyre
     prm.declare_entry("Angular velocity",
                       "0",
                       Patterns::Anything(),
-                      "Angular velocity ω of the rotor about the z axis [rad/s]: a "
+                      "Angular velocity ω of the rotor about the axis (Mesh/Axis origin, Mesh/Axis direction; right-handed) [rad/s]: a "
                       "number, or an expression of t such as '1.21*(1-exp(-t))'. "
                       "0 keeps the rotor still.");
     prm.leave_subsection();

@@ -126,9 +126,9 @@ namespace gyre
                       "none, and under gravity on the settling drum's O-grid the first "
                       "step gave a fluid at rest 0.023 m/s.");
     prm.declare_entry("Initial rotation", "0", Patterns::Double(),
-                      "ω₀ [rad/s]: both phases start in rigid rotation about the z axis, "
-                      "U = ω₀ e_z × x in the absolute frame (with Flow/Rotation method = "
-                      "rotating-frame, (ω₀ − ω(0)) e_z × x relative to the frame), with "
+                      "ω₀ [rad/s]: both phases start in rigid rotation about the axis, "
+                      "U = ω₀ e × (x − o) in the absolute frame (with Flow/Rotation method = "
+                      "rotating-frame, (ω₀ − ω(0)) e × (x − o) relative to the frame), with "
                       "their face fluxes, and with Initial pressure = hydrostatic the "
                       "gas's centrifugal pressure ρ_g ω₀² |x_⊥|²/2 added. 0: at rest in "
                       "the absolute frame, whatever the rotation method, so that the "
@@ -287,6 +287,7 @@ namespace gyre
         space(mesh, comm), operators(space), motion(p.gas.rotor_omega),
         walls(p.gas.boundaries, p.gas.wall_velocities, p.gas.wall_angular_velocities,
               p.gas.method == RotationMethod::rotor_stator, motion,
+              RotationAxis<dim>(mp.axis_origin, mp.axis_direction),
               p.gas.method == RotationMethod::rotating_frame),
         drag(p.particles.make_drag()), g0(p.particles.make_radial_distribution()),
         friction(p.particles.make_friction()), temperature(space, p.particles, &operators),
@@ -470,7 +471,7 @@ namespace gyre
             Tensor<1, dim> u;
             for (unsigned int e = 0; e < dim; ++e)
               u[e] = carried[e].local_element(i);
-            u = RotorMotion::rotate<dim>(u, angle);
+            u = space.axis().rotate_vector(u, angle);
             for (unsigned int e = 0; e < dim; ++e)
               carried[e].local_element(i) = u[e];
           }
@@ -557,8 +558,9 @@ namespace gyre
       for (unsigned int i = 0; i < space.n_local(); ++i)
         {
           const Point<dim> &x = space.centroid[i];
+          const Point<dim>  y = space.axis().to_axis(x);
           pressure.local_element(i) =
-              density[gas] * (gravity * x + 0.5 * omega0 * omega0 * (x[0] * x[0] + x[1] * x[1]));
+              density[gas] * (gravity * x + 0.5 * omega0 * omega0 * (y[0] * y[0] + y[1] * y[1]));
         }
     if (relative != 0)
       for (unsigned int k = 0; k < 2; ++k)
@@ -566,7 +568,7 @@ namespace gyre
           {
             for (unsigned int i = 0; i < space.n_owned(); ++i)
               velocity[k][d].local_element(i) = velocity_old[k][d].local_element(i) =
-                  rotation_velocity(relative, space.centroid[i])[d];
+                  space.axis().rigid_velocity(relative, space.centroid[i])[d];
             velocity[k][d].update_ghost_values();
             velocity_old[k][d].update_ghost_values();
           }
@@ -579,11 +581,11 @@ namespace gyre
         // with the rotor) and symmetry planes carry none.
         f.interior.resize(space.interior_faces.size());
         for (unsigned int j = 0; j < space.interior_faces.size(); ++j)
-          f.interior[j] = rotation_velocity(relative, space.interior_faces[j].centroid) *
+          f.interior[j] = space.axis().rigid_velocity(relative, space.interior_faces[j].centroid) *
                           space.interior_faces[j].area_vector;
         f.mortar.resize(space.mortar_faces.size());
         for (unsigned int j = 0; j < space.mortar_faces.size(); ++j)
-          f.mortar[j] = rotation_velocity(relative, space.mortar_faces[j].centroid) *
+          f.mortar[j] = space.axis().rigid_velocity(relative, space.mortar_faces[j].centroid) *
                         space.mortar_faces[j].area_vector;
         f.boundary.assign(space.boundary_faces.size(), 0.);
       }

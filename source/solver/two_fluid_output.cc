@@ -50,7 +50,7 @@ namespace gyre
         for (unsigned int k = 0; k < (particles ? 2u : 1u); ++k)
           for (unsigned int e = 0; e < dim; ++e)
             force[e] += mu[k] * a * (velocity[k][e].local_element(i) - w[e]);
-        flow.torque[face.boundary_id] += face.centroid[0] * force[1] - face.centroid[1] * force[0];
+        flow.torque[face.boundary_id] += space.axis().moment(face.centroid, force);
       }
     for (auto &[id, torque] : flow.torque)
       torque = Utilities::MPI::sum(torque, comm);
@@ -88,10 +88,9 @@ namespace gyre
         double e = 0, v = 0;
         for (unsigned int i = 0; i < space.n_owned(); ++i)
           {
-            const Point<dim> &x = space.centroid[i];
-            const double      r = std::hypot(x[0], x[1]);
-            const Tensor<1, dim> u       = absolute_velocity(gas, i);
-            const double         u_theta = (-x[1] * u[0] + x[0] * u[1]) / r;
+            const Point<dim> &x       = space.centroid[i];
+            const double      r       = space.axis().radius(x);
+            const double      u_theta = space.axis().azimuthal(x, absolute_velocity(gas, i));
             e += space.volume[i] * std::pow(u_theta - (A * r + B / r), 2);
             v += space.volume[i];
           }
@@ -107,13 +106,17 @@ namespace gyre
     // through a steady field sees its Cartesian components turn.
     double change = 0;
     auto   polar  = [&](const unsigned int i, const auto &component) {
-      const Point<dim> &x = space.centroid[i];
-      const double      r = std::max(std::hypot(x[0], x[1]), 1e-300);
-      Tensor<1, dim>    p;
-      p[0] = (x[0] * component(0) + x[1] * component(1)) / r;
-      p[1] = (-x[1] * component(0) + x[0] * component(1)) / r;
+      const Point<dim> x = space.axis().to_axis(space.centroid[i]);
+      const double     r = std::max(std::hypot(x[0], x[1]), 1e-300);
+      Tensor<1, dim>   c;
+      for (unsigned int d = 0; d < dim; ++d)
+        c[d] = component(d);
+      c = space.axis().vector_to_axis(c);
+      Tensor<1, dim> p;
+      p[0] = (x[0] * c[0] + x[1] * c[1]) / r;
+      p[1] = (-x[1] * c[0] + x[0] * c[1]) / r;
       for (unsigned int d = 2; d < dim; ++d)
-        p[d] = component(d);
+        p[d] = c[d];
       return p;
     };
     for (unsigned int i = 0; i < space.n_owned(); ++i)
@@ -197,16 +200,15 @@ namespace gyre
     for (unsigned int i = 0; i < space.n_owned(); ++i)
       {
         const Point<dim>  &x = space.centroid[i];
-        const double       r = std::hypot(x[0], x[1]);
+        const double       r = space.axis().radius(x);
         const unsigned int k =
             std::min<unsigned int>(n - 1, static_cast<unsigned int>((r - r0) / (r1 - r0) * n));
-        const Tensor<1, dim> u  = absolute_velocity(gas, i);
-        const double         ux = u[0], uy = u[1];
-        const double         v  = space.volume[i];
+        const Tensor<1, dim> u = absolute_velocity(gas, i);
+        const double         v = space.volume[i];
         volume[k] += v;
         rm[k] += v * r;
-        ut[k] += v * (-x[1] * ux + x[0] * uy) / std::max(r, 1e-300);
-        ur[k] += v * (x[0] * ux + x[1] * uy) / std::max(r, 1e-300);
+        ut[k] += v * space.axis().azimuthal(x, u);
+        ur[k] += v * space.axis().radial(x, u);
         p[k] += v * pressure.local_element(i);
       }
     for (auto *a : {&volume, &rm, &ut, &ur, &p})
@@ -249,17 +251,13 @@ namespace gyre
             true);
         return;
       }
-    auto radius = [this](const unsigned int i) {
-      return std::hypot(space.centroid[i][0], space.centroid[i][1]);
-    };
+    auto radius = [this](const unsigned int i) { return space.axis().radius(space.centroid[i]); };
     write_binned_profile(
         t, {{"r", "u_theta", "u_theta_gas"}},
         mesh_parameters.type == "annulus" ? mesh_parameters.inner_radius : 0.,
         mesh_parameters.outer_radius, radius,
-        [this, radius](const unsigned int phase, const unsigned int i) {
-          const Point<dim>    &x = space.centroid[i];
-          const Tensor<1, dim> u = absolute_velocity(phase, i);
-          return (-x[1] * u[0] + x[0] * u[1]) / std::max(radius(i), 1e-300);
+        [this](const unsigned int phase, const unsigned int i) {
+          return space.axis().azimuthal(space.centroid[i], absolute_velocity(phase, i));
         },
         false);
   }
@@ -345,9 +343,7 @@ namespace gyre
               return absolute_velocity(gas, i)[d];
             });
         fields.emplace_back("u_theta", [this](const unsigned int i) {
-          const Point<dim>    &x = space.centroid[i];
-          const Tensor<1, dim> u = absolute_velocity(gas, i);
-          return (-x[1] * u[0] + x[0] * u[1]) / std::max(std::hypot(x[0], x[1]), 1e-300);
+          return space.axis().azimuthal(space.centroid[i], absolute_velocity(gas, i));
         });
         fields.emplace_back("vorticity_z",
                             [grad](const unsigned int i) { return grad[1][i][0] - grad[0][i][1]; });
@@ -417,13 +413,16 @@ namespace gyre
   {
     for (unsigned int i = 0; i < space.n_owned(); ++i)
       {
-        const Point<dim> &x = space.centroid[i];
-        const double      r = std::max(std::hypot(x[0], x[1]), 1e-300);
-        const double ux = velocity[gas][0].local_element(i), uy = velocity[gas][1].local_element(i);
-        previous[i]                   = (x[0] * ux + x[1] * uy) / r;
-        previous[space.n_owned() + i] = (-x[1] * ux + x[0] * uy) / r;
+        const Point<dim> x = space.axis().to_axis(space.centroid[i]);
+        const double     r = std::max(std::hypot(x[0], x[1]), 1e-300);
+        Tensor<1, dim>   u;
+        for (unsigned int d = 0; d < dim; ++d)
+          u[d] = velocity[gas][d].local_element(i);
+        u                             = space.axis().vector_to_axis(u);
+        previous[i]                   = (x[0] * u[0] + x[1] * u[1]) / r;
+        previous[space.n_owned() + i] = (-x[1] * u[0] + x[0] * u[1]) / r;
         for (unsigned int d = 2; d < dim; ++d)
-          previous[d * space.n_owned() + i] = velocity[gas][d].local_element(i);
+          previous[d * space.n_owned() + i] = u[d];
       }
   }
 

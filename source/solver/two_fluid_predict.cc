@@ -33,6 +33,57 @@ namespace gyre
       data.smoother_type = "ILU";
       return data;
     }
+
+    /**
+     * The rotating frame's Coriolis force on the momentum component d,
+     * (−2ω e × U)_d with coriolis = 2ω, times the cell's V ρ α, added to
+     * rhs; latest(c) is component c's latest velocity.
+     *
+     * It couples the components normal to the axis e (u_x and u_y for the z
+     * axis) and is taken by a Gauss–Seidel sweep: a component sees the new
+     * values of those solved before it and the extrapolated U^n of the
+     * others. The sweep's order alternates from step to step. For the
+     * rotation about z alone the two steps' map is then neutral (spectral
+     * radius 1 to round-off for 2ωΔt up to 0.3 with BDF2), where either
+     * fixed order grows by 2e-7 per step at 2ωΔt = 0.03 and 1.6e-6 at 0.05,
+     * and the force explicit in both by 6e-7 and 4.7e-6. About the z axis
+     * the sweep is x, y or y, x (z, uncoupled, last), and about x or y it
+     * takes the two coupled components in the same alternation, neutral as
+     * well. About any other axis it is x, y, z or z, y, x; in a model of
+     * the sweep it grows by up to 5.4e-7 per step at 2ωΔt = 0.05 and 7e-4
+     * at 0.3 (eight directions).
+     */
+    template <int dim, typename Latest>
+    void
+    add_coriolis(DistributedVector &rhs, const RotationAxis<dim> &axis, const unsigned int d,
+                 const double coriolis, const std::vector<double> &volume, const double density,
+                 const std::vector<double> &alpha, const Latest &latest)
+    {
+      const unsigned int n_owned = rhs.locally_owned_size();
+      if (!axis.along_z())
+        {
+          // (−2ω e × U)_d = −2ω (e_{d+1} u_{d+2} − e_{d+2} u_{d+1}).
+          const Tensor<1, dim> e = axis.direction();
+          for (const unsigned int j : {1u, 2u})
+            {
+              const DistributedVector &other_u = latest((d + j) % dim);
+              const double             e_other = e[(d + 3 - j) % dim];
+              const double             sign    = j == 2 ? -1. : 1.;
+              for (unsigned int i = 0; i < n_owned; ++i)
+                rhs.local_element(i) += sign * coriolis * e_other * volume[i] * density *
+                                        alpha[i] * other_u.local_element(i);
+            }
+        }
+      else if (d < 2)
+        {
+          // About z: (−2ω e_z × U)_x = 2ω u_y, (−2ω e_z × U)_y = −2ω u_x.
+          const DistributedVector &other_u = latest(1 - d);
+          const double             sign    = d == 0 ? 1. : -1.;
+          for (unsigned int i = 0; i < n_owned; ++i)
+            rhs.local_element(i) +=
+              sign * coriolis * volume[i] * density * alpha[i] * other_u.local_element(i);
+        }
+    }
   } // namespace
 
   template <int dim>
@@ -529,19 +580,16 @@ namespace gyre
     any_symmetry |= !wall_normal.empty();
     any_symmetry      = Utilities::MPI::logical_or(any_symmetry, comm);
     unsigned int most = 0; // GMRES iterations, the most over the components
-    // The rotating frame's Coriolis force −2ρα ω e_z × U couples u_x and
-    // u_y. It is taken by a Gauss–Seidel sweep: the component solved first
-    // sees the other's extrapolated U^n, the second the first's new value.
-    // The sweep's order alternates from step to step: for the rotation
-    // alone the two steps' map is then neutral (spectral radius 1 to
-    // round-off for 2ωΔt up to 0.3 with BDF2), where either fixed order
-    // grows by 2e-7 per step at 2ωΔt = 0.03 and 1.6e-6 at 0.05, and the
-    // force explicit in both by 6e-7 and 4.7e-6.
-    const double coriolis = rotating_frame ? 2 * walls.frame_omega(t) : 0.;
+    // The rotating frame's Coriolis force by a sweep over the components
+    // (add_coriolis()).
+    const double         coriolis = rotating_frame ? 2 * walls.frame_omega(t) : 0.;
+    const bool           along_z  = walls.axis.along_z();
     std::array<bool, dim> solved{};
     for (unsigned int n = 0; n < dim; ++n)
       {
-        const unsigned int d = coriolis != 0 && coriolis_first == 1 && n < 2 ? 1 - n : n;
+        const unsigned int d = coriolis == 0 || coriolis_first == 0 ? n :
+                               along_z                             ? (n < 2 ? 1 - n : n) :
+                                                                     dim - 1 - n;
         DistributedVector rhs(space.get_partitioner());
         // The symmetry planes' normal stress on component d: its own part,
         // D n_d² U_d, in the matrix (for this component only), the other
@@ -557,16 +605,11 @@ namespace gyre
               transpose_force[i][d] -
               (convective_correction[d].empty() ? 0. : convective_correction[d][i]) +
               (manufactured ? space.volume[i] * manufactured_sources[i].momentum[k][d] : 0.);
-        if (coriolis != 0 && d < 2)
-          {
-            // (−2ω e_z × U)_x = 2ω u_y, (−2ω e_z × U)_y = −2ω u_x.
-            const unsigned int       e     = 1 - d;
-            const DistributedVector &other_u = solved[e] ? predicted[k][e] : carried[e];
-            const double             sign  = d == 0 ? 1. : -1.;
-            for (unsigned int i = 0; i < n_owned; ++i)
-              rhs.local_element(i) += sign * coriolis * space.volume[i] * density[k] * alpha[i] *
-                                      other_u.local_element(i);
-          }
+        if (coriolis != 0)
+          add_coriolis(rhs, walls.axis, d, coriolis, space.volume, density[k], alpha,
+                       [&](const unsigned int c) -> const DistributedVector & {
+                         return solved[c] ? predicted[k][c] : carried[c];
+                       });
         for (unsigned int f = 0; f < space.boundary_faces.size(); ++f)
           {
             const FvFace<dim> &face = space.boundary_faces[f];

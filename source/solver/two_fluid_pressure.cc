@@ -248,7 +248,7 @@ namespace gyre
                 for (unsigned int d = 0; d < dim; ++d)
                   uc[d] = velocity[k][d].local_element(c);
                 if (space.on_rotor[c])
-                  uc = RotorMotion::rotate<dim>(uc, step_rotation);
+                  uc = space.axis().rotate_vector(uc, step_rotation);
                 u += (c == l ? wl : 1 - wl) * uc;
               }
             double phi = u * face.area_vector;
@@ -291,7 +291,7 @@ namespace gyre
   {
     if (k == gas && !fitted_force.empty())
       return space.on_rotor[i] && step_rotation != 0
-                 ? RotorMotion::rotate<dim>(fitted_force[i], step_rotation)
+                 ? space.axis().rotate_vector(fitted_force[i], step_rotation)
                  : fitted_force[i];
     const double   a  = alpha_p.local_element(i);
     const double   ak = k == solid ? a : 1 - a;
@@ -305,8 +305,9 @@ namespace gyre
   Tensor<1, dim>
   TwoFluidProblem<dim>::frame_gravity(const double theta) const
   {
-    // The frame turns by θ(t) about z: a fixed gravity turns by −θ in it.
-    return theta != 0 ? RotorMotion::rotate<dim>(gravity, -theta) : gravity;
+    // The frame turns by θ(t) about the axis: a fixed gravity turns by −θ
+    // in it.
+    return theta != 0 ? space.axis().rotate_vector(gravity, -theta) : gravity;
   }
 
   template <int dim>
@@ -317,8 +318,9 @@ namespace gyre
     if (!rotating_frame)
       return;
     auto potential = [&](const double time, const double theta, const Point<dim> &x) {
-      const double omega = motion.omega(time);
-      return -(frame_gravity(theta) * x) - 0.5 * omega * omega * (x[0] * x[0] + x[1] * x[1]);
+      const double     omega = motion.omega(time);
+      const Point<dim> y     = space.axis().to_axis(x);
+      return -(frame_gravity(theta) * x) - 0.5 * omega * omega * (y[0] * y[0] + y[1] * y[1]);
     };
     const double h = 1e-6 * std::max(1., std::abs(t));
     frame_angular_acceleration =
@@ -353,7 +355,7 @@ namespace gyre
     if (!rotating_frame)
       return gravity;
     return -body_potential_gradient[i] -
-           rotation_velocity(frame_angular_acceleration, space.centroid[i]);
+           space.axis().rigid_velocity(frame_angular_acceleration, space.centroid[i]);
   }
 
   template <int dim>
@@ -364,14 +366,12 @@ namespace gyre
     if (!rotating_frame)
       return gravity * face.area_vector;
     const double euler =
-        rotation_velocity(frame_angular_acceleration, face.centroid) * face.area_vector;
+        space.axis().rigid_velocity(frame_angular_acceleration, face.centroid) * face.area_vector;
     if (l == r)
       {
         // A boundary face: the exact acceleration at its centroid.
-        const double   omega = motion.omega(motion.time());
-        Tensor<1, dim> centrifugal;
-        centrifugal[0] = omega * omega * face.centroid[0];
-        centrifugal[1] = omega * omega * face.centroid[1];
+        const Tensor<1, dim> centrifugal =
+            space.axis().centrifugal(motion.omega(motion.time()), face.centroid);
         return (frame_gravity(motion.angle()) + centrifugal) * face.area_vector - euler;
       }
     const double         a    = two_point(face, space.centroid[l], space.centroid[r]);
@@ -390,7 +390,7 @@ namespace gyre
     for (unsigned int d = 0; d < dim; ++d)
       u[d] = velocity[k][d].local_element(i);
     if (rotating_frame)
-      u += rotation_velocity(motion.omega(motion.time()), space.centroid[i]);
+      u += space.axis().rigid_velocity(motion.omega(motion.time()), space.centroid[i]);
     return u;
   }
 
@@ -467,7 +467,7 @@ namespace gyre
             for (unsigned int d = 0; d < dim; ++d)
               carried_gas[i][d] = velocity[gas][d].local_element(i);
             if (space.on_rotor[i] && step_rotation != 0)
-              carried_gas[i] = RotorMotion::rotate<dim>(carried_gas[i], step_rotation);
+              carried_gas[i] = space.axis().rotate_vector(carried_gas[i], step_rotation);
           }
       }
     system.with_memory   = with_memory;

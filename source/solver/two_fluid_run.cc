@@ -367,7 +367,7 @@ namespace gyre
           for (const double v : it->second)
             translation += v * v;
         reference_speed =
-            std::max(reference_speed, omega_max * std::hypot(face.centroid[0], face.centroid[1]) +
+            std::max(reference_speed, omega_max * space.axis().radius(face.centroid) +
                                           std::sqrt(translation));
       }
     return Utilities::MPI::max(reference_speed, comm);
@@ -415,7 +415,7 @@ namespace gyre
                 {
                   const Point<dim> &x = space.centroid[i];
                   pressure.local_element(i) +=
-                      before[i] * (x - RotorMotion::rotate<dim>(x, -step_rotation));
+                      before[i] * (x - space.axis().rotate_point(x, -step_rotation));
                 }
             pressure.update_ghost_values();
           }

@@ -36,8 +36,8 @@ namespace gyre
     Tensor<1, dim> area_vector;
     /// Area-weighted centroid.
     Point<dim> centroid;
-    /// ∫ ((x × n)·e_z) dA: the volume flux of the rotation field e_z × x
-    /// through the face. Invariant under rotations about the axis.
+    /// ∫ ((x − o) × n)·e dA: the volume flux of the rotation field
+    /// e × (x − o) about the case's axis (RotationAxis) through the face. Invariant under rotations about the axis.
     double axial_moment = 0;
     /// Boundary id (boundary faces only).
     types::boundary_id boundary_id = numbers::invalid_boundary_id;
@@ -192,6 +192,13 @@ namespace gyre
       return mesh.interface_radius;
     }
 
+    /// The axis the rotor turns about.
+    const RotationAxis<dim> &
+    axis() const
+    {
+      return mesh.axis;
+    }
+
     /// Move the rotor triangulation's vertices to the current angle (for
     /// output) or back to the reference configuration.
     void
@@ -229,7 +236,8 @@ namespace gyre
 
     SlidingInterface<dim>     interface;
     std::vector<unsigned int> local_of_interface_face[2];
-    void
+    /// True when it added a segment.
+    bool
     add_rim_segments(const typename Triangulation<dim>::face_iterator &face,
                      FvFace<dim>                                      &ff) const;
 

@@ -60,7 +60,7 @@ namespace gyre
     types::global_dof_index cell = 0;        ///< global cell number
     std::array<double, 3>   cell_centroid{}; ///< reference-frame centroid of the cell
     InterfaceSurface        surface = InterfaceSurface::cylinder;
-    double                  plane_z = 0;     ///< disc: its z
+    double                  plane_z = 0;     ///< disc: its z in the axis frame
     /// Cylinder: θ_min in [0, 2π). Disc: the face's (x, y) with each rim
     /// edge (a chord of r = R) replaced by the two tangents at its ends, so
     /// that the polygon ∩ {r ≤ R} is the face with its rim made circular.
@@ -91,7 +91,8 @@ namespace gyre
   };
 
   /**
-   * The sliding interface about the z axis: the surface r = R — a circle in
+   * The sliding interface about the case's axis (z below is along it, in
+   * the axis frame): the surface r = R — a circle in
    * 2D, a cylinder in 3D — and, in 3D, any discs z = const, r < R that close
    * a rotor shorter than the stator. Faces of both sides are mapped to the
    * parameter space of their surface — angle θ on the circle, (θ, z) on the
@@ -110,10 +111,14 @@ namespace gyre
   class SlidingInterface
   {
   public:
-    explicit SlidingInterface(const double radius = 1.);
+    /// The interface of radius `radius` about `axis`. Faces are given to
+    /// it in the axis frame (RotationAxis::to_axis: parameter_polygon(),
+    /// disc_polygon(), InterfaceFace::plane_z); cell centroids and the
+    /// mortar faces it makes are in the case's frame.
+    explicit SlidingInterface(const double radius = 1., const RotationAxis<dim> &axis = {});
 
     /// Map a face on the circle / cylinder, given by its vertices in
-    /// deal.II order, to parameter space.
+    /// deal.II order (in the axis frame), to parameter space.
     static ParameterPolygon
     parameter_polygon(const std::vector<Point<dim>> &face_vertices);
 
@@ -180,7 +185,12 @@ namespace gyre
                const unsigned int      i_rotor,
                const ParameterPolygon &piece);
 
+    /// A mortar face made in the axis frame, moved to the case's frame.
+    void
+    to_world(MortarFace<dim> &m) const;
+
     double                       R;
+    RotationAxis<dim>            axis;
     std::vector<InterfaceFace>   stator, rotor;
     std::vector<MortarFace<dim>> mortars;
 

@@ -2,7 +2,7 @@
  * @file
  * The composite mesh of a Gyre case: a stator and a rotor, each a
  * distributed p4est triangulation, meeting on a surface of revolution about
- * the z axis through the origin (a circle in 2D, a cylinder in 3D).
+ * the case's axis (a circle in 2D, a cylinder in 3D).
  */
 #ifndef gyre_mesh_composite_mesh_h
 #define gyre_mesh_composite_mesh_h
@@ -10,6 +10,9 @@
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/distributed/tria.h>
 
+#include <gyre/mesh/rotation_axis.h>
+
+#include <array>
 #include <string>
 #include <vector>
 
@@ -71,6 +74,8 @@ namespace gyre
     unsigned int box_cells_x      = 10;
     unsigned int box_cells_y      = 40;
     double       box_skew_degrees = 0;
+    std::array<double, 3> axis_origin{{0, 0, 0}};
+    std::array<double, 3> axis_direction{{0, 0, 1}};
 
     static void declare(ParameterHandler &prm);
     void        parse(ParameterHandler &prm);
@@ -90,6 +95,9 @@ namespace gyre
     parallel::distributed::Triangulation<dim> stator;
     parallel::distributed::Triangulation<dim> rotor;
     double                                    interface_radius = 0;
+    /// The axis the rotor turns about and the interface is a surface of
+    /// revolution of.
+    RotationAxis<dim> axis;
     /// Distance from the interface surface, relative to its radius, below
     /// which a vertex is on it (MeshParameters::gap_tolerance).
     double gap_tolerance = 1e-8;

@@ -1,6 +1,6 @@
 /**
  * @file
- * Rigid rotation of the rotor about the z axis.
+ * The rotor's angle in time (the turn itself is RotationAxis's).
  */
 #ifndef gyre_mesh_rotor_motion_h
 #define gyre_mesh_rotor_motion_h
@@ -74,18 +74,6 @@ namespace gyre
     {
       t_current = time;
       theta     = angle;
-    }
-
-    /// Rotate a reference point (or vector) by the angle θ about the z axis.
-    template <int dim>
-    static Tensor<1, dim>
-    rotate(const Tensor<1, dim> &x, const double theta)
-    {
-      const double   c = std::cos(theta), s = std::sin(theta);
-      Tensor<1, dim> y = x;
-      y[0]             = c * x[0] - s * x[1];
-      y[1]             = s * x[0] + c * x[1];
-      return y;
     }
 
   private:

@@ -23,7 +23,7 @@ namespace gyre
   enum class RotationMethod
   {
     rotor_stator,  ///< the rotor mesh turns; mortar faces couple it
-    sliding_wall,  ///< no mesh moves; moving walls have ω e_z × x
+    sliding_wall,  ///< no mesh moves; moving walls have ω e × (x − o) about the axis
     rotating_frame ///< no mesh moves; the equations are written in the rotor's frame
   };
 

@@ -9,6 +9,7 @@
 #define gyre_solver_rotating_walls_h
 
 #include <gyre/fv/scalar_operators.h>
+#include <gyre/mesh/rotation_axis.h>
 #include <gyre/mesh/rotor_motion.h>
 
 #include <limits>
@@ -23,22 +24,13 @@ namespace gyre
   enum class FlowBoundary
   {
     wall,        ///< no slip relative to its part (a rotor wall turns with the rotor)
-    moving_wall, ///< tangential velocity ω e_z × x, ω the rotor's: the sliding wall
+    moving_wall, ///< tangential velocity ω e × (x − o) about the axis, ω the rotor's: the sliding wall
     symmetry,    ///< no normal velocity, no shear
     outlet       ///< pressure 0, zero normal gradient of the velocity
   };
 
-  /// Tangential velocity ω e_z × x.
+  /// The walls of a case and how they turn about its axis.
   template <int dim>
-  Tensor<1, dim>
-  rotation_velocity(const double omega, const Point<dim> &x)
-  {
-    Tensor<1, dim> w;
-    w[0] = -omega * x[1];
-    w[1] = omega * x[0];
-    return w;
-  }
-
   class RotatingWalls
   {
   public:
@@ -51,8 +43,10 @@ namespace gyre
                   const std::map<types::boundary_id, double>              &wall_omegas,
                   const bool                                               rotor_stator,
                   const RotorMotion                                       &motion,
+                  const RotationAxis<dim>                                 &axis,
                   const bool                                               rotating_frame = false)
-      : boundaries(boundaries)
+      : axis(axis)
+      , boundaries(boundaries)
       , translations(translations)
       , wall_omegas(wall_omegas)
       , rotor_stator(rotor_stator)
@@ -69,12 +63,11 @@ namespace gyre
     }
 
     /// In the rotating frame a wall that does not turn with the frame moves
-    /// through it at (ω_wall − ω) e_z × x, which is a flow through the wall
+    /// through it at (ω_wall − ω) e × (x − o), which is a flow through the wall
     /// unless the wall is a surface of revolution about the axis: such
     /// walls (every wall of the stator, and every moving wall whose angular
     /// velocity is not the rotor's) are checked to be, as are the walls'
     /// translations to be absent. An error names the boundary id.
-    template <int dim>
     void
     check_frame_walls(const FiniteVolumeSpace<dim> &space, const MPI_Comm comm) const
     {
@@ -91,7 +84,7 @@ namespace gyre
             (t == FlowBoundary::moving_wall && wall_omegas.count(face.boundary_id) == 0);
         if (turns_with_frame || (t != FlowBoundary::wall && t != FlowBoundary::moving_wall))
           return -1.;
-        const Tensor<1, dim> v = rotation_velocity(1., face.centroid);
+        const Tensor<1, dim> v = axis.rigid_velocity(1., face.centroid);
         return std::abs(v * face.area_vector) /
                std::max(v.norm() * face.area_vector.norm(), 1e-300);
       });
@@ -99,7 +92,7 @@ namespace gyre
                   ExcMessage("Flow/Rotation method = rotating-frame: boundary id " +
                              std::to_string(id) +
                              " is a wall that does not turn with the rotor and is not a surface "
-                             "of revolution about the z axis (|(e_z x x).n|/(|e_z x x||n|) = " +
+                             "of revolution about the axis (|(e x r).n|/(|e x r||n|) = " +
                              std::to_string(global) +
                              "), so it would sweep through the fluid in the rotor's frame; use "
                              "rotor-stator"));
@@ -107,7 +100,6 @@ namespace gyre
 
     /// Every wall translation has dim components and is tangential to every
     /// face of its id (a wall lets nothing through); an error names the id.
-    template <int dim>
     void
     check_translations(const FiniteVolumeSpace<dim> &space, const MPI_Comm comm) const
     {
@@ -178,7 +170,6 @@ namespace gyre
     }
 
     /// The same for the wall a boundary face belongs to.
-    template <int dim>
     double
     absolute_wall_omega(const FvFace<dim> &face, const double t) const
     {
@@ -187,7 +178,6 @@ namespace gyre
 
     /// Angular velocity of the wall a boundary face belongs to, relative
     /// to the frame the velocities are computed in (frame_omega()).
-    template <int dim>
     double
     wall_omega(const FvFace<dim> &face, const double t) const
     {
@@ -198,13 +188,12 @@ namespace gyre
     }
 
     /// Velocity of the wall a boundary face belongs to, at the point x, in
-    /// the frame of the velocities: ω_wall e_z × x (ω_wall relative to the
+    /// the frame of the velocities: ω_wall e × (x − o) (ω_wall relative to the
     /// frame) plus the id's translation, if any.
-    template <int dim>
     Tensor<1, dim>
     wall_velocity(const FvFace<dim> &face, const double t, const Point<dim> &x) const
     {
-      Tensor<1, dim> w  = rotation_velocity(wall_omega(face, t), x);
+      Tensor<1, dim> w  = axis.rigid_velocity(wall_omega(face, t), x);
       const auto     it = translations.find(face.boundary_id);
       if (it != translations.end())
         for (unsigned int d = 0; d < dim; ++d)
@@ -214,7 +203,6 @@ namespace gyre
 
     /// (U − W)·S from the absolute fluxes U·S: W·S = ω M_f on the rotor's
     /// faces, 0 on the mortar faces (a surface of revolution).
-    template <int dim>
     void
     relative_fluxes(const FiniteVolumeSpace<dim> &space,
                     const FaceFluxes             &absolute,
@@ -235,7 +223,6 @@ namespace gyre
     /// along at its speed: count |ω_wall − ω_mesh| r |S| in the cell's
     /// outflow rate too, so that a flow starting from rest does not take
     /// one huge step.
-    template <int dim>
     void
     add_wall_sliding(const FiniteVolumeSpace<dim> &space,
                      const double                  t,
@@ -256,7 +243,7 @@ namespace gyre
               const double   tk = n_samples > 1 ? t + (t_end - t) * k / (n_samples - 1.) : t;
               const Tensor<1, dim> w =
                 wall_velocity(face, tk, face.centroid) -
-                rotation_velocity(face.on_rotor ? mesh_omega(tk) : 0., face.centroid);
+                axis.rigid_velocity(face.on_rotor ? mesh_omega(tk) : 0., face.centroid);
               speed = std::max(speed, w.norm());
             }
           if (speed != 0)
@@ -268,7 +255,6 @@ namespace gyre
     /// The largest Δt from t that keeps ω R_j Δt ≤ limit · s_j at the
     /// interface (+∞ when no mesh turns); `guess` bounds the window over
     /// which the largest |ω(t)| is sought.
-    template <int dim>
     double
     rotation_time_step(const FiniteVolumeSpace<dim> &space,
                        const double                  t,
@@ -284,7 +270,7 @@ namespace gyre
     /// The largest ratio(face) over the boundary faces of all ranks (a
     /// negative ratio: the face is not checked) and the boundary id of a
     /// face that has it (−1 if none).
-    template <int dim, typename Ratio>
+    template <typename Ratio>
     static std::pair<double, int>
     largest_over_faces(const FiniteVolumeSpace<dim> &space, const MPI_Comm comm, const Ratio &ratio)
     {
@@ -300,6 +286,11 @@ namespace gyre
       return {global, Utilities::MPI::max(global == worst ? worst_id : -1, comm)};
     }
 
+  public:
+    /// The axis every wall turns about.
+    const RotationAxis<dim> axis;
+
+  private:
     std::map<types::boundary_id, FlowBoundary>        boundaries;
     std::map<types::boundary_id, std::vector<double>> translations;
     std::map<types::boundary_id, double>              wall_omegas;

@@ -678,7 +678,7 @@ namespace gyre
     FiniteVolumeSpace<dim>              space;
     ScalarOperators<dim>                operators; ///< gradients, matrix structure
     RotorMotion                         motion;
-    RotatingWalls                       walls;
+    RotatingWalls<dim>                  walls;
     std::unique_ptr<DragLaw>            drag;
     std::unique_ptr<RadialDistribution> g0;
     std::unique_ptr<FrictionModel>      friction;
