@@ -25,7 +25,7 @@ frame). Angles are counted from the blade along +x in the direction the
 blades turn; "ahead" is the side the blade moves towards. The two blades
 are averaged: each profile at angle phi is the mean of phi and phi + 180.
 
-    scripts/compare-mixer.py RUN_A RUN_B [--time T] [--out DIR]
+    scripts/compare-mixer.py RUN_A RUN_B [--time T] [--out DIR] [--prefix NAME]
 """
 import argparse
 import importlib
@@ -200,6 +200,7 @@ def main():
     ap.add_argument("run_b")
     ap.add_argument("--time", type=float, help="output time [s] (default: each run's last)")
     ap.add_argument("--out", default=".", help="folder of the figures")
+    ap.add_argument("--prefix", default="mixer", help="first part of the figures' names")
     ap.add_argument("--label-a")
     ap.add_argument("--label-b")
     args = ap.parse_args()
@@ -231,7 +232,7 @@ def main():
     ax.set_ylabel("torque of the flow on the wall about z [N m]")
     ax.legend(fontsize=7, ncol=2)
     fig.tight_layout()
-    fig.savefig(os.path.join(args.out, "mixer-torque.png"), dpi=120)
+    fig.savefig(os.path.join(args.out, args.prefix + "-torque.png"), dpi=120)
 
     # Cell by cell over the rotor (r < R_j), where the cells coincide.
     a, b = runs
@@ -287,7 +288,7 @@ def main():
     ax.set_title("t = %.2f s (grey: the blades)" % runs[0].t)
     ax.legend()
     fig.tight_layout()
-    fig.savefig(os.path.join(args.out, "mixer-bed-height.png"), dpi=120)
+    fig.savefig(os.path.join(args.out, args.prefix + "-bed-height.png"), dpi=120)
 
     # u_theta relative to the blades, along r and along z (Figs 12, 14).
     rr = np.linspace(0.02, 0.12, 81)
@@ -317,7 +318,7 @@ def main():
         ax.set_ylabel("z [m]")
     axes[0, 0].legend()
     fig.tight_layout()
-    fig.savefig(os.path.join(args.out, "mixer-u-theta.png"), dpi=120)
+    fig.savefig(os.path.join(args.out, args.prefix + "-u-theta.png"), dpi=120)
 
     # Pictures: the surface from above, the unrolled cylinder r = 0.08 m,
     # and the vertical cut y = 0 through the blades.
@@ -371,10 +372,10 @@ def main():
         axes[2, col].set_ylabel("z [mm]")
         fig.colorbar(im, ax=axes[2, col])
     fig.tight_layout()
-    fig.savefig(os.path.join(args.out, "mixer-fields.png"), dpi=100)
-    print("figures: %s" % ", ".join(os.path.join(args.out, n) for n in
-                                     ("mixer-bed-height.png", "mixer-u-theta.png", "mixer-fields.png",
-                                      "mixer-torque.png")))
+    fig.savefig(os.path.join(args.out, args.prefix + "-fields.png"), dpi=100)
+    print("figures: %s" % ", ".join(os.path.join(args.out, args.prefix + n) for n in
+                                     ("-bed-height.png", "-u-theta.png", "-fields.png",
+                                      "-torque.png")))
 
 
 if __name__ == "__main__":
