@@ -37,7 +37,8 @@ namespace gyre
     /// Area-weighted centroid.
     Point<dim> centroid;
     /// ∫ ((x − o) × n)·e dA: the volume flux of the rotation field
-    /// e × (x − o) about the case's axis (RotationAxis) through the face. Invariant under rotations about the axis.
+    /// e × (x − o) about the case's axis (RotationAxis) through the face.
+    /// Invariant under rotations about the axis.
     double axial_moment = 0;
     /// Boundary id (boundary faces only).
     types::boundary_id boundary_id = numbers::invalid_boundary_id;

@@ -53,9 +53,8 @@ namespace gyre
       if (dim == 3 && !standard_direction)
         {
           // e1 ⟂ a from the coordinate axis least aligned with a; e2 = a × e1.
-          const unsigned int k = std::abs(a[0]) <= std::abs(a[1]) && std::abs(a[0]) <= std::abs(a[2]) ?
-                                   0 :
-                                   (std::abs(a[1]) <= std::abs(a[2]) ? 1 : 2);
+          const double       x = std::abs(a[0]), y = std::abs(a[1]), z = std::abs(a[2]);
+          const unsigned int k = x <= y && x <= z ? 0 : (y <= z ? 1 : 2);
           std::array<double, 3> e1{};
           e1[k]           = 1;
           const double ak = a[k];
@@ -112,26 +111,14 @@ namespace gyre
     Tensor<1, dim>
     vector_to_axis(const Tensor<1, dim> &v) const
     {
-      if (standard_direction)
-        return v;
-      Tensor<1, dim> w;
-      for (unsigned int i = 0; i < dim; ++i)
-        for (unsigned int d = 0; d < dim; ++d)
-          w[i] += basis[i][d] * v[d];
-      return w;
+      return change_basis(v, false);
     }
 
     /// A vector from its components in the axis frame.
     Tensor<1, dim>
     vector_from_axis(const Tensor<1, dim> &w) const
     {
-      if (standard_direction)
-        return w;
-      Tensor<1, dim> v;
-      for (unsigned int i = 0; i < dim; ++i)
-        for (unsigned int d = 0; d < dim; ++d)
-          v[d] += basis[i][d] * w[i];
-      return v;
+      return change_basis(w, true);
     }
 
     /// A point's coordinates in the axis frame.
@@ -193,11 +180,7 @@ namespace gyre
     Tensor<1, dim>
     rigid_velocity(const double omega, const Point<dim> &x) const
     {
-      const Point<dim> y = to_axis(x);
-      Tensor<1, dim>   u;
-      u[0] = -omega * y[1];
-      u[1] = omega * y[0];
-      return vector_from_axis(u);
+      return omega_cross(omega, shifted ? Tensor<1, dim>(x - o) : Tensor<1, dim>(x));
     }
 
     /// −ω e × (ω e × (x − o)) = ω² (x − o)⊥, the centrifugal acceleration.
@@ -250,6 +233,23 @@ namespace gyre
     }
 
   private:
+    /// B v, the rows of B being e1, e2 and e (to the axis frame), or Bᵀ v
+    /// (`back` from it).
+    Tensor<1, dim>
+    change_basis(const Tensor<1, dim> &v, const bool back) const
+    {
+      if (standard_direction)
+        return v;
+      Tensor<1, dim> w;
+      for (unsigned int i = 0; i < dim; ++i)
+        for (unsigned int d = 0; d < dim; ++d)
+          if (back)
+            w[d] += basis[i][d] * v[i];
+          else
+            w[i] += basis[i][d] * v[d];
+      return w;
+    }
+
     Point<dim> o;
     /// Rows: e1, e2, e (the axis) in 3D; unused when the axis is along z.
     std::array<std::array<double, 3>, 3> basis{{{{1, 0, 0}}, {{0, 1, 0}}, {{0, 0, 1}}}};

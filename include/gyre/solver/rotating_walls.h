@@ -24,7 +24,7 @@ namespace gyre
   enum class FlowBoundary
   {
     wall,        ///< no slip relative to its part (a rotor wall turns with the rotor)
-    moving_wall, ///< tangential velocity ω e × (x − o) about the axis, ω the rotor's: the sliding wall
+    moving_wall, ///< tangential velocity ω e × (x − o), ω the rotor's: the sliding wall
     symmetry,    ///< no normal velocity, no shear
     outlet       ///< pressure 0, zero normal gradient of the velocity
   };
