@@ -180,7 +180,7 @@ endforeach()
 # axis through a shifted origin (6e-10): its Coriolis sweep then takes the
 # same two components in the same order. (About an axis that is no
 # coordinate axis the sweep couples all three components and the rotating
-# frame agrees only to the sweep's splitting, 1e-6 in 5 steps.) The bed is
+# frame agrees only to the sweep's splitting, up to 9e-6 in 5 steps.) The bed is
 # below the frictional range: a packed bed's stiff friction amplifies
 # round-off to 1e-5 in a few steps, as the coarse mixer shows.
 foreach(method_axis "rotor-stator|0.3, -0.2, 0.5|1, 2, 2|1e-10" "rotating-frame|0.3, -0.2, 0.5|1, 0, 0|1e-8")
