@@ -287,7 +287,7 @@ namespace gyre
         space(mesh, comm), operators(space), motion(p.gas.rotor_omega),
         walls(p.gas.boundaries, p.gas.wall_velocities, p.gas.wall_angular_velocities,
               p.gas.method == RotationMethod::rotor_stator, motion,
-              RotationAxis<dim>(mp.axis_origin, mp.axis_direction),
+              mesh.axis,
               p.gas.method == RotationMethod::rotating_frame),
         drag(p.particles.make_drag()), g0(p.particles.make_radial_distribution()),
         friction(p.particles.make_friction()), temperature(space, p.particles, &operators),

@@ -287,8 +287,9 @@ namespace gyre
     }
 
   public:
-    /// The axis every wall turns about.
-    const RotationAxis<dim> axis;
+    /// The axis every wall turns about: the mesh's (CompositeMesh::axis),
+    /// referred to, so that it is the one the mesh was built with.
+    const RotationAxis<dim> &axis;
 
   private:
     std::map<types::boundary_id, FlowBoundary>        boundaries;
